@@ -13,3 +13,5 @@ target_include_directories(cdist_ccd PUBLIC
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cdist_ccd PUBLIC cdist::core fcl PRIVATE nlohmann_json::nlohmann_json Threads::Threads
   $<BUILD_INTERFACE:cdist_warnings>)
+# Robot CCD (cdist::robot_ccd) on top of this layer and cdist::robot.
+add_subdirectory(robot)

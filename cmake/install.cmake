@@ -1,5 +1,5 @@
 # Installation: headers, libraries, an exported CMake package (find_package(cdist) gives
-# cdist::core and, when built, cdist::ccd) and a pkg-config file.
+# cdist::core and, when built, cdist::robot, cdist::ccd and cdist::robot_ccd) and a pkg-config file.
 include(CMakePackageConfigHelpers)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/cdist DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 set(CDIST_EXPORT_TARGETS cdist_core)
@@ -13,6 +13,9 @@ if(TARGET cdist_ccd)
   list(APPEND CDIST_EXPORT_TARGETS cdist_ccd)
   set(CDIST_CONFIG_CCD TRUE)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/ccd/include/cdist DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endif()
+if(TARGET cdist_robot_ccd)
+  list(APPEND CDIST_EXPORT_TARGETS cdist_robot_ccd)
 endif()
 install(TARGETS ${CDIST_EXPORT_TARGETS} EXPORT cdistTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

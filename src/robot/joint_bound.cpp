@@ -47,11 +47,25 @@ JointSegmentBound::JointSegmentBound(const RobotDisp& robot) : robot_(robot) {
 }
 
 void JointSegmentBound::prepare(const double* q0, const double* q1, double t) {
-  const RobotModel& m = robot_.model();
+  placeAt(q0, q1, t);
+  for (std::size_t k = 0; k < terms_.size(); ++k) prepareTerms(int(k), q0, q1);
+}
+
+void JointSegmentBound::prepareLinks(const double* q0, const double* q1, double t, int link_a, int link_b) {
+  placeAt(q0, q1, t);
+  prepareTerms(link_a, q0, q1);
+  if (link_b >= 0 && link_b != link_a) prepareTerms(link_b, q0, q1);
+}
+
+void JointSegmentBound::placeAt(const double* q0, const double* q1, double t) {
   for (std::size_t i = 0; i < qt_.size(); ++i) qt_[i] = q0[i] + t * (q1[i] - q0[i]);
-  m.forwardKinematics(qt_.data(), poses_.data());
-  for (std::size_t k = 0; k < terms_.size(); ++k) {
-    if (terms_[k].empty()) continue;
+  robot_.model().forwardKinematics(qt_.data(), poses_.data());
+}
+
+void JointSegmentBound::prepareTerms(int k, const double* q0, const double* q1) {
+  const RobotModel& m = robot_.model();
+  if (terms_[k].empty()) return;
+  {
     const RigidModel& link = robot_.linkModel(int(k));
     const Pose to_link = poses_[k].inverse(Eigen::Isometry);
     for (std::size_t i = 0; i < path_[k].size(); ++i) {
@@ -129,6 +143,19 @@ double JointSegmentBound::largestStep(int link, double budget, BoundForm form, d
   while (hi - lo > 1e-12 * max_delta) {
     const double mid = 0.5 * (lo + hi);
     (bound(link, mid, form) <= budget ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+double JointSegmentBound::largestStep(int link_a, int link_b, double budget, BoundForm form, double max_delta) const {
+  if (link_b < 0) return largestStep(link_a, budget, form, max_delta);
+  if (!(max_delta > 0) || !(budget >= 0)) return 0;
+  const auto sum = [&](double d) { return bound(link_a, d, form) + bound(link_b, d, form); };
+  if (sum(max_delta) <= budget) return max_delta;
+  double lo = 0, hi = max_delta;  // sum(lo) ≤ budget < sum(hi)
+  while (hi - lo > 1e-12 * max_delta) {
+    const double mid = 0.5 * (lo + hi);
+    (sum(mid) <= budget ? lo : hi) = mid;
   }
   return lo;
 }

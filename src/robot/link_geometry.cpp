@@ -110,12 +110,18 @@ void appendNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& par
   const aiMatrix4x4 transform = &node == scene.mRootNode ? parent : parent * node.mTransformation;
   for (unsigned k = 0; k < node.mNumMeshes; ++k) {
     const aiMesh& mesh = *scene.mMeshes[node.mMeshes[k]];
+    const auto first = static_cast<std::uint32_t>(out.points.size());
     for (unsigned i = 0; i < mesh.mNumVertices; ++i) {
       const aiVector3D p = transform * mesh.mVertices[i];
       out.points.emplace_back(scale.x() * p.x, scale.y() * p.y, scale.z() * p.z);
     }
-    for (unsigned f = 0; f < mesh.mNumFaces; ++f)
-      if (mesh.mFaces[f].mNumIndices >= 3) out.triangles += mesh.mFaces[f].mNumIndices - 2;
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+      const aiFace& face = mesh.mFaces[f];
+      if (face.mNumIndices < 3) continue;
+      out.triangles += face.mNumIndices - 2;
+      for (unsigned i = 2; i < face.mNumIndices; ++i)  // a polygon as a fan of triangles
+        out.faces.push_back({first + face.mIndices[0], first + face.mIndices[i - 1], first + face.mIndices[i]});
+    }
   }
   for (unsigned c = 0; c < node.mNumChildren; ++c) appendNode(scene, *node.mChildren[c], transform, scale, out);
 }

@@ -1,7 +1,9 @@
 #pragma once
 // Internal: the point sets of URDF collision elements (see cdist/robot/urdf.hpp for the
 // vertex models of the primitives) and reading mesh files the way ROS does.
+#include <array>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -13,6 +15,8 @@ namespace cdist::robot::detail {
 struct ElementPoints {
   std::vector<Vec3> points;
   std::size_t triangles = 0;
+  /// Meshes only: the triangles (polygons fanned), indexing `points`.
+  std::vector<std::array<std::uint32_t, 3>> faces;
 };
 
 /// The 8 corners of a box of full side lengths `size`, centred on the origin.

@@ -3,8 +3,10 @@
 #include <cdist/error.hpp>
 #include <cdist/robot/robot_model.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
+#include <sstream>
 
 namespace cdist::robot {
 
@@ -200,6 +202,23 @@ void RobotModel::checkJointVector(const double* q, std::size_t size) const {
       const double* v = q + joint.value_index;
       if (!(std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]) > 1e-150))
         throw Error(ErrorCode::InvalidArgument, what_ + ": the quaternion of floating joint '" + joint.name + "' is zero");
+    }
+  }
+}
+
+void RobotModel::checkJointLimits(const double* q, const std::string& what) const {
+  for (int j : actuated_) {
+    const Joint& joint = joints_[j];
+    if (joint.type != JointType::Revolute && joint.type != JointType::Prismatic) continue;
+    const double v = q[joint.value_index];
+    const double lo = joint.lower - 1e-9 * std::max(1.0, std::abs(joint.lower));
+    const double hi = joint.upper + 1e-9 * std::max(1.0, std::abs(joint.upper));
+    if (v < lo || v > hi) {
+      std::ostringstream m;
+      m.precision(17);
+      m << what_ << ": " << what << ": joint '" << joint.name << "' = " << v << " is outside its limits [" << joint.lower
+        << ", " << joint.upper << "]";
+      throw Error(ErrorCode::InvalidArgument, m.str());
     }
   }
 }

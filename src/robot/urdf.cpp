@@ -8,6 +8,7 @@
 #include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -131,20 +132,24 @@ Pose toPose(const urdf::Pose& p) {
 void addCollision(const urdf::Collision& c, const std::string& link, const std::string& urdf_path,
                   const UrdfOptions& options, Link& out) {
   if (!c.geometry) fail(ErrorCode::InvalidModel, urdf_path + ": a collision element of link '" + link + "' has no geometry");
-  detail::ElementPoints element;
+  CollisionShape shape;
+  shape.origin = toPose(c.origin);
   switch (c.geometry->type) {
     case urdf::Geometry::BOX: {
       const auto& b = static_cast<const urdf::Box&>(*c.geometry);
-      element = detail::boxPoints(Vec3(b.dim.x, b.dim.y, b.dim.z));
+      shape.type = ShapeType::Box;
+      shape.size = Vec3(b.dim.x, b.dim.y, b.dim.z).cwiseAbs();
       break;
     }
     case urdf::Geometry::CYLINDER: {
       const auto& y = static_cast<const urdf::Cylinder&>(*c.geometry);
-      element = detail::cylinderPoints(y.radius, y.length);
+      shape.type = ShapeType::Cylinder;
+      shape.size = Vec3(std::abs(y.radius), std::abs(y.length), 0);
       break;
     }
     case urdf::Geometry::SPHERE:
-      element = detail::spherePoints(static_cast<const urdf::Sphere&>(*c.geometry).radius);
+      shape.type = ShapeType::Sphere;
+      shape.size = Vec3(std::abs(static_cast<const urdf::Sphere&>(*c.geometry).radius), 0, 0);
       break;
     case urdf::Geometry::MESH: {
       const auto& m = static_cast<const urdf::Mesh&>(*c.geometry);
@@ -154,17 +159,18 @@ void addCollision(const urdf::Collision& c, const std::string& link, const std::
       } catch (const Error& e) {
         fail(e.code(), std::string(e.what()) + " (collision mesh of link '" + link + "')");
       }
-      element = detail::loadMeshPoints(file, Vec3(m.scale.x, m.scale.y, m.scale.z));
+      detail::ElementPoints element = detail::loadMeshPoints(file, Vec3(m.scale.x, m.scale.y, m.scale.z));
+      shape.type = ShapeType::Mesh;
+      shape.mesh.vertices = std::move(element.points);
+      shape.mesh.triangles = std::move(element.faces);
       break;
     }
   }
-  const Pose origin = toPose(c.origin);
-  for (const auto& p : element.points) {
-    const Vec3 q = origin * p;
-    if (!q.allFinite()) fail(ErrorCode::NonFiniteValue, urdf_path + ": link '" + link + "' has a non-finite collision point");
-    out.points.push_back(q);
-  }
-  out.triangles += element.triangles;
+  const std::size_t first = out.points.size();
+  addCollisionShape(out, std::move(shape), urdf_path + ": a collision element of link '" + link + "'");
+  for (std::size_t i = first; i < out.points.size(); ++i)
+    if (!out.points[i].allFinite())
+      fail(ErrorCode::NonFiniteValue, urdf_path + ": link '" + link + "' has a non-finite collision point");
 }
 
 std::string readFile(const std::string& path) {

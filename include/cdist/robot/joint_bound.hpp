@@ -52,6 +52,14 @@ class JointSegmentBound {
   /// @param[in] t       the sub-interval's start, in [0, 1]
   void prepare(const double* q0, const double* q1, double t);
 
+  /// As prepare(), but computes the η of only one or two links (link_b = −1: only link_a):
+  /// what a loop that advances each link (or link pair) on its own needs. The bounds of the
+  /// other links keep the values of an earlier prepare and must not be used.
+  void prepareLinks(const double* q0, const double* q1, double t, int link_a, int link_b = -1);
+
+  /// The pose (link frame → base frame) of link k at q(t) of the last prepare / prepareLinks.
+  const Pose& linkPose(int link) const { return poses_[link]; }
+
   /// Bound on ‖p(s) − p(t)‖ over s ∈ [t, t + delta] and every point p of link `link`.
   /// Links without geometry give 0.
   double bound(int link, double delta, BoundForm form) const;
@@ -63,6 +71,9 @@ class JointSegmentBound {
   /// The largest Δ ∈ [0, max_delta] with bound(link, Δ, form) ≤ budget (bisection on the
   /// monotone bound, to a relative 1e-12 of max_delta; 0 if even tiny steps exceed it).
   double largestStep(int link, double budget, BoundForm form, double max_delta) const;
+  /// The largest Δ ∈ [0, max_delta] with bound(link_a, Δ) + bound(link_b, Δ) ≤ budget: the step
+  /// of two moving links that must stay apart (the same bisection; link_b = −1: one link).
+  double largestStep(int link_a, int link_b, double budget, BoundForm form, double max_delta) const;
 
   /// η_jk of the last prepare(): for link k, one entry per moving joint on its path from the
   /// base (base first), with the joint's index into RobotModel::joints().
@@ -84,6 +95,9 @@ class JointSegmentBound {
   std::vector<std::vector<Term>> terms_;   // per link
   std::vector<Pose> poses_;
   std::vector<double> qt_;
+
+  void placeAt(const double* q0, const double* q1, double t);
+  void prepareTerms(int link, const double* q0, const double* q1);
 };
 
 }  // namespace cdist::robot

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include <cdist/mesh.hpp>
 #include <cdist/pose.hpp>
 
 namespace cdist::robot {
@@ -62,9 +63,27 @@ struct Joint {
   double mimic_multiplier = 1.0;     ///< see mimic_of
   double mimic_offset = 0.0;         ///< see mimic_of
   /// The URDF `<limit lower upper>` of one-value joints (−∞, +∞ when absent or continuous).
-  /// Informative only: forward kinematics and DISP do not enforce them.
+  /// Forward kinematics and DISP do not enforce them; robot CCD checks them by default
+  /// (RobotModel::checkJointLimits).
   double lower = -HUGE_VAL;
   double upper = HUGE_VAL;           ///< see lower
+};
+
+/// The kinds of URDF collision geometry.
+enum class ShapeType {
+  Mesh,      ///< a triangle mesh (or soup) read from a file
+  Box,       ///< a box centred on its frame's origin, full side lengths `size`
+  Cylinder,  ///< a solid cylinder along its frame's z axis, centred: radius size.x(), length size.y()
+  Sphere,    ///< a solid sphere centred on its frame's origin, radius size.x()
+};
+
+/// One collision element of a link, as the CCD layer needs it (DISP only needs Link::points).
+struct CollisionShape {
+  ShapeType type = ShapeType::Box;  ///< the kind of geometry
+  Pose origin = Pose::Identity();   ///< the element's frame in the link frame (URDF `<collision><origin>`)
+  Vec3 size = Vec3::Zero();         ///< box: sides; cylinder: (radius, length, 0); sphere: (radius, 0, 0); mesh: unused
+  /// Mesh elements: vertices (scaled as the URDF says) and triangles, in the element's frame.
+  Mesh mesh;
 };
 
 /// One link: a rigid body with (possibly no) collision geometry.
@@ -76,7 +95,18 @@ struct Link {
   /// Empty: the link has no collision geometry and is ignored by DISP.
   std::vector<Vec3> points;
   std::size_t triangles = 0;       ///< number of collision triangles (primitives counted as their polytopes)
+  /// The collision elements themselves (their triangles or primitive shapes), for CCD. Filled
+  /// by the URDF reader and by addCollisionShape(); a link built with `points` only can be
+  /// used for DISP but not for CCD.
+  std::vector<CollisionShape> shapes;
 };
+
+/// Appends a collision element to a link: to `shapes`, and its point model (mesh vertices,
+/// box corners, the circumscribing polytopes of urdf.hpp for cylinders and spheres, all placed
+/// by `shape.origin`) to `points`, and its triangle count to `triangles`.
+/// @throws Error InvalidArgument (a size not positive and finite, a mesh without vertices or
+///         with a triangle index out of range), naming `what`.
+void addCollisionShape(Link& link, CollisionShape shape, const std::string& what = "collision shape");
 
 /// A tree of links and joints with forward kinematics. Immutable once built.
 class RobotModel {
@@ -113,6 +143,16 @@ class RobotModel {
   /// joint's quaternion is non-zero. @throws Error InvalidArgument / NonFiniteValue, naming
   /// the expected length and the joint.
   void checkJointVector(const double* q, std::size_t size) const;
+
+  /// Checks that every actuated revolute or prismatic joint with a URDF `<limit>` is within
+  /// [lower, upper] (up to 1e-9 × max(1, |limit|), for values printed and read back). A
+  /// straight joint-space segment between two vectors within the limits stays within them
+  /// (the limits form a box), so checking a segment's ends checks all of it. Mimic joints are
+  /// not checked (their values follow their source's).
+  /// @param[in] q     jointVectorSize() values (checked with checkJointVector first)
+  /// @param[in] what  names the vector in the message (e.g. "--from")
+  /// @throws Error InvalidArgument naming the joint, its value and its limits.
+  void checkJointLimits(const double* q, const std::string& what) const;
 
   /// Forward kinematics: the pose (link frame → base frame, the root's frame) of every link.
   /// Does not allocate and does not check q (call checkJointVector once for untrusted input).

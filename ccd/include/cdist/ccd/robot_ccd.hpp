@@ -1,0 +1,198 @@
+#pragma once
+/// @file robot_ccd.hpp
+/// Certified continuous collision detection of a robot moving along a straight segment in
+/// joint space, q(τ) = q0 + τ (q1 − q0), τ ∈ [0, 1] — a planner's roadmap edge — against a
+/// static environment, and optionally against itself.
+///
+/// Method: conservative advancement (ARCHITECTURE.md) run separately for every link that has
+/// collision geometry (against all obstacles) and for every checked pair of links (self-
+/// collision). Each of these loops keeps its own time t:
+///
+///     s ← a certified lower bound on the distance of the link (pair) to the obstacles at q(t)
+///     if the computed distance is ≤ δ: contact at t
+///     Δ ← the largest step with  B_k(t, Δ) ≤ s − δ/2       (a pair: B_a + B_b ≤ s − δ/2)
+///     t ← t + Δ, until t reaches the end (1, or the earliest contact found so far)
+///
+/// where B_k is the joint-space bound of cdist/robot/joint_bound.hpp: the chord form of
+/// ARCHITECTURE fact 8, Σ_j 2 sin(min(|Δq_j|, π)/2) η_jk (+ |Δq_j| for prismatic joints), or
+/// as an option the trajectory-length form Σ_j |Δq_j| η_jk. Both bound the displacement of
+/// every point of link k over the whole sub-interval, so every interval a loop steps over
+/// keeps the link at least δ/2 from everything it is checked against.
+///
+/// Guarantees (the same as the rigid CcdChecker, ccd.hpp):
+/// - `Free` proves that no checked link touches any obstacle (or checked link) on [0, 1];
+/// - `Contact`: toc is never later than the true first contact, and at toc the reported link
+///   is within δ of the reported obstacle (or other link);
+/// - `InitialContact`: within δ at τ = 0;
+/// - `Unresolved`: a loop spent its iteration budget; collides is true and toc is the last
+///   time proven safe for all links.
+///
+/// Links far from the environment settle early: before an exact distance, the loop compares
+/// the bounding balls of each (link element, obstacle) pair with the bound over the rest of
+/// the segment; a pair whose balls stay apart for the whole rest costs no distance call, and
+/// a link whose every pair does is settled in one loop turn. Once a contact is found at time
+/// T, the remaining loops only have to reach T.
+///
+/// Geometry: each collision element of a link (cdist::robot::CollisionShape) becomes one
+/// cdist::ccd::Body — a mesh as its triangle soup, a box, cylinder or sphere as FCL's solid
+/// primitive. The bound B_k uses the link's point model (robot_model.hpp), which contains
+/// every element (the cylinder and sphere polytopes circumscribe the solids), so it bounds
+/// the motion of every point of every element.
+///
+/// Joint limits: the checked query rejects joint vectors outside the URDF limits by default
+/// (RobotModel::checkJointLimits; the segment between two vectors within the limits stays
+/// within them); RobotCcdOptions::check_limits = false accepts them, and the motion is then
+/// the straight segment all the same. Continuous, planar and floating joints have no limits.
+/// A floating joint's quaternion must not pass through zero on the segment (q0's and q1's
+/// quaternions antiparallel): that is rejected as well.
+
+#include <cdist/ccd/body.hpp>
+#include <cdist/ccd/ccd.hpp>
+#include <cdist/robot/joint_bound.hpp>
+#include <cdist/robot/robot_disp.hpp>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace cdist::ccd {
+
+/// One static obstacle: a body at a fixed pose in the robot's base frame.
+struct Obstacle {
+  Body body;                     ///< its shape (body coordinates)
+  Pose pose = Pose::Identity();  ///< body → base frame
+  std::string name;              ///< how messages and results name it ("b", "obstacles[2]", a file name)
+};
+
+/// A static environment and the loop settings a scene file may carry.
+struct Environment {
+  std::vector<Obstacle> obstacles;       ///< may be empty (then only self-collision is checked)
+  std::optional<double> tolerance;       ///< the scene's "tolerance", when it has one
+  std::optional<int> max_iterations;     ///< the scene's "max_iterations", when it has one
+};
+
+/// Reads an environment file:
+/// - `*.json`: a scene file (FORMATS.md) whose body "b" and the bodies of the optional array
+///   "obstacles" are the obstacles, in the robot's base frame at their "pose". Body "a" is
+///   ignored and may be omitted (so may "b" when "obstacles" is given); "b" must not move.
+/// - anything else: one mesh file (loadMesh), one obstacle at the identity pose.
+/// @throws Error FileNotFound, UnreadableFile, InvalidArgument (naming the file and key, e.g. a
+///         scene without any obstacle, or a moving "b"), and the mesh loader's errors.
+Environment loadEnvironment(const std::string& path);
+
+/// Which pairs of links are checked against each other (self-collision).
+struct SelfCollisionSetup {
+  bool enabled = false;  ///< check self-collision at all
+  /// Skip adjacent links: a link and its nearest ancestor with geometry (links without
+  /// geometry in between are looked through). Links that no moving joint separates (fixed
+  /// joints only) are always skipped: they never move relative to each other.
+  bool skip_adjacent = true;
+  /// Further pairs (link names) to skip, e.g. links that touch by design.
+  std::vector<std::pair<std::string, std::string>> skip;
+  /// Pairs (link names) to check even when adjacent (overrides skip_adjacent, not `skip`).
+  std::vector<std::pair<std::string, std::string>> check;
+};
+
+/// Settings of one robot CCD query.
+struct RobotCcdOptions {
+  robot::BoundForm bound = robot::BoundForm::Chord;  ///< fact 8's chord bound or the trajectory length
+  double tolerance = 1e-4;     ///< δ > 0: contact once a distance is ≤ δ (base-frame units)
+  int max_iterations = 10000;  ///< ≥ 1: loop turns per link (and per pair) before "unresolved"
+  bool check_limits = true;    ///< checked query: reject joint vectors outside the URDF limits
+};
+
+/// The answer of a robot CCD query (the JSON of `cdist ccd-robot`).
+struct RobotCcdResult {
+  bool collides = false;               ///< true for Contact, InitialContact and Unresolved
+  double toc = 0.0;                    ///< first contact / last safe time; NaN when Free
+  CcdStatus status = CcdStatus::Free;  ///< see the file comment
+  int iterations = 0;                  ///< loop turns, summed over all links and pairs
+  int distance_calls = 0;              ///< exact distance evaluations (CcdChecker::separation)
+  int ball_checks = 0;                 ///< bounding-ball tests that settled a pair without one
+  /// The link in contact (index into the model's links()); −1 when Free.
+  int link = -1;
+  int other_link = -1;  ///< self-collision: the other link; −1 otherwise
+  int obstacle = -1;    ///< environment contact: index into environment(); −1 otherwise
+  /// Closest points (base frame) on `link` and on the obstacle / other link at toc (Contact,
+  /// InitialContact); otherwise those of the smallest distance computed.
+  Vec3 point_a = Vec3::Zero();
+  Vec3 point_b = Vec3::Zero();
+  Vec3 normal = Vec3::Zero();  ///< unit vector from point_a to point_b (zero if undefined)
+  double seconds = 0.0;        ///< wall-clock time of the query
+};
+
+/// One collision element of a link as a CCD body.
+struct LinkShape {
+  Body body;                       ///< the element's geometry (its own frame)
+  Pose origin = Pose::Identity();  ///< the element's frame in the link frame
+};
+
+/// A robot and a static environment, preprocessed for CCD queries of joint-space segments.
+/// Immutable; const members may be called from many threads at once, each with its own
+/// Workspace.
+class RobotCcd {
+ public:
+  /// Builds one CCD body per collision element of every link, and the checkers of every
+  /// (element, obstacle) pair and of the self-collision pairs.
+  /// @param[in] model        the robot; every link with collision points must have shapes
+  ///                         (robot_model.hpp: the URDF reader fills them)
+  /// @param[in] environment  static obstacles in the robot's base frame
+  /// @param[in] self         which link pairs are checked against each other
+  /// @throws Error InvalidModel (a link with points but no shapes, a mesh element without
+  ///         triangles), InvalidArgument (an unknown link name in `self`), naming the link.
+  RobotCcd(robot::RobotModel model, std::vector<Obstacle> environment, const SelfCollisionSetup& self = {});
+
+  /// Per-thread scratch memory (the joint-space bound and its poses): queries do not allocate.
+  struct Workspace {
+    explicit Workspace(const robot::RobotDisp& robot) : bound(robot) {}
+    robot::JointSegmentBound bound;  ///< prepared per loop turn
+  };
+  /// A workspace for this robot.
+  Workspace makeWorkspace() const { return Workspace(*robot_); }
+
+  /// CCD of the segment from q0 to q1, without checking the joint vectors.
+  /// @param[in] q0, q1  model().jointVectorSize() values each
+  /// @param[in,out] ws  from makeWorkspace()
+  /// @throws Error InvalidArgument for a bad tolerance or budget (as CcdChecker::query).
+  RobotCcdResult query(const double* q0, const double* q1, Workspace& ws, const RobotCcdOptions& options = {}) const;
+
+  /// CCD of the segment from q0 to q1, checked: lengths and finiteness
+  /// (RobotModel::checkJointVector), limits (unless options.check_limits is false), and no
+  /// floating quaternion through zero. Allocates a workspace.
+  /// @throws Error InvalidArgument / NonFiniteValue naming "q0" or "q1" and the joint.
+  RobotCcdResult query(const std::vector<double>& q0, const std::vector<double>& q1,
+                       const RobotCcdOptions& options = {}) const;
+
+  /// Checks a segment's ends as the checked query does. @param[in] name0, name1 name them in messages.
+  void checkSegment(const std::vector<double>& q0, const std::vector<double>& q1, bool check_limits,
+                    const std::string& name0 = "q0", const std::string& name1 = "q1") const;
+
+  /// The robot model.
+  const robot::RobotModel& model() const { return robot_->model(); }
+  /// The robot preprocessed for DISP (its per-link hulls give the bounds' η).
+  const robot::RobotDisp& robotDisp() const { return *robot_; }
+  /// The obstacles.
+  const std::vector<Obstacle>& environment() const { return environment_; }
+  /// The CCD bodies of link k (empty for links without geometry).
+  const std::vector<LinkShape>& linkShapes(int link) const { return shapes_[link]; }
+  /// The checked self-collision pairs (link indices, first < second).
+  const std::vector<std::pair<int, int>>& selfPairs() const { return self_pairs_; }
+
+  struct Impl;
+
+ private:
+  std::shared_ptr<const robot::RobotDisp> robot_;
+  std::vector<Obstacle> environment_;
+  std::vector<std::vector<LinkShape>> shapes_;
+  std::vector<std::pair<int, int>> self_pairs_;
+  std::shared_ptr<const Impl> impl_;
+};
+
+/// The default self-collision pairs of a model (SelfCollisionSetup's rules), link indices with
+/// first < second, over the links that have collision geometry.
+/// @throws Error InvalidArgument for an unknown link name in setup.skip / setup.check.
+std::vector<std::pair<int, int>> selfCollisionPairs(const robot::RobotModel& model, const SelfCollisionSetup& setup);
+
+}  // namespace cdist::ccd

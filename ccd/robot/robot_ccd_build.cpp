@@ -1,0 +1,107 @@
+// RobotCcd's preprocessing (a CCD body per link element, the checkers of every loop) and the
+// checks of the checked query.
+#include <cdist/ccd/robot_ccd.hpp>
+#include <cdist/error.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "impl.hpp"
+
+namespace cdist::ccd {
+
+namespace {
+
+using robot::CollisionShape;
+using robot::ShapeType;
+
+Body toBody(const CollisionShape& shape) {
+  switch (shape.type) {
+    case ShapeType::Box: return Body::box(shape.size);
+    case ShapeType::Cylinder: return Body::cylinder(shape.size.x(), shape.size.y());
+    case ShapeType::Sphere: return Body::sphere(shape.size.x());
+    case ShapeType::Mesh: break;
+  }
+  return Body::mesh(shape.mesh);
+}
+
+}  // namespace
+
+RobotCcd::RobotCcd(robot::RobotModel model, std::vector<Obstacle> environment, const SelfCollisionSetup& self)
+    : robot_(std::make_shared<const robot::RobotDisp>(std::move(model))), environment_(std::move(environment)) {
+  const robot::RobotModel& m = robot_->model();
+  const int n = int(m.links().size());
+  shapes_.resize(n);
+  for (int k = 0; k < n; ++k) {
+    const robot::Link& link = m.links()[k];
+    if (link.points.empty()) continue;
+    if (link.shapes.empty())
+      throw Error(ErrorCode::InvalidModel, m.sourceName() + ": link '" + link.name +
+                                               "' has collision points but no collision shapes; CCD needs its "
+                                               "triangles or primitives (build links with addCollisionShape)");
+    for (std::size_t e = 0; e < link.shapes.size(); ++e) {
+      try {
+        shapes_[k].push_back(LinkShape{toBody(link.shapes[e]), link.shapes[e].origin});
+      } catch (const Error& err) {
+        throw Error(ErrorCode::InvalidModel, m.sourceName() + ": link '" + link.name + "', collision element " +
+                                                 std::to_string(e + 1) + ": " + err.what());
+      }
+    }
+  }
+  if (self.enabled) self_pairs_ = selfCollisionPairs(m, self);
+
+  auto impl = std::make_shared<Impl>();
+  for (int k = n - 1; k >= 0; --k) {
+    if (shapes_[k].empty() || environment_.empty()) continue;
+    Impl::Unit unit;
+    unit.link = k;
+    for (const LinkShape& s : shapes_[k])
+      for (const Obstacle& o : environment_) unit.checkers.emplace_back(s.body, o.body);
+    impl->units.push_back(std::move(unit));
+  }
+  for (const auto& [a, b] : self_pairs_) {
+    Impl::Unit unit;
+    unit.link = b;  // the deeper link first: it usually moves more
+    unit.other = a;
+    for (const LinkShape& sa : shapes_[b])
+      for (const LinkShape& sb : shapes_[a]) unit.checkers.emplace_back(sa.body, sb.body);
+    impl->units.push_back(std::move(unit));
+  }
+  impl_ = std::move(impl);
+}
+
+void RobotCcd::checkSegment(const std::vector<double>& q0, const std::vector<double>& q1, bool check_limits,
+                            const std::string& name0, const std::string& name1) const {
+  const robot::RobotModel& m = model();
+  for (const auto* q : {&q0, &q1}) {
+    const std::string& name = q == &q0 ? name0 : name1;
+    try {
+      m.checkJointVector(q->data(), q->size());
+    } catch (const Error& e) {
+      throw Error(e.code(), name + ": " + e.what());
+    }
+    if (check_limits) m.checkJointLimits(q->data(), name);
+  }
+  // A floating joint's quaternion a + τ (b − a) must stay away from zero (antiparallel ends).
+  for (int j : m.actuatedJoints()) {
+    const robot::Joint& joint = m.joints()[j];
+    if (joint.type != robot::JointType::Floating) continue;
+    const double* a = q0.data() + joint.value_index + 3;
+    const double* b = q1.data() + joint.value_index + 3;
+    double aa = 0, ab = 0, bb = 0;
+    for (int c = 0; c < 4; ++c) aa += a[c] * a[c], ab += a[c] * b[c], bb += b[c] * b[c];
+    const double dd = aa - 2 * ab + bb;  // ‖b − a‖²
+    const double tau = dd > 0 ? std::clamp((aa - ab) / dd, 0.0, 1.0) : 0.0;
+    double min_sq = 0;
+    for (int c = 0; c < 4; ++c) {
+      const double v = a[c] + tau * (b[c] - a[c]);
+      min_sq += v * v;
+    }
+    if (!(min_sq > 1e-12 * std::max(aa, bb)))
+      throw Error(ErrorCode::InvalidArgument, m.sourceName() + ": the quaternion of floating joint '" + joint.name +
+                                                  "' passes through zero between " + name0 + " and " + name1 +
+                                                  " (antiparallel quaternions: negate one of them)");
+  }
+}
+
+}  // namespace cdist::ccd
