@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "body_impl.hpp"
+#include "convex_surface.hpp"
 
 namespace cdist::ccd {
 
@@ -78,6 +79,7 @@ Body Body::mesh(const Mesh& mesh, double scale) {
   impl->triangles = buildBvh(impl->mesh.vertices, impl->mesh.triangles);
   impl->geometry = impl->triangles;
   finish(*impl, impl->mesh.vertices);
+  impl->convex_surface = detail::coversHullBoundary(impl->mesh, impl->model->hull());
   return Body(std::move(impl));
 }
 

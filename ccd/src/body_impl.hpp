@@ -21,6 +21,10 @@ struct Body::Impl {
   std::optional<RigidModel> model;    // DISP model of P
   detail::SupportPoints hull_points;  // hull vertices of P, for the hull lower bound
   bool convex = false;                // the body IS conv(P) ⊕ ball(r) (box, sphere, capsule)
+  // A mesh whose triangles cover the whole boundary of conv(P) (a closed convex mesh, e.g. a
+  // convex hull): once the hulls of the two bodies are apart, the mesh's (surface) distance
+  // to any body outside conv(P) equals conv(P)'s. See detail::coversHullBoundary.
+  bool convex_surface = false;
   double inflation = 0.0;             // r: body ⊂ P ⊕ ball(r)
   Vec3 bounding_center = Vec3::Zero();
   double bounding_radius = 0.0;

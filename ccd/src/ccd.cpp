@@ -14,6 +14,7 @@
 #include "body_impl.hpp"
 #include "distance.hpp"
 #include "hull_gap.hpp"
+#include "slab_bound.hpp"
 
 namespace cdist::ccd {
 
@@ -71,6 +72,26 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
   const Vec3& cb = impl.b.boundingCenter();
   const double radii = impl.a.boundingRadius() + impl.b.boundingRadius();
 
+  const Body::Impl& ia = impl.a.impl();
+  const Body::Impl& ib = impl.b.impl();
+  const detail::SlabMotion slab_a(bound_a, motion_a), slab_b(bound_b, motion_b);
+  // The largest step over which a slab of gap `gap` along the unit d (from B to A) keeps the
+  // bodies δ/2 apart (slab_bound.hpp): never shorter than the unprojected step.
+  auto slabStep = [&](const Vec3& d, double gap, double remaining) {
+    MotionBound pa, pb;
+    detail::slabBounds(slab_a, slab_b, d, pa, pb);
+    return maxStep(pa, pb, options.bound, gap - 0.5 * delta, remaining);
+  };
+  // Both bodies are their hulls (convex primitives), or cover their hulls' boundaries (closed
+  // convex meshes): then the hulls' distance is the bodies' distance whenever the hulls are
+  // apart. For primitives it always is (solids). For a closed convex mesh (a surface) it is
+  // once the hulls were apart at one turn: the loop only goes on while the bodies stay apart,
+  // and two hulls cannot start to overlap without their boundaries — points of the bodies —
+  // touching first (at τ = 0 a body may lie inside a closed mesh's hull without touching it).
+  const bool hull_exact = (ia.convex || ia.convex_surface) && (ib.convex || ib.convex_surface);
+  const bool solid = ia.convex && ib.convex;
+  bool hulls_apart = false;
+
   CcdResult r;
   double best_distance = std::numeric_limits<double>::infinity();
   double t = 0.0;
@@ -87,12 +108,15 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
     const Pose qa = motion_a.poseAt(t), qb = motion_b.poseAt(t);
     const double remaining = 1.0 - t;
     // Cascade, first level: the bounding balls. If they alone let the loop finish, stop.
+    // The balls' gap is a slab gap along the line of centres, so the projected bounds apply.
     const Vec3 wa = qa * ca, wb = qb * cb;
     // Rounding of the placed coordinates is covered by the same margin as the exact distance.
     const double margin = impl.distance.margin(qa, qb);
-    const double ball_gap = (wb - wa).norm() - radii - margin;
+    const double centres = (wb - wa).norm();
+    const double ball_gap = centres - radii - margin;
     if (ball_gap - 0.5 * delta > 0 &&
-        maxStep(bound_a, bound_b, options.bound, ball_gap - 0.5 * delta, remaining) >= remaining) {
+        (bound_a(options.bound, remaining) + bound_b(options.bound, remaining) <= ball_gap - 0.5 * delta ||
+         (centres > 0 && slabStep((wa - wb) / centres, ball_gap, remaining) >= remaining))) {
       if (ball_gap < best_distance) {
         best_distance = ball_gap;
         setWitness(r, wa, wb, wa, wb);
@@ -101,19 +125,34 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
       break;
     }
     // Second level: the hulls' separating slab. It steps alone when far apart (the bound is at
-    // least half the distance of a real vertex pair) or when both bodies are convex.
-    const Body::Impl& ia = impl.a.impl();
-    const Body::Impl& ib = impl.b.impl();
+    // least half the distance of a real vertex pair) or when it is the bodies' distance.
     // GJK starts from the previous turn's closest-point direction (the bodies moved little).
     const detail::HullGap hull = detail::hullGap(ia.hull_points, qa, ib.hull_points, qb, gjk_start, hint_a, hint_b);
     ++r.hull_calls;
     if ((hull.hull_a - hull.hull_b).squaredNorm() > 0) gjk_start = hull.hull_a - hull.hull_b;
     const double inflation = ia.inflation + ib.inflation;
     const double hull_lower = hull.lower - inflation - margin;
+    if (hull_lower > 0) hulls_apart = true;
+    const bool hull_is_distance = hull_exact && (solid || hulls_apart);
+    const Vec3 hd = hull.hull_b - hull.hull_a;
+    const double hull_len = hd.norm();
+    auto hullWitness = [&] {
+      // Closest points of the cores' hulls, moved out by the inflation radii to the surfaces.
+      const Vec3 u = hull_len > 0 ? Vec3(hd / hull_len) : Vec3::Zero();
+      setWitness(r, hull.hull_a + ia.inflation * u, hull.hull_b - ib.inflation * u, wa, wb);
+    };
+    if (hull_is_distance && hull.upper - inflation <= delta) {
+      // GJK's iterate is a pair of real points of the bodies within δ: contact.
+      r.status = t == 0.0 ? CcdStatus::InitialContact : CcdStatus::Contact;
+      r.collides = true;
+      r.toc = t;
+      hullWitness();
+      break;
+    }
     // Use it alone when it is at least half of a real distance, that of the support vertex
-    // of one body to the other body (or when both bodies are convex: then it is the distance).
+    // of one body to the other body (or when it is the distance, see hull_is_distance).
     // Only above δ: every step then has a budget ≥ δ/2, so the loop cannot stall short of δ.
-    bool use_hull = hull_lower > delta && ia.convex && ib.convex;
+    bool use_hull = hull_lower > delta && hull_is_distance;
     if (hull_lower > delta && !use_hull) {
       // (A cylinder's support vertices are corners of its circumscribed prism, not its points.)
       double upper = std::numeric_limits<double>::infinity();
@@ -122,21 +161,18 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
         upper = std::min(upper, detail::pointToBody(ia, qa, hull.point_b) - ib.inflation);
       use_hull = hull_lower >= 0.5 * upper;
     }
+    // The step the slab alone allows (0 when it does not separate by more than δ/2).
+    const double hull_step = hull_lower > 0.5 * delta ? slabStep(hull.direction, hull_lower, remaining) : 0.0;
     if (use_hull) {
-      const double step = maxStep(bound_a, bound_b, options.bound, hull_lower - 0.5 * delta, remaining);
-      const Vec3 d = hull.hull_b - hull.hull_a;
-      const double len = d.norm();
-      if (len - inflation < best_distance) {
-        best_distance = len - inflation;
-        // Closest points of the cores' hulls, moved out by the inflation radii to the surfaces.
-        const Vec3 u = len > 0 ? Vec3(d / len) : Vec3::Zero();
-        setWitness(r, hull.hull_a + ia.inflation * u, hull.hull_b - ib.inflation * u, wa, wb);
+      if (hull_len - inflation < best_distance) {
+        best_distance = hull_len - inflation;
+        hullWitness();
       }
-      if (step >= remaining) {
+      if (hull_step >= remaining) {
         r.status = CcdStatus::Free;
         break;
       }
-      t += step;
+      t += hull_step;
       continue;
     }
     // Third level: the exact distance with its certified lower bound.
@@ -159,7 +195,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
     }
     // Every point of the step keeps the bodies at least δ/2 apart.
     const double lower = std::max({s.lower, ball_gap, hull_lower});
-    const double step = maxStep(bound_a, bound_b, options.bound, lower - 0.5 * delta, remaining);
+    const double step = std::max(hull_step, maxStep(bound_a, bound_b, options.bound, lower - 0.5 * delta, remaining));
     if (step >= remaining) {
       r.status = CcdStatus::Free;
       break;

@@ -137,7 +137,7 @@ HullGap hullGap(const SupportPoints& pa, const Pose& qa, const SupportPoints& pb
   Vec3 w[4];
   int ia[4], ib[4], n = 0;
   double weight[4] = {1, 0, 0, 0};
-  bool have_simplex = false;
+  bool have_simplex = false, overlap = false;
   for (int iter = 0; iter < kMaxIterations; ++iter) {
     const double len = v.norm();
     if (!(len > 0)) break;
@@ -147,7 +147,7 @@ HullGap hullGap(const SupportPoints& pa, const Pose& qa, const SupportPoints& pb
     const Vec3 wa = qa * pa.point(a), wb = qb * pb.point(b);
     const Vec3 wn = wa - wb;
     const double bound = d.dot(wn);  // certified: dist ≥ min over A − B of d·x = d·w
-    gap.lower = std::max(gap.lower, bound);
+    if (bound > gap.lower) gap.lower = bound, gap.direction = d;
     const double pair = wn.norm();
     if (pair < gap.vertex_pair) gap.vertex_pair = pair, gap.point_a = wa, gap.point_b = wb;
     // (Before the first support point v is only a direction, not a point of A − B.)
@@ -157,13 +157,19 @@ HullGap hullGap(const SupportPoints& pa, const Pose& qa, const SupportPoints& pb
       if (ia[i] == int(a) && ib[i] == int(b)) duplicate = true;
     if (duplicate) break;  // no progress possible
     w[n] = wn, ia[n] = int(a), ib[n] = int(b), ++n;
-    if (!closestInSimplex(w, ia, ib, weight, n, v)) break;  // overlapping hulls: the bound stays as found
+    if (!closestInSimplex(w, ia, ib, weight, n, v)) {  // overlapping hulls: the bound stays as found
+      overlap = true;
+      break;
+    }
     have_simplex = true;
   }
+  gap.upper = overlap ? 0.0 : std::min(gap.vertex_pair, have_simplex ? v.norm() : 1e300);
   if (have_simplex) {
     // The closest points of the hulls as GJK left them: Σ weight_i a_i and Σ weight_i b_i.
     Vec3 ca = Vec3::Zero(), cb = Vec3::Zero();
-    for (int i = 0; i < n; ++i) ca += weight[i] * (qa * pa.point(ia[i])), cb += weight[i] * (qb * pb.point(ib[i]));
+    // (On overlap the last point was added after the weights: they are those of the others.)
+    const int m = overlap ? n - 1 : n;
+    for (int i = 0; i < m; ++i) ca += weight[i] * (qa * pa.point(ia[i])), cb += weight[i] * (qb * pb.point(ib[i]));
     gap.hull_a = ca, gap.hull_b = cb;
   } else {
     gap.hull_a = gap.point_a, gap.hull_b = gap.point_b;

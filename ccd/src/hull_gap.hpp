@@ -33,6 +33,12 @@ struct SupportPoints {
 /// The result of hullGap.
 struct HullGap {
   double lower = 0.0;   ///< certified lower bound of the distance of the hulls' point sets (≥ 0)
+  /// The unit direction d of the slab that certifies `lower` (from B to A): min over A of
+  /// d·a − max over B of d·b = lower. Zero when lower = 0.
+  Vec3 direction = Vec3::Zero();
+  /// An upper bound of the hulls' distance: the length of a point of conv(A) − conv(B) (GJK's
+  /// iterate), 0 when GJK proved the hulls overlap. Within 0.1 % of `lower` when GJK converged.
+  double upper = 1e300;
   double vertex_pair = 1e300;  ///< the smallest distance of a pair of support vertices met (an
                                ///< upper bound of the point sets' distance)
   Vec3 point_a = Vec3::Zero(), point_b = Vec3::Zero();  ///< that pair (world)

@@ -7,3 +7,6 @@ foreach(src ${CDIST_CCD_TESTS})
   cdist_add_test(ccd_${name} SOURCES ${src} LIBS cdist::ccd)
   target_include_directories(ccd_${name} PRIVATE ${PROJECT_SOURCE_DIR}/ccd/src)
 endforeach()
+# The convex fast paths are checked against the ground truth (tests/ccd_truth, added after
+# this folder; the target is resolved when the build files are generated).
+target_link_libraries(ccd_convex_test PRIVATE cdist_ccd_truth)

@@ -48,7 +48,9 @@ TEST(Loop, TwoSpheresApproachingBothMoving) {
     EXPECT_NEAR((r.point_a - Vec3(-0.6, 0, 0)).norm(), 0.0, 1e-5);  // A's centre is at −1.6
     EXPECT_LE(r.distance_calls, r.iterations);
     EXPECT_LE(r.hull_calls, r.iterations);
-    EXPECT_GE(r.distance_calls, 1);  // a contact is confirmed by the exact distance
+    // Two convex bodies: the contact is confirmed by GJK's iterate (a real pair within δ).
+    EXPECT_EQ(r.distance_calls, 0);
+    EXPECT_GE(r.hull_calls, 1);
   }
 }
 

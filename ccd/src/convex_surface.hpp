@@ -1,0 +1,27 @@
+#pragma once
+// Does a triangle mesh cover the whole boundary of its convex hull? Then the mesh (a surface,
+// FCL's semantics) and the solid hull are at the same distance from every body that lies
+// outside the hull: the closest point of the hull to such a body is on the hull's boundary,
+// and every boundary point is a point of the mesh. The CCD loop then measures such a mesh
+// with the hull–hull distance alone (ccd.cpp).
+#include <cdist/hull.hpp>
+#include <cdist/mesh.hpp>
+
+namespace cdist::ccd::detail {
+
+/// True if `mesh` provably covers the boundary of `hull` (the hull of its vertices). The test
+/// (all conditions, each checked in floating point with a relative tolerance of 1e-9):
+///  1. the hull is three-dimensional and every vertex a triangle uses is a hull vertex;
+///  2. the triangles form a closed oriented surface: every directed edge (i, j) occurs exactly
+///     once and so does (j, i);
+///  3. every triangle lies in the plane of a hull facet, and all face outwards or all inwards
+///     (FCL does not care about the winding; a mesh wound inwards covers the boundary too);
+///  4. the triangles' total area equals the hull's surface area.
+/// Why that suffices: 2 and 3 make the triangles an oriented 2-cycle mapped into the hull's
+/// boundary sphere, all preserving (or all reversing) orientation, so its degree is
+/// ±(total area) / (boundary area), which 4 makes ±1; a map of non-zero degree is onto. A mesh with extra vertices inside faces or
+/// edges, duplicated vertices, or flat hulls fails the test: it is then measured as a
+/// general mesh (always correct, only slower).
+bool coversHullBoundary(const Mesh& mesh, const ConvexHull& hull);
+
+}  // namespace cdist::ccd::detail

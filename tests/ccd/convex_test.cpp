@@ -1,0 +1,334 @@
+// The convex fast paths of the CCD loop: closed convex meshes measured by their hulls
+// (convex_surface.hpp), GJK's upper bound and slab direction (hull_gap.hpp), the motion
+// bounds projected on a slab direction (slab_bound.hpp), and the loop on convex pairs
+// against the ground truth (tests/ccd_truth), including degenerate cases.
+#include <cdist/ccd/ccd.hpp>
+#include <cdist/hull.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "body_impl.hpp"
+#include "convex_surface.hpp"
+#include "ground_truth.hpp"
+#include "hull_gap.hpp"
+#include "slab_bound.hpp"
+#include "test_helpers.hpp"
+
+namespace cdist::ccd {
+namespace {
+
+using testing::boxMesh;
+using testing::fclReferenceDistance;
+using testing::kPi;
+using testing::randomVec;
+
+// The convex hull of `count` random points (a closed convex mesh, Qhull's triangulation).
+Mesh hullMesh(std::mt19937_64& rng, int count, const Vec3& scale) {
+  std::vector<Vec3> pts;
+  for (int i = 0; i < count; ++i) pts.push_back(randomVec(rng).cwiseProduct(scale));
+  const ConvexHull h = computeConvexHull(pts);
+  Mesh m;
+  m.vertices = h.vertices;
+  m.triangles = h.facets;
+  return m;
+}
+
+Pose at(const Vec3& p) {
+  Pose q = Pose::Identity();
+  q.translation() = p;
+  return q;
+}
+
+bool isConvexSurface(const Mesh& m) { return Body::mesh(m).impl().convex_surface; }
+
+TEST(ConvexSurface, ClosedConvexMeshesAreRecognised) {
+  std::mt19937_64 rng(1);
+  EXPECT_TRUE(isConvexSurface(boxMesh(Vec3(1, 2, 3))));
+  EXPECT_TRUE(isConvexSurface(testing::jaggedOctahedron(rng, 1.0)));
+  for (int k = 0; k < 5; ++k) EXPECT_TRUE(isConvexSurface(hullMesh(rng, 10 + 40 * k, Vec3(1, 0.5, 2))));
+  // An unused vertex inside does not matter.
+  Mesh extra = boxMesh(Vec3(1, 1, 1));
+  extra.vertices.push_back(Vec3(0.1, 0, 0));
+  EXPECT_TRUE(isConvexSurface(extra));
+}
+
+TEST(ConvexSurface, EverythingElseIsAGeneralMesh) {
+  std::mt19937_64 rng(2);
+  const Mesh box = boxMesh(Vec3(1, 1, 1));
+  Mesh open = box;  // a hole
+  open.triangles.pop_back();
+  EXPECT_FALSE(isConvexSurface(open));
+  Mesh flipped = box;  // one triangle facing inwards
+  std::swap(flipped.triangles[3][0], flipped.triangles[3][1]);
+  EXPECT_FALSE(isConvexSurface(flipped));
+  Mesh twice = box;  // every face covered twice
+  for (const auto& t : box.triangles) twice.triangles.push_back(t);
+  EXPECT_FALSE(isConvexSurface(twice));
+  Mesh dented = box;  // a vertex pushed in: not a hull vertex any more
+  dented.vertices[0] *= 0.5;
+  EXPECT_FALSE(isConvexSurface(dented));
+  Mesh flat;  // a two-sided square: a flat hull
+  flat.vertices = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)};
+  flat.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 2, 1}, {0, 3, 2}};
+  EXPECT_FALSE(isConvexSurface(flat));
+  Mesh split = box;  // an extra vertex in the middle of a face, the face fanned around it
+  split.vertices.push_back(Vec3(0, 0, 0.5));
+  split.triangles.pop_back(), split.triangles.pop_back();  // the z = + face {4,6,7},{4,7,5}
+  const std::uint32_t c = 8;
+  split.triangles.push_back({4, 6, c}), split.triangles.push_back({6, 7, c});
+  split.triangles.push_back({7, 5, c}), split.triangles.push_back({5, 4, c});
+  EXPECT_FALSE(isConvexSurface(split));  // conservative: measured as a general mesh
+  // A non-convex closed mesh (two boxes' union with a notch): the knot-like jagged shapes of
+  // the other tests are covered by the loop tests; here a simple L of two boxes' vertices.
+  Mesh l = boxMesh(Vec3(2, 1, 1), Vec3(0.5, 0, 0));
+  const Mesh up = boxMesh(Vec3(1, 1, 2), Vec3(0, 0, 0.5));
+  const std::uint32_t off = static_cast<std::uint32_t>(l.vertices.size());
+  for (const Vec3& v : up.vertices) l.vertices.push_back(v);
+  for (auto t : up.triangles) l.triangles.push_back({t[0] + off, t[1] + off, t[2] + off});
+  EXPECT_FALSE(isConvexSurface(l));
+}
+
+TEST(HullGap, UpperBoundDirectionAndOverlap) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int apart = 0;
+  for (int k = 0; k < 200; ++k) {
+    const Body a = Body::mesh(hullMesh(rng, 8 + k % 90, Vec3(1, 0.6, 0.3)));
+    const Body b = k % 2 ? Body::box(Vec3(1.5, 0.4, 0.8)) : Body::mesh(hullMesh(rng, 60, Vec3(0.5, 0.5, 0.5)));
+    const Pose qa = testing::randomPose(rng, 0.2);
+    Pose qb = testing::randomPose(rng, 0.2);
+    qb.translation() = randomVec(rng).normalized() * (0.5 + 3.0 * u(rng));
+    std::uint32_t ha = 0, hb = 0;
+    const detail::HullGap g = detail::hullGap(a.impl().hull_points, qa, b.impl().hull_points, qb,
+                                              qa.translation() - qb.translation(), ha, hb);
+    // Both are closed convex meshes (or a box), so the surfaces' distance is the hulls' when apart.
+    const double ref = fclReferenceDistance(a, qa, b, qb);
+    EXPECT_LE(g.lower, ref + 1e-12);
+    if (ref > 1e-9) {
+      ++apart;
+      EXPECT_GE(g.upper, ref - 1e-9);
+      EXPECT_LE(g.upper - g.lower, 1.001e-3 * g.upper + 1e-12);
+      // The slab direction certifies the lower bound: scan every vertex.
+      double min_a = 1e300, max_b = -1e300;
+      for (const Vec3& p : a.dispModel().hull().vertices) min_a = std::min(min_a, g.direction.dot(qa * p));
+      for (const Vec3& p : b.dispModel().hull().vertices) max_b = std::max(max_b, g.direction.dot(qb * p));
+      EXPECT_NEAR(g.direction.norm(), 1.0, 1e-12);
+      EXPECT_GE(min_a - max_b, g.lower - 1e-12);
+    }
+  }
+  EXPECT_GT(apart, 100);
+  // Concentric: GJK proves the overlap (upper 0).
+  for (int k = 0; k < 20; ++k) {
+    const Body a = Body::mesh(hullMesh(rng, 30, Vec3(1, 1, 1)));
+    const Body b = Body::box(Vec3(0.5, 0.5, 0.5));
+    std::uint32_t ha = 0, hb = 0;
+    const detail::HullGap g = detail::hullGap(a.impl().hull_points, testing::randomPose(rng, 0.01),
+                                              b.impl().hull_points, testing::randomPose(rng, 0.01), Vec3(1, 0, 0), ha, hb);
+    EXPECT_EQ(g.upper, 0.0);
+    EXPECT_EQ(g.lower, 0.0);
+  }
+}
+
+// Dense sampling: no slab shrinks faster than its projected bounds, which never exceed the
+// unprojected ones.
+TEST(SlabBound, HoldsOverEverySubIntervalAndIsTighter) {
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int k = 0; k < 120; ++k) {
+    const Body a = k % 3 ? Body::mesh(hullMesh(rng, 40, Vec3(1, 0.5, 0.2))) : Body::box(Vec3(0.4, 1, 0.2));
+    const Body b = k % 2 ? Body::capsule(0.2, 0.7) : Body::sphere(0.3);
+    const double angle_a = std::vector<double>{0.0, 0.3, kPi, 4 * kPi}[k % 4];
+    const Motion ma = k % 5 == 0 ? Motion::screw(testing::randomPose(rng), randomVec(rng), randomVec(rng), angle_a, u(rng))
+                                 : Motion::linearAngular(testing::randomPose(rng), randomVec(rng), randomVec(rng),
+                                                         randomVec(rng).normalized() * angle_a);
+    const Motion mb = k % 7 == 0 ? Motion::stationary(testing::randomPose(rng))
+                                 : Motion::linearAngular(testing::randomPose(rng), randomVec(rng), randomVec(rng),
+                                                         randomVec(rng).normalized() * (2 * kPi * u(rng)));
+    const detail::SlabMotion sa(motionBound(a, ma), ma), sb(motionBound(b, mb), mb);
+    const Vec3 d = randomVec(rng).normalized();
+    MotionBound pa, pb;
+    detail::slabBounds(sa, sb, d, pa, pb);
+    const std::vector<Vec3> pts_a = testing::surfaceSample(a, rng, 300), pts_b = testing::surfaceSample(b, rng, 300);
+    auto gapAt = [&](double t) {
+      const Pose qa = ma.poseAt(t), qb = mb.poseAt(t);
+      double min_a = 1e300, max_b = -1e300;
+      for (const Vec3& p : pts_a) min_a = std::min(min_a, d.dot(qa * p));
+      for (const Vec3& p : pts_b) max_b = std::max(max_b, d.dot(qb * p));
+      return min_a - max_b;
+    };
+    const double t0 = 0.5 * u(rng);
+    const double g0 = gapAt(t0);
+    for (int i = 1; i <= 60; ++i) {
+      const double s = (1.0 - t0) * i / 60.0;
+      for (BoundKind kind : {BoundKind::Displacement, BoundKind::Trajectory}) {
+        const double loss = pa(kind, s) + pb(kind, s);
+        EXPECT_GE(gapAt(t0 + s), g0 - loss - 1e-9) << "case " << k << " s " << s;
+        EXPECT_LE(loss, sa.bound(kind, s) + sb.bound(kind, s) + 1e-12);
+      }
+    }
+  }
+}
+
+struct ConvexCase {
+  Body body;
+  truth::TruthBody truth;
+};
+
+ConvexCase hullCase(std::mt19937_64& rng) {
+  const Mesh m = hullMesh(rng, 80, Vec3(0.5, 0.35, 0.25));
+  return {Body::mesh(m), truth::meshBody(m)};
+}
+ConvexCase boxCase(const Vec3& s) { return {Body::box(s), truth::boxBody(s)}; }
+
+// Checks one query against the ground truth: never free when it collides, never late, the
+// reported toc within δ; and free only if the truth is free.
+void checkAgainstTruth(const CcdChecker& checker, const ConvexCase& a, const ConvexCase& b, const Pose& qa,
+                       const Vec3& c, const Vec3& v, const Vec3& w, const Motion& mb, const truth::TruthMotion& tmb,
+                       const Pose& qb, BoundKind kind, const std::string& what) {
+  truth::TruthScene ts;
+  ts.a = a.truth;
+  ts.a.pose = qa;
+  ts.a.motion = truth::linearAngularMotion(c, v, w);
+  ts.b = b.truth;
+  ts.b.pose = qb;
+  ts.b.motion = tmb;
+  bool contact0 = false;
+  truth::separationAt(ts, 0.0, &contact0);
+  if (contact0) return;
+  const truth::TruthResult tr = truth::groundTruth(ts);
+  CcdOptions o;
+  o.bound = kind;
+  o.tolerance = 1e-4;
+  const CcdResult r = checker.query(Motion::linearAngular(qa, c, v, w), mb, o);
+  ASSERT_NE(r.status, CcdStatus::Unresolved) << what;
+  if (tr.collides) {
+    EXPECT_TRUE(r.collides) << what;
+    if (r.collides) {
+      EXPECT_LE(r.toc, tr.toc_hi) << what;
+    }
+  }
+  if (r.collides) {
+    const double d = fclReferenceDistance(checker.a(), Motion::linearAngular(qa, c, v, w).poseAt(r.toc), checker.b(),
+                                          mb.poseAt(r.toc));
+    EXPECT_LE(d, o.tolerance + 1e-9) << what;
+  } else {
+    EXPECT_FALSE(tr.collides) << what;
+  }
+}
+
+TEST(ConvexLoop, AgreesWithTheGroundTruth) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<std::pair<ConvexCase, ConvexCase>> pairs;
+  pairs.push_back({hullCase(rng), boxCase(Vec3(3, 3, 0.4))});
+  pairs.push_back({boxCase(Vec3(0.8, 0.5, 0.3)), boxCase(Vec3(3, 3, 0.4))});
+  pairs.push_back({{Body::capsule(0.2, 0.6), truth::capsuleBody(0.2, 0.6)}, boxCase(Vec3(3, 3, 0.4))});
+  pairs.push_back({{Body::sphere(0.3), truth::sphereBody(0.3)}, hullCase(rng)});
+  pairs.push_back({hullCase(rng), hullCase(rng)});
+  const double angles[] = {0.0, kPi / 4, kPi, 4 * kPi};
+  int n = 0;
+  for (const auto& [a, b] : pairs) {
+    const CcdChecker checker(a.body, b.body);
+    for (double angle : angles)
+      for (int k = 0; k < 4; ++k) {
+        // A falls past / onto B with a sideways drift, spinning about its origin; B static or
+        // turning slowly.
+        const Vec3 c0(1.2 * (u(rng) - 0.5), 1.2 * (u(rng) - 0.5), 0.7 + 0.8 * u(rng));
+        const Vec3 v(2.0 * (u(rng) - 0.5), 2.0 * (u(rng) - 0.5), -(0.3 + 1.5 * u(rng)));
+        const Vec3 w = angle > 0 ? Vec3(randomVec(rng).normalized() * angle) : Vec3::Zero();
+        Pose qa = testing::randomPose(rng);
+        qa.translation() = c0;
+        const bool b_moves = k % 2;
+        const Vec3 wb = b_moves ? Vec3(0, 0, 0.5) : Vec3::Zero();
+        const Motion mb = b_moves ? Motion::linearAngular(Pose::Identity(), Vec3::Zero(), Vec3(0, 0, 0.1), wb)
+                                  : Motion::stationary(Pose::Identity());
+        const truth::TruthMotion tmb = b_moves ? truth::linearAngularMotion(Vec3::Zero(), Vec3(0, 0, 0.1), wb)
+                                               : truth::staticMotion();
+        for (BoundKind kind : {BoundKind::Displacement, BoundKind::Trajectory})
+          checkAgainstTruth(checker, a, b, qa, c0, v, w, mb, tmb, Pose::Identity(), kind,
+                            "pair " + std::to_string(n) + " angle " + std::to_string(angle) + " k " + std::to_string(k));
+      }
+    ++n;
+  }
+}
+
+TEST(ConvexLoop, TouchingAtTheStartIsInitialContact) {
+  const CcdChecker boxes(Body::box(Vec3(1, 1, 1)), Body::box(Vec3(3, 3, 1)));
+  // Resting exactly on the top face (distance 0), then lifted away.
+  const Motion a = Motion::linearAngular(at(Vec3(0.3, 0, 1.0)), Vec3(0.3, 0, 1.0), Vec3(0, 0, 1), Vec3(0, 0, 2));
+  const CcdResult r = boxes.query(a, Motion::stationary(Pose::Identity()), CcdOptions{});
+  EXPECT_EQ(r.status, CcdStatus::InitialContact);
+  EXPECT_EQ(r.toc, 0.0);
+  // A closed convex mesh overlapping a box at τ = 0.
+  const CcdChecker mesh_box(Body::mesh(boxMesh(Vec3(1, 1, 1))), Body::box(Vec3(3, 3, 1)));
+  EXPECT_EQ(mesh_box.query(Motion::stationary(at(Vec3(0, 0, 0.7))), Motion::stationary(Pose::Identity()), CcdOptions{}).status,
+            CcdStatus::InitialContact);
+  // A closed convex mesh entirely inside a solid box touches it (FCL: primitives are solids).
+  EXPECT_EQ(mesh_box.query(Motion::stationary(at(Vec3(0, 0, 0))), Motion::stationary(Pose::Identity()), CcdOptions{}).status,
+            CcdStatus::InitialContact);
+}
+
+TEST(ConvexLoop, ABoxInsideAClosedConvexMeshTouchesItOnlyWhenLeaving) {
+  // A mesh is a surface: a box floating inside a closed 4 × 4 × 4 cube mesh does not touch it;
+  // moving at speed 3 along x, its face x = 0.25 meets the wall x = 2 at τ = 1.75 / 3.
+  const CcdChecker checker(Body::box(Vec3(0.5, 0.5, 0.5)), Body::mesh(boxMesh(Vec3(4, 4, 4))));
+  for (BoundKind kind : {BoundKind::Displacement, BoundKind::Trajectory}) {
+    CcdOptions o;
+    o.bound = kind;
+    const Motion a = Motion::linearAngular(Pose::Identity(), Vec3::Zero(), Vec3(3, 0, 0), Vec3::Zero());
+    const CcdResult r = checker.query(a, Motion::stationary(Pose::Identity()), o);
+    EXPECT_EQ(r.status, CcdStatus::Contact);
+    EXPECT_LE(r.toc, 1.75 / 3);
+    EXPECT_GE(r.toc, 1.75 / 3 - o.tolerance / 3 - 1e-9);
+    // Staying inside, spinning 4 turns: free (the corner reaches 0.433 < 2).
+    const Motion spin = Motion::linearAngular(Pose::Identity(), Vec3::Zero(), Vec3(0.5, 0, 0), Vec3(0, 8 * kPi, 0));
+    EXPECT_EQ(checker.query(spin, Motion::stationary(Pose::Identity()), o).status, CcdStatus::Free);
+  }
+}
+
+TEST(ConvexLoop, PureTranslationHeadOnTakesTwoTurns) {
+  // The slab bound of a pure translation is exact: one step to δ/2, then the contact.
+  const CcdChecker checker(Body::mesh(boxMesh(Vec3(1, 1, 1))), Body::box(Vec3(1, 1, 1)));
+  const Motion a = Motion::linearAngular(at(Vec3(-3, 0, 0)), Vec3(-3, 0, 0), Vec3(4, 0, 0), Vec3::Zero());
+  const CcdResult r = checker.query(a, Motion::stationary(Pose::Identity()), CcdOptions{});
+  EXPECT_EQ(r.status, CcdStatus::Contact);
+  EXPECT_LE(r.toc, 0.5);
+  EXPECT_GE(r.toc, 0.5 - 1e-4 / 4 - 1e-12);
+  EXPECT_LE(r.iterations, 3);
+  EXPECT_EQ(r.distance_calls, 0);
+  EXPECT_NEAR(r.normal.x(), 1.0, 1e-6);
+}
+
+TEST(ConvexLoop, SinglePointAndFlatHulls) {
+  std::mt19937_64 rng(6);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  // A sphere (its point set is one point) and a two-sided flat square (flat hull: a general
+  // mesh) falling onto a box, against the ground truth.
+  Mesh flat;
+  flat.vertices = {Vec3(-0.4, -0.4, 0), Vec3(0.4, -0.4, 0), Vec3(0.4, 0.4, 0), Vec3(-0.4, 0.4, 0)};
+  flat.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 2, 1}, {0, 3, 2}};
+  const std::vector<ConvexCase> movers = {{Body::sphere(0.3), truth::sphereBody(0.3)},
+                                          {Body::mesh(flat), truth::meshBody(flat)}};
+  const ConvexCase ground = boxCase(Vec3(3, 3, 0.4));
+  for (const ConvexCase& m : movers) {
+    const CcdChecker checker(m.body, ground.body);
+    for (double angle : {0.0, kPi / 2, 6 * kPi})
+      for (int k = 0; k < 3; ++k) {
+        const Vec3 c0(u(rng) - 0.5, u(rng) - 0.5, 0.6 + u(rng));
+        const Vec3 v(u(rng) - 0.5, u(rng) - 0.5, -(0.4 + 1.2 * u(rng)));
+        const Vec3 w = randomVec(rng).normalized() * angle;
+        Pose qa = testing::randomPose(rng);
+        qa.translation() = c0;
+        checkAgainstTruth(checker, m, ground, qa, c0, v, w, Motion::stationary(Pose::Identity()), truth::staticMotion(),
+                          Pose::Identity(), BoundKind::Displacement, "angle " + std::to_string(angle));
+      }
+  }
+}
+
+}  // namespace
+}  // namespace cdist::ccd
