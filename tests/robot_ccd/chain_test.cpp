@@ -1,0 +1,230 @@
+// Robot CCD on a planar chain built in code, against the independent ground truth of
+// robot_truth.hpp (FCL distances, Lipschitz-certified bisection): random edges among box
+// obstacles with both bounds, a thin plate that a 1 %-resolution discrete checker steps over,
+// self-collision of non-adjacent links, and the degenerate and bad inputs.
+#include <cdist/ccd/robot_ccd.hpp>
+#include <cdist/error.hpp>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <functional>
+
+#include "robot_ccd_test_util.hpp"
+
+using namespace cdist;
+using namespace cdist::robot_ccd_test;
+using ccd::CcdStatus;
+using ccd::RobotCcd;
+using ccd::RobotCcdOptions;
+
+namespace {
+
+std::vector<BoxObstacle> chainObstacles() {
+  return {{Vec3(0.1, 0.1, 0.3), at(0.8, 0.3, 0.1)},
+          {Vec3(0.2, 0.05, 0.3), at(-0.5, 0.6, 0.1)},
+          {Vec3(0.05, 0.3, 0.3), at(0.2, -0.9, 0.1)},
+          {Vec3(0.1, 0.1, 0.1), at(-0.9, -0.4, 0.12)},
+          {Vec3(0.002, 0.3, 0.3), at(0.6, -0.3, 0.1)}};  // a thin plate
+}
+
+TEST(RobotCcdChain, RandomEdgesAgreeWithGroundTruthBothBounds) {
+  const robot::RobotModel model = planarChain();
+  const auto boxes = chainObstacles();
+  const RobotCcd ccd(model, ccdObstacles(boxes));
+  const TruthScene truth(model, truthObstacles(boxes));
+  std::mt19937_64 rng(11);
+  Tally tally;
+  long calls_chord = 0, calls_trajectory = 0;
+  std::normal_distribution<double> N(0.0, 0.4);
+  for (int i = 0; i < 50; ++i) {
+    // Long edges across the workspace, and short ones as a planner's local steps.
+    const auto q0 = randomWithinLimits(model, rng);
+    auto q1 = randomWithinLimits(model, rng);
+    if (i % 2) {
+      for (std::size_t c = 0; c < q1.size(); ++c) q1[c] = std::clamp(q0[c] + N(rng), -kPi, kPi);
+    }
+    RobotCcdOptions options;
+    const auto chord = ccd.query(q0, q1, options);
+    options.bound = robot::BoundForm::Trajectory;
+    const auto trajectory = ccd.query(q0, q1, options);
+    expectAgrees(chord, truth, q0, q1, options.tolerance, {}, tally, "edge " + std::to_string(i) + " chord");
+    Tally ignored;
+    expectAgrees(trajectory, truth, q0, q1, options.tolerance, {}, ignored, "edge " + std::to_string(i) + " trajectory");
+    calls_chord += chord.distance_calls;
+    calls_trajectory += trajectory.distance_calls;
+  }
+  // The suite exercises both answers, and the chord bound takes longer steps.
+  EXPECT_GE(tally.contact, 8);
+  EXPECT_GE(tally.free, 8);
+  EXPECT_LT(calls_chord, calls_trajectory);
+}
+
+TEST(RobotCcdChain, ThinPlateBetweenTwoSamplesOfADiscreteChecker) {
+  // A 1 cm thin arm swings 3 rad about the base joint; its tip moves ~3.9 cm per 1 % of the
+  // edge. A 2 mm plate stands across the tip's path where the arm is at τ = 0.505, halfway
+  // between the samples τ = 0.50 and 0.51 of a 1 %-resolution checker.
+  const robot::RobotModel model = planarChain({0.5, 0.5, 0.3}, kPi, 0.01);
+  const std::vector<double> q0 = {-1.5, 0, 0}, q1 = {1.5, 0, 0};
+  const double angle = -1.5 + 0.505 * 3.0;
+  Pose plate = at(1.2 * std::cos(angle), 1.2 * std::sin(angle), 0.1);
+  plate.linear() = Eigen::AngleAxisd(angle, Vec3::UnitZ()).toRotationMatrix();
+  const std::vector<BoxObstacle> boxes = {{Vec3(0.1, 0.002, 0.1), plate}};
+  const RobotCcd ccd(model, ccdObstacles(boxes));
+  const TruthScene truth(model, truthObstacles(boxes));
+
+  EXPECT_FALSE(truth.discreteCollides(q0, q1, 100)) << "the 1 % checker should miss the plate";
+  EXPECT_TRUE(truth.discreteCollides(q0, q1, 1000)) << "the 0.1 % checker sees it";
+  for (const auto form : {robot::BoundForm::Chord, robot::BoundForm::Trajectory}) {
+    RobotCcdOptions options;
+    options.bound = form;
+    const auto r = ccd.query(q0, q1, options);
+    EXPECT_EQ(r.status, CcdStatus::Contact);
+    EXPECT_EQ(model.links()[r.link].name, "link3");
+    EXPECT_EQ(r.obstacle, 0);
+    EXPECT_GT(r.toc, 0.49);
+    EXPECT_LT(r.toc, 0.505);
+    Tally tally;
+    expectAgrees(r, truth, q0, q1, options.tolerance, {}, tally, "thin plate");
+    EXPECT_EQ(tally.contact, 1);
+  }
+}
+
+TEST(RobotCcdChain, SelfCollisionPairsAndOverrides) {
+  const robot::RobotModel model = planarChain({0.4, 0.4, 0.4, 0.4});
+  auto names = [&](const std::vector<std::pair<int, int>>& pairs) {
+    std::vector<std::string> out;
+    for (auto [a, b] : pairs) out.push_back(model.links()[a].name + "-" + model.links()[b].name);
+    return out;
+  };
+  ccd::SelfCollisionSetup setup;
+  setup.enabled = true;
+  EXPECT_EQ(names(ccd::selfCollisionPairs(model, setup)),
+            (std::vector<std::string>{"base-link2", "base-link3", "base-link4", "link1-link3", "link1-link4",
+                                      "link2-link4"}));
+  setup.skip = {{"link3", "link1"}};
+  setup.check = {{"link1", "link2"}};
+  EXPECT_EQ(names(ccd::selfCollisionPairs(model, setup)),
+            (std::vector<std::string>{"base-link2", "base-link3", "base-link4", "link1-link2", "link1-link4",
+                                      "link2-link4"}));
+  setup.skip_adjacent = false;
+  setup.skip.clear();
+  EXPECT_EQ(ccd::selfCollisionPairs(model, setup).size(), 10u);
+  setup.check = {{"link1", "nosuch"}};
+  try {
+    ccd::selfCollisionPairs(model, setup);
+    ADD_FAILURE() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::InvalidArgument);
+    EXPECT_NE(std::string(e.what()).find("'nosuch'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RobotCcdChain, SelfCollisionAgreesWithGroundTruth) {
+  const robot::RobotModel model = planarChain({0.4, 0.4, 0.4, 0.4});
+  ccd::SelfCollisionSetup setup;
+  setup.enabled = true;
+  const RobotCcd ccd(model, {}, setup);
+  const TruthScene truth(model, {});
+  std::mt19937_64 rng(5);
+  Tally tally;
+  int self_contacts = 0;
+  for (int i = 0; i < 30; ++i) {
+    const auto q0 = randomWithinLimits(model, rng), q1 = randomWithinLimits(model, rng);
+    const auto r = ccd.query(q0, q1);
+    expectAgrees(r, truth, q0, q1, 1e-4, ccd.selfPairs(), tally, "self edge " + std::to_string(i));
+    if (r.collides) {
+      EXPECT_GE(r.other_link, 0);
+      EXPECT_EQ(r.obstacle, -1);
+      ++self_contacts;
+    }
+  }
+  EXPECT_GE(tally.contact, 5);
+  EXPECT_GE(tally.free, 5);
+  EXPECT_EQ(self_contacts, tally.contact + 0 * tally.ambiguous) << "ambiguous edges: " << tally.ambiguous;
+}
+
+TEST(RobotCcdChain, DegenerateEdgesAndFarLinks) {
+  const robot::RobotModel model = planarChain();
+  const RobotCcd ccd(model, ccdObstacles({{Vec3(0.1, 0.1, 0.1), at(0, -0.8, 0.1)}}));
+  // No motion, away from everything: free; every link settles in one turn.
+  const std::vector<double> q = {1.0, 0.2, 0.1};
+  auto r = ccd.query(q, q);
+  EXPECT_EQ(r.status, CcdStatus::Free);
+  EXPECT_EQ(r.iterations, 4);
+  EXPECT_FALSE(std::isfinite(r.toc));
+  // No motion, touching the plate: initial contact, toc 0.
+  const RobotCcd touching(model, ccdObstacles({{Vec3(0.1, 0.1, 0.1), at(0.5, 0, 0.1)}}));
+  r = touching.query(std::vector<double>{0, 0, 0}, std::vector<double>{0, 0, 0});
+  EXPECT_EQ(r.status, CcdStatus::InitialContact);
+  EXPECT_EQ(r.toc, 0.0);
+  // An environment far away: settled by the bounding balls, no exact distance at all.
+  const RobotCcd far(model, ccdObstacles({{Vec3(0.1, 0.1, 0.1), at(10, 0, 0)}}));
+  r = far.query(std::vector<double>{-3, -3, -3}, std::vector<double>{3, 3, 3});
+  EXPECT_EQ(r.status, CcdStatus::Free);
+  EXPECT_EQ(r.distance_calls, 0);
+  EXPECT_EQ(r.iterations, 4);
+  // Nothing to check: free at once.
+  const RobotCcd empty(model, {});
+  r = empty.query(std::vector<double>{-3, -3, -3}, std::vector<double>{3, 3, 3});
+  EXPECT_EQ(r.status, CcdStatus::Free);
+  EXPECT_EQ(r.iterations, 0);
+}
+
+TEST(RobotCcdChain, IterationBudgetGivesUnresolvedNeverFree) {
+  const robot::RobotModel model = planarChain({0.5, 0.5, 0.3}, kPi, 0.01);
+  Pose plate = at(1.2, 0, 0.1);
+  const RobotCcd ccd(model, ccdObstacles({{Vec3(0.1, 0.002, 0.1), plate}}));
+  RobotCcdOptions options;
+  options.max_iterations = 2;
+  const auto r = ccd.query(std::vector<double>{-1.5, 0, 0}, std::vector<double>{1.5, 0, 0}, options);
+  EXPECT_EQ(r.status, CcdStatus::Unresolved);
+  EXPECT_TRUE(r.collides);
+  EXPECT_GE(r.toc, 0.0);
+  EXPECT_LT(r.toc, 0.5);
+  EXPECT_EQ(model.links()[r.link].name, "link3");
+}
+
+void expectError(const std::function<void()>& f, ErrorCode code, const std::string& part) {
+  try {
+    f();
+    ADD_FAILURE() << "expected an error containing " << part;
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), code) << e.what();
+    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+  }
+}
+
+TEST(RobotCcdChain, BadInputs) {
+  const robot::RobotModel model = planarChain({0.5, 0.5, 0.3}, 2.0);
+  const RobotCcd ccd(model, ccdObstacles(chainObstacles()));
+  const std::vector<double> ok = {0, 0, 0};
+  expectError([&] { ccd.query(std::vector<double>{0, 0}, ok); }, ErrorCode::InvalidArgument, "q0: ");
+  expectError([&] { ccd.query(ok, std::vector<double>{0, 0, 0, 0}); }, ErrorCode::InvalidArgument, "takes 3");
+  expectError([&] { ccd.query(ok, std::vector<double>{0, NAN, 0}); }, ErrorCode::NonFiniteValue, "j2");
+  expectError([&] { ccd.query(ok, std::vector<double>{0, 2.5, 0}); }, ErrorCode::InvalidArgument,
+              "q1: joint 'j2' = 2.5 is outside its limits [-2, 2]");
+  RobotCcdOptions options;
+  options.check_limits = false;
+  EXPECT_NO_THROW(ccd.query(ok, std::vector<double>{0, 2.5, 0}, options));
+  options.tolerance = 0;
+  expectError([&] { ccd.query(ok, ok, options); }, ErrorCode::InvalidArgument, "tolerance");
+  options.tolerance = 1e-4;
+  options.max_iterations = 0;
+  expectError([&] { ccd.query(ok, ok, options); }, ErrorCode::InvalidArgument, "max_iterations");
+
+  // A link with points only (no shapes) can do DISP but not CCD.
+  std::vector<robot::Link> links(2);
+  links[0].name = "a";
+  links[1].name = "b";
+  links[1].points = {Vec3(0, 0, 0), Vec3(1, 0, 0)};
+  robot::Joint j;
+  j.name = "j";
+  j.type = robot::JointType::Continuous;
+  j.parent_link = 0;
+  j.child_link = 1;
+  j.axis = Vec3::UnitZ();
+  expectError([&] { RobotCcd(robot::RobotModel(links, {j}, "points.urdf"), {}); }, ErrorCode::InvalidModel,
+              "points.urdf: link 'b' has collision points but no collision shapes");
+}
+
+}  // namespace
