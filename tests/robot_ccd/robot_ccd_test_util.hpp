@@ -117,7 +117,10 @@ inline void expectAgrees(const ccd::RobotCcdResult& ours, const TruthScene& trut
     ASSERT_GE(ours.link, 0) << what;
     const double d = truth.distance(q, ours.link, ours.other_link);
     EXPECT_LE(d, delta * (1 + 1e-6) + 1e-9) << what << ": reported contact, but the link is " << d << " away";
-    EXPECT_LE((ours.point_a - ours.point_b).norm(), delta * (1 + 1e-6) + 1e-9) << what;
+    // Witness points are meaningful when the bodies do not overlap (always so at a Contact).
+    if (ours.status == ccd::CcdStatus::Contact) {
+      EXPECT_LE((ours.point_a - ours.point_b).norm(), delta * (1 + 1e-6) + 1e-9) << what;
+    }
   }
 }
 

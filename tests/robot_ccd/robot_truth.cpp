@@ -41,6 +41,7 @@ double fclDistance(const fcl::CollisionGeometry<double>* a, const Pose& pa, cons
                    const Pose& pb) {
   fcl::DistanceRequest<double> request(false);
   request.gjk_solver_type = fcl::GST_INDEP;
+  request.distance_tolerance = 1e-12;  // GJK (primitives against meshes) to near rounding
   fcl::DistanceResult<double> result;
   fcl::distance(a, pa, b, pb, request, result);
   if (result.min_distance <= 0) return 0.0;
