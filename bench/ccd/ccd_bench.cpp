@@ -10,7 +10,7 @@
 // query (median, p90), share settled in one step, missed collisions, late times of contact,
 // and the ratios. Writes one CSV row per scene and method (--csv) and a table to stdout.
 //
-//   ccd_bench [--scale X] [--csv FILE] [--no-fcl-ca] [--seed S] [--pair NAME]
+//   ccd_bench [--scale X] [--csv FILE] [--no-fcl-ca] [--no-broadphase] [--seed S] [--pair NAME]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -128,13 +128,21 @@ struct Answer {
 
 const char* kMethods[] = {"displacement", "trajectory", "fcl_ca_obbrss", "fcl_ca_rss", "fcl_naive1000"};
 constexpr int kMethodCount = 5;
-constexpr int kRepeats = 3;  // timed runs of the fast methods (cdist, FCL naive); the fastest counts
+constexpr int kRepeats = 3;
+// Scene placements. "mix": the obstacle close (two thirds: bounding balls from overlapping by
+// half their radii to 0.3 radii apart) or far (a third). "broadphase": the obstacle's bounding
+// ball one to two moving-body radii away from the moving body's — the pairs a swept-volume
+// broadphase hands to the narrow phase for a spinning body (its sweep reaches about η + |d|
+// from the axis), most of them free. Generated after the mix with their own random stream,
+// so the mix is the same with and without them.
+const char* kPlacements[] = {"mix", "broadphase"};  // timed runs of the fast methods (cdist, FCL naive); the fastest counts
 
 struct Row {
   std::string pair;
   int speed = 0;  // bucket index
   double theta = 0.0;
   std::string cls;
+  int placement = 0;  // 0: the main mix; 1: broadphase near-passes (see kPlacements)
   truth::TruthResult truth;
   double truth_seconds = 0.0;
   Answer m[kMethodCount];
@@ -164,6 +172,7 @@ int main(int argc, char** argv) {
   double scale = 1.0;
   std::string csv_path = "ccd_bench.csv";
   bool fcl_ca = true;
+  bool broadphase = true;
   std::string only_pair;
   std::uint64_t seed = 4;
   for (int i = 1; i < argc; ++i) {
@@ -172,9 +181,10 @@ int main(int argc, char** argv) {
     else if (a == "--csv" && i + 1 < argc) csv_path = argv[++i];
     else if (a == "--seed" && i + 1 < argc) seed = std::stoull(argv[++i]);
     else if (a == "--no-fcl-ca") fcl_ca = false;
+    else if (a == "--no-broadphase") broadphase = false;
     else if (a == "--pair" && i + 1 < argc) only_pair = argv[++i];
     else {
-      std::cerr << "usage: ccd_bench [--scale X] [--csv FILE] [--no-fcl-ca] [--seed S] [--pair NAME]\n";
+      std::cerr << "usage: ccd_bench [--scale X] [--csv FILE] [--no-fcl-ca] [--no-broadphase] [--seed S] [--pair NAME]\n";
       return a == "--help" ? 0 : 2;
     }
   }
@@ -230,11 +240,13 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  std::mt19937_64 rng(seed);
+  std::mt19937_64 rng_mix(seed), rng_broad(seed + 1000);
   std::uniform_real_distribution<double> U(0.0, 1.0);
   std::vector<Row> rows;
   const auto t_all = std::chrono::steady_clock::now();
+  for (int placement = 0; placement < (broadphase ? 2 : 1); ++placement)
   for (PairSetup& p : pairs) {
+    std::mt19937_64& rng = placement ? rng_broad : rng_mix;
     if (!only_pair.empty() && p.name != only_pair) continue;
     const auto t_pair = std::chrono::steady_clock::now();
     for (std::size_t si = 0; si < speeds.size(); ++si) {
@@ -259,14 +271,20 @@ int main(int argc, char** argv) {
           // a third of the scenes far (bounding balls apart by up to their radii), the rest close
           const bool far = U(rng) < 1.0 / 3.0;
           const double gap = far ? 1.5 + 2.0 * U(rng) : -0.5 + 1.3 * U(rng);  // relative to the bounding radii
+          // broadphase: the balls' gap is 1 to 2 radii of A
+          // (drawn only there: the mix's random stream stays as it was)
+          const double broad_gap = placement ? p.a->radius * (1.0 + U(rng)) : 0.0;
           qb = Pose::Identity();
           if (p.b->slab) {  // slab normal toward A
             const Eigen::Quaterniond to_u = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), u);
             qb.linear() = (to_u * Eigen::AngleAxisd(2 * kPi * U(rng), Vec3::UnitZ())).toRotationMatrix();
-            qb.translation() = u * (p.a->radius * (0.7 + 0.6 * gap));
+            qb.translation() = u * (placement ? p.a->radius + broad_gap + 0.5 * p.b->body->parameters().z()
+                                              : p.a->radius * (0.7 + 0.6 * gap));
           } else {
             qb.linear() = rb.toRotationMatrix();
-            qb.translation() = u * (p.a->radius + p.b->radius) * (0.75 + 0.35 * gap) - rb * p.b->center;
+            qb.translation() = u * (placement ? p.a->radius + p.b->radius + broad_gap
+                                              : (p.a->radius + p.b->radius) * (0.75 + 0.35 * gap)) -
+                               rb * p.b->center;
           }
           theta = speeds[si].second * (1.0 - 0.04 * U(rng)) * (U(rng) < 0.5 ? -1.0 : 1.0);
           axis_dir = randomUnit(rng);
@@ -284,6 +302,7 @@ int main(int argc, char** argv) {
         row.pair = p.name;
         row.speed = static_cast<int>(si);
         row.theta = theta;
+        row.placement = placement;
         const auto t0 = std::chrono::steady_clock::now();
         row.truth = truth::groundTruth(ts);
         row.truth_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -315,7 +334,7 @@ int main(int argc, char** argv) {
         if (std::abs(theta) < kPi) {
           const Pose qa1 = ts.a.motion.worldMotion(1.0) * qa;
           for (int m = 2; m < kMethodCount; ++m) {
-            if (m < 4 && (!fcl_ca || (!p.ca_all && k > 0))) continue;
+            if (m < 4 && (!fcl_ca || placement > 0 || (!p.ca_all && k > 0))) continue;
             const auto* ga = (m == 3 ? p.a->fcl_rss : p.a->fcl_obbrss).get();
             const auto* gb = (m == 3 ? p.b->fcl_rss : p.b->fcl_obbrss).get();
             // FCL 0.7's conservative advancement of a primitive against a mesh crashes (a null
@@ -350,7 +369,7 @@ int main(int argc, char** argv) {
   // --- CSV: one row per scene and method -------------------------------------------------------------
   {
     std::ofstream csv(csv_path);
-    csv << "pair,speed,theta,class,truth_collides,truth_toc_lo,truth_toc_hi,truth_min_distance,truth_grazing,"
+    csv << "pair,placement,speed,theta,class,truth_collides,truth_toc_lo,truth_toc_hi,truth_min_distance,truth_grazing,"
            "truth_samples,truth_seconds,method,collides,toc,distance_calls,iterations,seconds,missed,late\n";
     for (const Row& r : rows)
       for (int m = 0; m < kMethodCount; ++m) {
@@ -359,8 +378,8 @@ int main(int argc, char** argv) {
         const bool missed = r.truth.collides && !a.collides;
         const bool late = r.truth.collides && a.collides && a.toc > r.truth.toc_hi;
         char buf[512];
-        std::snprintf(buf, sizeof buf, "%s,%s,%.17g,%s,%d,%.17g,%.17g,%.17g,%d,%lld,%.6g,%s,%d,%.17g,%d,%d,%.6g,%d,%d\n",
-                      r.pair.c_str(), speeds[r.speed].first.c_str(), r.theta, r.cls.c_str(), r.truth.collides,
+        std::snprintf(buf, sizeof buf, "%s,%s,%s,%.17g,%s,%d,%.17g,%.17g,%.17g,%d,%lld,%.6g,%s,%d,%.17g,%d,%d,%.6g,%d,%d\n",
+                      r.pair.c_str(), kPlacements[r.placement], speeds[r.speed].first.c_str(), r.theta, r.cls.c_str(), r.truth.collides,
                       r.truth.toc_lo, r.truth.toc_hi, r.truth.min_distance, r.truth.grazing,
                       static_cast<long long>(r.truth.samples), r.truth_seconds, kMethods[m], a.collides, a.toc,
                       a.distance_calls, a.iterations, a.seconds, missed, late);
@@ -376,6 +395,8 @@ int main(int argc, char** argv) {
               "# evaluation; missed: truth hits reported free; late: toc > true first contact (> toc_hi);\n"
               "# ratio: trajectory / displacement medians. FCL columns: scenes with |rotation| < pi only.\n\n");
   const char* classes[] = {"free far", "free near", "hit", "all"};
+  for (int placement = 0; placement < (broadphase ? 2 : 1); ++placement) {
+  std::printf("\n### Placement: %s\n\n", kPlacements[placement]);
   std::printf("| speed | class | n | disp evals | traj evals | evals ratio | disp full | traj full | full ratio | disp ms | traj ms | "
               "disp 1-step | traj 1-step | disp missed/late | traj missed/late | FCL n | CA-OBBRSS ms | CA-OBBRSS missed/late | "
               "CA-RSS missed/late | naive ms | naive missed/late |\n");
@@ -387,6 +408,7 @@ int main(int argc, char** argv) {
       std::vector<double> calls[2], evals[2], ms[2], fms[3];
       int n = 0, one[2] = {0, 0}, miss[kMethodCount] = {0}, late[kMethodCount] = {0}, fn = 0;
       for (const Row& r : rows) {
+        if (r.placement != placement) continue;
         if (!all_speeds && r.speed != static_cast<int>(si)) continue;
         if (std::string(cls) != "all" && r.cls != cls) continue;
         ++n;
@@ -422,12 +444,14 @@ int main(int argc, char** argv) {
       else
         std::printf("– | – | – | – | – |\n");
     }
+  }
 
   // --- targets --------------------------------------------------------------------------------------------
+  int placement_now = 0;
   auto medianCalls = [&](int m, auto pred, bool full) {
     std::vector<double> v;
     for (const Row& r : rows)
-      if (pred(r)) v.push_back(full ? r.m[m].distance_calls : r.m[m].iterations);
+      if (r.placement == placement_now && pred(r)) v.push_back(full ? r.m[m].distance_calls : r.m[m].iterations);
     return quantile(v, 0.5);
   };
   int missed_ours = 0, late_ours = 0;
@@ -440,13 +464,16 @@ int main(int argc, char** argv) {
   auto free_ge_4pi = [&](const Row& r) { return speeds[r.speed].second >= 4 * kPi && !r.truth.collides; };
   std::printf("\n## Targets\n");
   std::printf("- missed collisions / late tocs, both bounds, all %zu scenes: %d / %d (target 0 / 0)\n", rows.size(), missed_ours, late_ours);
+  for (placement_now = 0; placement_now < (broadphase ? 2 : 1); ++placement_now)
   for (int full = 0; full < 2; ++full) {
     const char* what = full ? "full distance calls" : "distance evaluations";
     const double c_pi_d = medianCalls(0, rot_ge_pi, full), c_pi_t = medianCalls(1, rot_ge_pi, full);
     const double c_4_d = medianCalls(0, free_ge_4pi, full), c_4_t = medianCalls(1, free_ge_4pi, full);
-    std::printf("- median %s, rotation >= pi: displacement %.0f, trajectory %.0f: ratio %.2f (target >= 2)\n", what, c_pi_d,
+    std::printf("- [%s] median %s, rotation >= pi: displacement %.0f, trajectory %.0f: ratio %.2f (target >= 2)\n",
+                kPlacements[placement_now], what, c_pi_d,
                 c_pi_t, c_pi_t / std::max(1.0, c_pi_d));
-    std::printf("- median %s, free and rotation >= 4pi: displacement %.0f, trajectory %.0f: ratio %.2f (target >= 5)\n", what,
+    std::printf("- [%s] median %s, free and rotation >= 4pi: displacement %.0f, trajectory %.0f: ratio %.2f (target >= 5)\n",
+                kPlacements[placement_now], what,
                 c_4_d, c_4_t, c_4_t / std::max(1.0, c_4_d));
   }
   std::printf("\n| pair | FCL scenes | disp ms med | naive1000 ms med | naive/disp | CA-OBBRSS ms med | CA/disp | 1 BVH distance ms (truth avg) | disp med / distance call |\n");
@@ -454,7 +481,7 @@ int main(int argc, char** argv) {
   for (const PairSetup& p : pairs) {
     std::vector<double> dms, dms_all, nms, cms, per_call;
     for (const Row& r : rows) {
-      if (r.pair != p.name) continue;
+      if (r.pair != p.name || r.placement != 0) continue;
       dms_all.push_back(1e3 * r.m[0].seconds);
       if (r.truth.samples > 0) per_call.push_back(1e3 * r.truth_seconds / r.truth.samples);
       if (!r.m[4].run) continue;

@@ -82,6 +82,12 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
     detail::slabBounds(slab_a, slab_b, d, pa, pb);
     return maxStep(pa, pb, options.bound, gap - 0.5 * delta, remaining);
   };
+  // Whether that slab alone keeps them δ/2 apart up to τ = 1 (no root finding needed).
+  auto slabFinishes = [&](const Vec3& d, double gap, double remaining) {
+    MotionBound pa, pb;
+    detail::slabBounds(slab_a, slab_b, d, pa, pb);
+    return pa(options.bound, remaining) + pb(options.bound, remaining) <= gap - 0.5 * delta;
+  };
   // Both bodies are their hulls (convex primitives), or cover their hulls' boundaries (closed
   // convex meshes): then the hulls' distance is the bodies' distance whenever the hulls are
   // apart. For primitives it always is (solids). For a closed convex mesh (a surface) it is
@@ -97,6 +103,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
   double t = 0.0;
   Vec3 gjk_start = motion_a.start() * ca - motion_b.start() * cb;
   std::uint32_t hint_a = 0, hint_b = 0;  // support vertices of the previous turn
+  detail::GjkSimplex simplex;            // GJK's simplex of the previous turn
   for (;;) {
     if (r.iterations >= options.max_iterations) {
       r.status = CcdStatus::Unresolved;
@@ -116,7 +123,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
     const double ball_gap = centres - radii - margin;
     if (ball_gap - 0.5 * delta > 0 &&
         (bound_a(options.bound, remaining) + bound_b(options.bound, remaining) <= ball_gap - 0.5 * delta ||
-         (centres > 0 && slabStep((wa - wb) / centres, ball_gap, remaining) >= remaining))) {
+         (centres > 0 && slabFinishes((wa - wb) / centres, ball_gap, remaining)))) {
       if (ball_gap < best_distance) {
         best_distance = ball_gap;
         setWitness(r, wa, wb, wa, wb);
@@ -127,7 +134,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
     // Second level: the hulls' separating slab. It steps alone when far apart (the bound is at
     // least half the distance of a real vertex pair) or when it is the bodies' distance.
     // GJK starts from the previous turn's closest-point direction (the bodies moved little).
-    const detail::HullGap hull = detail::hullGap(ia.hull_points, qa, ib.hull_points, qb, gjk_start, hint_a, hint_b);
+    const detail::HullGap hull = detail::hullGap(ia.hull_points, qa, ib.hull_points, qb, gjk_start, hint_a, hint_b, &simplex);
     ++r.hull_calls;
     if ((hull.hull_a - hull.hull_b).squaredNorm() > 0) gjk_start = hull.hull_a - hull.hull_b;
     const double inflation = ia.inflation + ib.inflation;

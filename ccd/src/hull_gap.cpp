@@ -129,7 +129,7 @@ std::uint32_t SupportPoints::support(const Vec3& n, std::uint32_t& hint) const {
 }
 
 HullGap hullGap(const SupportPoints& pa, const Pose& qa, const SupportPoints& pb, const Pose& qb, const Vec3& start,
-                std::uint32_t& hint_a, std::uint32_t& hint_b) {
+                std::uint32_t& hint_a, std::uint32_t& hint_b, GjkSimplex* warm) {
   HullGap gap;
   const Mat3 Ra_t = qa.linear().transpose(), Rb_t = qb.linear().transpose();
   Vec3 v = start;
@@ -138,7 +138,23 @@ HullGap hullGap(const SupportPoints& pa, const Pose& qa, const SupportPoints& pb
   int ia[4], ib[4], n = 0;
   double weight[4] = {1, 0, 0, 0};
   bool have_simplex = false, overlap = false;
-  for (int iter = 0; iter < kMaxIterations; ++iter) {
+  if (warm && warm->n > 0) {
+    // The previous simplex at the new poses: its closest point is the first iterate.
+    n = warm->n;
+    for (int i = 0; i < n; ++i) {
+      ia[i] = int(warm->a[i]), ib[i] = int(warm->b[i]);
+      w[i] = qa * pa.point(warm->a[i]) - qb * pb.point(warm->b[i]);
+    }
+    if (closestInSimplex(w, ia, ib, weight, n, v)) {
+      have_simplex = true;
+    } else {
+      // The origin is inside a tetrahedron of A − B. Witness: the simplex's first vertex pair
+      // (weights 1, 0, 0, 0 as initialised; one more "added" point for the count below).
+      overlap = have_simplex = true;
+      ++n;
+    }
+  }
+  for (int iter = 0; iter < kMaxIterations && !overlap; ++iter) {
     const double len = v.norm();
     if (!(len > 0)) break;
     const Vec3 d = v / len;
@@ -164,6 +180,10 @@ HullGap hullGap(const SupportPoints& pa, const Pose& qa, const SupportPoints& pb
     have_simplex = true;
   }
   gap.upper = overlap ? 0.0 : std::min(gap.vertex_pair, have_simplex ? v.norm() : 1e300);
+  if (warm) {
+    warm->n = overlap ? n - 1 : n;
+    for (int i = 0; i < warm->n; ++i) warm->a[i] = std::uint32_t(ia[i]), warm->b[i] = std::uint32_t(ib[i]);
+  }
   if (have_simplex) {
     // The closest points of the hulls as GJK left them: Σ weight_i a_i and Σ weight_i b_i.
     Vec3 ca = Vec3::Zero(), cb = Vec3::Zero();

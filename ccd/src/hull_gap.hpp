@@ -45,10 +45,19 @@ struct HullGap {
   Vec3 hull_a = Vec3::Zero(), hull_b = Vec3::Zero();    ///< GJK's closest points of the hulls (world)
 };
 
+/// GJK's last simplex (support-vertex index pairs), kept between calls: rebuilt at the new
+/// poses it starts the next call next to the answer when the bodies moved little.
+struct GjkSimplex {
+  int n = 0;  ///< number of vertices (0: none yet)
+  std::uint32_t a[4] = {0, 0, 0, 0}, b[4] = {0, 0, 0, 0};
+};
+
 /// The lower bound for the point sets pa (placed by qa) and pb (placed by qb). `start` is a
 /// first guess of a point of A − B (e.g. the difference of the bounding centres).
 /// `hint_a`, `hint_b` (in/out): support vertices to start climbing from (0 the first time).
+/// `warm` (in/out, optional): the previous call's simplex; when it has vertices, GJK starts
+/// from it instead of `start`. The bound is certified either way (exact support values).
 HullGap hullGap(const SupportPoints& pa, const Pose& qa, const SupportPoints& pb, const Pose& qb, const Vec3& start,
-                std::uint32_t& hint_a, std::uint32_t& hint_b);
+                std::uint32_t& hint_a, std::uint32_t& hint_b, GjkSimplex* warm = nullptr);
 
 }  // namespace cdist::ccd::detail

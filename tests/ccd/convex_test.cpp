@@ -134,6 +134,38 @@ TEST(HullGap, UpperBoundDirectionAndOverlap) {
   }
 }
 
+// GJK started from the previous call's simplex (as the loop does along a motion) gives the
+// same certified answers as a cold start: lower ≤ distance ≤ upper, tight; overlap proven.
+TEST(HullGap, WarmStartAlongAMotion) {
+  std::mt19937_64 rng(7);
+  for (int k = 0; k < 12; ++k) {
+    const Body a = Body::mesh(hullMesh(rng, 20 + 30 * k, Vec3(0.6, 0.4, 0.3)));
+    const Body b = k % 2 ? Body::box(Vec3(2, 2, 0.3)) : Body::mesh(hullMesh(rng, 50, Vec3(0.7, 0.7, 0.2)));
+    // A falls through B while spinning: apart, touching, overlapping, apart again.
+    const Motion m = Motion::linearAngular(at(Vec3(0.1, 0, 1.5)), Vec3(0.1, 0, 1.5), Vec3(0, 0.2, -3),
+                                           randomVec(rng).normalized() * (2 * kPi));
+    std::uint32_t ha = 0, hb = 0;
+    detail::GjkSimplex warm;
+    int overlaps = 0;
+    for (int i = 0; i <= 200; ++i) {
+      const Pose qa = m.poseAt(i / 200.0);
+      const detail::HullGap g = detail::hullGap(a.impl().hull_points, qa, b.impl().hull_points, Pose::Identity(),
+                                                Vec3(0, 0, 1), ha, hb, &warm);
+      EXPECT_GE(warm.n, 1);
+      EXPECT_LE(warm.n, 4);
+      const double ref = fclReferenceDistance(a, qa, b, Pose::Identity());
+      EXPECT_LE(g.lower, ref + 1e-12) << k << " " << i;
+      if (ref > 1e-6) {
+        EXPECT_GE(g.upper, ref - 1e-9) << k << " " << i;
+        EXPECT_LE(g.upper - g.lower, 1.001e-3 * g.upper + 1e-12) << k << " " << i;
+      }
+      // Overlapping hulls (both closed convex meshes or a box: the surfaces cross, FCL says 0).
+      if (g.upper == 0.0) ++overlaps;
+    }
+    EXPECT_GT(overlaps, 0);
+  }
+}
+
 // Dense sampling: no slab shrinks faster than its projected bounds, which never exceed the
 // unprojected ones.
 TEST(SlabBound, HoldsOverEverySubIntervalAndIsTighter) {
