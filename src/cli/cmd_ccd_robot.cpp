@@ -1,0 +1,186 @@
+// `cdist ccd-robot`: certified CCD of a URDF robot moving on a straight joint-space segment
+// against a static environment (FORMATS.md, docs/robot.md). Compiled only when the CLI links
+// cdist::robot_ccd (which defines CDIST_HAS_ROBOT_CCD).
+#ifdef CDIST_HAS_ROBOT_CCD
+
+#include <cdist/ccd/robot_ccd.hpp>
+#include <cdist/error.hpp>
+#include <cdist/robot/urdf.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "command.hpp"
+#include "output_file.hpp"
+
+namespace cdist::cli {
+namespace {
+
+struct CcdRobotOptions {
+  std::string urdf, env, from, to, output;
+  std::vector<std::string> packages;  // NAME=DIR
+  std::string bound = "displacement";
+  std::optional<double> tolerance;
+  std::optional<long long> max_iterations;
+  bool self_collision = false;
+  std::vector<std::string> skip_pairs, check_pairs;  // LINK_A,LINK_B
+  bool ignore_limits = false;
+};
+
+// "a,b,c" → numbers; every field must be a finite number.
+std::vector<double> parseJointVector(const std::string& text, const std::string& option) {
+  std::vector<double> q;
+  std::stringstream fields(text);
+  std::string field;
+  int index = 0;
+  while (std::getline(fields, field, ',')) {
+    ++index;
+    const auto first = field.find_first_not_of(" \t"), last = field.find_last_not_of(" \t");
+    const std::string f = first == std::string::npos ? "" : field.substr(first, last - first + 1);
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(f.c_str(), &end);
+    if (f.empty() || end != f.c_str() + f.size())
+      throw Error(ErrorCode::InvalidArgument, option + ": value " + std::to_string(index) + " '" + f + "' is not a number");
+    if (!std::isfinite(v) || errno == ERANGE)
+      throw Error(ErrorCode::NonFiniteValue, option + ": value " + std::to_string(index) + " '" + f + "' is not finite");
+    q.push_back(v);
+  }
+  if (q.empty() || (!text.empty() && text.back() == ','))
+    throw Error(ErrorCode::InvalidArgument, option + ": expected comma-separated joint values, got '" + text + "'");
+  return q;
+}
+
+std::vector<std::pair<std::string, std::string>> parsePairs(const std::vector<std::string>& items,
+                                                            const std::string& option) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& p : items) {
+    const auto comma = p.find(',');
+    if (comma == std::string::npos || comma == 0 || comma + 1 == p.size() || p.find(',', comma + 1) != std::string::npos)
+      throw Error(ErrorCode::InvalidArgument, option + " '" + p + "': expected LINK_A,LINK_B");
+    out.emplace_back(p.substr(0, comma), p.substr(comma + 1));
+  }
+  return out;
+}
+
+robot::UrdfOptions urdfOptions(const CcdRobotOptions& options) {
+  robot::UrdfOptions u;
+  for (const auto& p : options.packages) {
+    const auto eq = p.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == p.size())
+      throw Error(ErrorCode::InvalidArgument, "--package '" + p + "': expected NAME=DIR");
+    u.packages[p.substr(0, eq)] = p.substr(eq + 1);
+  }
+  return u;
+}
+
+nlohmann::ordered_json vec(const Vec3& v) { return nlohmann::ordered_json::array({v.x(), v.y(), v.z()}); }
+
+int runCcdRobot(const CcdRobotOptions& cli) {
+  // Everything that needs no file first, so that bad usage fails before any work.
+  ccd::RobotCcdOptions options;
+  if (cli.bound == "displacement")
+    options.bound = robot::BoundForm::Chord;
+  else if (cli.bound == "trajectory")
+    options.bound = robot::BoundForm::Trajectory;
+  else
+    throw Error(ErrorCode::InvalidArgument, "unknown --bound '" + cli.bound + "' (expected displacement or trajectory)");
+  if (cli.tolerance && !(std::isfinite(*cli.tolerance) && *cli.tolerance > 0))
+    throw Error(ErrorCode::InvalidArgument, "--tolerance must be a positive number");
+  if (cli.max_iterations && (*cli.max_iterations < 1 || *cli.max_iterations > 2147483647LL))
+    throw Error(ErrorCode::InvalidArgument, "--max-iterations must be an integer >= 1");
+  const std::vector<double> q0 = parseJointVector(cli.from, "--from");
+  const std::vector<double> q1 = parseJointVector(cli.to, "--to");
+  ccd::SelfCollisionSetup self;
+  self.enabled = cli.self_collision;
+  self.skip = parsePairs(cli.skip_pairs, "--skip-pair");
+  self.check = parsePairs(cli.check_pairs, "--check-pair");
+  if (!self.enabled && (!self.skip.empty() || !self.check.empty()))
+    throw Error(ErrorCode::InvalidArgument, "--skip-pair and --check-pair need --self-collision");
+  options.check_limits = !cli.ignore_limits;
+
+  robot::RobotModel model = robot::loadUrdf(cli.urdf, urdfOptions(cli));
+  ccd::Environment env = ccd::loadEnvironment(cli.env);
+  options.tolerance = cli.tolerance ? *cli.tolerance : env.tolerance.value_or(options.tolerance);
+  options.max_iterations = cli.max_iterations ? static_cast<int>(*cli.max_iterations)
+                                              : env.max_iterations.value_or(options.max_iterations);
+  std::vector<std::string> obstacle_names;
+  for (const auto& o : env.obstacles) obstacle_names.push_back(o.name);
+  const ccd::RobotCcd ccd(std::move(model), std::move(env.obstacles), self);
+  ccd.checkSegment(q0, q1, options.check_limits, "--from", "--to");
+  auto ws = ccd.makeWorkspace();
+  const ccd::RobotCcdResult r = ccd.query(q0.data(), q1.data(), ws, options);
+
+  auto linkName = [&](int k) {
+    return k >= 0 ? nlohmann::ordered_json(ccd.model().links()[k].name) : nlohmann::ordered_json(nullptr);
+  };
+  nlohmann::ordered_json out;
+  out["collides"] = r.collides;
+  out["toc"] = r.status == ccd::CcdStatus::Free ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(r.toc);
+  out["status"] = ccd::toString(r.status);
+  out["iterations"] = r.iterations;
+  out["distance_calls"] = r.distance_calls;
+  out["point_a"] = vec(r.point_a);
+  out["point_b"] = vec(r.point_b);
+  out["normal"] = vec(r.normal);
+  out["seconds"] = r.seconds;
+  out["link"] = linkName(r.link);
+  // Extensions: what the link touches, the bound, the settling by bounding balls.
+  out["other_link"] = linkName(r.other_link);
+  out["obstacle"] = r.obstacle >= 0 ? nlohmann::ordered_json(obstacle_names[r.obstacle]) : nlohmann::ordered_json(nullptr);
+  out["bound"] = cli.bound;
+  out["ball_checks"] = r.ball_checks;
+  out["self_pairs"] = ccd.selfPairs().size();
+  writeResult(cli.output, out.dump() + "\n");
+  return kExitOk;
+}
+
+const RegisterCommand kRegister{Command{[](CLI::App& top) {
+  auto options = std::make_shared<CcdRobotOptions>();
+  CLI::App* app = top.add_subcommand(
+      "ccd-robot", "certified CCD of a URDF robot moving on a straight joint-space segment against a static environment");
+  app->footer(
+      "The robot moves on q(t) = Q0 + t (Q1 - Q0), t in [0, 1]; Q0 and Q1 are comma-separated joint vectors in the\n"
+      "order `cdist joints` prints, within the URDF joint limits (unless --ignore-limits). --env is a scene file\n"
+      "(*.json: its \"b\" and \"obstacles\" are static obstacles in the robot's base frame; \"a\" is ignored) or one\n"
+      "mesh file. stdout: one JSON object as `cdist ccd` prints (collides, toc, status, iterations, distance_calls,\n"
+      "point_a, point_b, normal, seconds) plus \"link\" (the link in contact, null when free), \"other_link\"\n"
+      "(self-collision) and \"obstacle\". \"free\" is a proof; toc is never later than the true first contact.\n"
+      "Exit status: 0 on success, 2 on bad usage or bad input.");
+  app->add_option("--urdf", options->urdf, "the robot: a URDF file")->required();
+  app->add_option("--env", options->env, "SCENE.json or a mesh file: the static obstacles")->required();
+  app->add_option("--from", options->from, "Q0: the start joint vector, comma-separated")->required();
+  app->add_option("--to", options->to, "Q1: the end joint vector, comma-separated")->required();
+  app->add_option("--package", options->packages,
+                  "NAME=DIR: where package://NAME/ mesh paths point (repeatable; then $CDIST_PACKAGE_PATH, then the "
+                  "folder above the URDF's folder)");
+  app->add_option("--bound", options->bound,
+                  "displacement|trajectory: the joint-space bound (fact 8's chord form or the trajectory length)")
+      ->capture_default_str();
+  app->add_option("--tolerance", options->tolerance, "contact distance (default: the scene's \"tolerance\" or 1e-4)");
+  app->add_option("--max-iterations", options->max_iterations,
+                  "iteration budget per link and per link pair (default: the scene's or 10000)");
+  app->add_flag("--self-collision", options->self_collision,
+                "also check non-adjacent link pairs against each other (adjacent: a link and its nearest ancestor "
+                "with geometry)");
+  app->add_option("--skip-pair", options->skip_pairs, "LINK_A,LINK_B: do not check this pair (repeatable)");
+  app->add_option("--check-pair", options->check_pairs, "LINK_A,LINK_B: check this pair even if adjacent (repeatable)");
+  app->add_flag("--ignore-limits", options->ignore_limits, "accept joint vectors outside the URDF limits");
+  app->add_option("--output", options->output,
+                  "write the JSON to this file instead of stdout (atomically: the complete file or none)");
+  return Subcommand{app, [options] { return runCcdRobot(*options); }};
+}}};
+
+}  // namespace
+}  // namespace cdist::cli
+
+#endif  // CDIST_HAS_ROBOT_CCD

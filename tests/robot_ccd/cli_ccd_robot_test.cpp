@@ -1,0 +1,172 @@
+// `cdist ccd-robot` end to end (FORMATS.md, docs/robot.md): the JSON equals what the library
+// answers (status, toc, link, obstacle), scene and mesh environments, self-collision and the
+// trajectory bound, and exit 2 with one message, nothing on stdout and no output file on
+// every bad input (wrong joint vector length, missing files, bad URDF, limits, bad options).
+#include <cdist/ccd/robot_ccd.hpp>
+#include <cdist/robot/urdf.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+
+#include "cli/cli_run.hpp"
+
+namespace cdist::testing {
+namespace {
+
+// A planar arm of two 0.5 m links (revolute about z, limits ±2) on a base box.
+const char* kArmUrdf = R"(<?xml version="1.0"?>
+<robot name="arm">
+  <link name="base"><collision><origin xyz="0 0 0.05"/><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link>
+  <link name="upper"><collision><origin xyz="0.25 0 0"/><geometry><box size="0.5 0.05 0.05"/></geometry></collision></link>
+  <link name="fore"><collision><origin xyz="0.25 0 0"/><geometry><box size="0.5 0.05 0.05"/></geometry></collision></link>
+  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/><origin xyz="0 0 0.1"/>
+    <axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/><origin xyz="0.5 0 0"/>
+    <axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+</robot>
+)";
+
+// A post in the arm's sweep at angle ~0.8 rad, and a far sphere.
+const char* kEnv = R"({"b": {"box": [0.1, 0.1, 0.4], "pose": [0.55, 0.55, 0.1, 1, 0, 0, 0]},
+  "obstacles": [{"sphere": 0.1, "pose": [-2, -2, 0, 1, 0, 0, 0]}], "tolerance": 1e-4})";
+
+const char* kBoxObj = "v -0.05 -0.05 -0.2\nv 0.05 -0.05 -0.2\nv 0.05 0.05 -0.2\nv -0.05 0.05 -0.2\n"
+                      "v -0.05 -0.05 0.2\nv 0.05 -0.05 0.2\nv 0.05 0.05 0.2\nv -0.05 0.05 0.2\n"
+                      "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\n"
+                      "f 4 1 5\nf 4 5 8\n";
+
+class CcdRobotCli : public CliTest {
+ protected:
+  void SetUp() override {
+    CliTest::SetUp();
+    writeFile(dir / "arm.urdf", kArmUrdf);
+    writeFile(dir / "env.json", kEnv);
+  }
+};
+
+TEST_F(CcdRobotCli, ContactMatchesLibrary) {
+  const CliRun r = run({"ccd-robot", "--urdf", "arm.urdf", "--env", "env.json", "--from", "0,0", "--to", "1.5,0"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "contact");
+  EXPECT_EQ(j["collides"], true);
+  EXPECT_EQ(j["link"], "fore");
+  EXPECT_EQ(j["obstacle"], "b");
+  EXPECT_TRUE(j["other_link"].is_null());
+  for (const char* key : {"iterations", "distance_calls", "point_a", "point_b", "normal", "seconds", "toc"})
+    EXPECT_TRUE(j.contains(key)) << key;
+
+  const auto env = ccd::loadEnvironment((dir / "env.json").string());
+  const ccd::RobotCcd ccd(robot::loadUrdf((dir / "arm.urdf").string()), env.obstacles);
+  const auto lib = ccd.query(std::vector<double>{0, 0}, std::vector<double>{1.5, 0});
+  EXPECT_EQ(j["toc"].get<double>(), lib.toc);
+  EXPECT_EQ(j["distance_calls"].get<int>(), lib.distance_calls);
+  EXPECT_GT(lib.toc, 0.3);
+  EXPECT_LT(lib.toc, 0.6);
+}
+
+TEST_F(CcdRobotCli, FreeMeshEnvironmentTrajectoryBoundAndOutputFile) {
+  writeFile(dir / "post.obj", kBoxObj);  // the same post, at the origin of the mesh file: inside the base
+  const CliRun free = run({"ccd-robot", "--urdf", "arm.urdf", "--env", "env.json", "--from", "-1,0", "--to", "-0.5,0.5",
+                           "--bound", "trajectory", "--output", "out.json"});
+  ASSERT_EQ(free.exit_code, 0) << free.err;
+  EXPECT_EQ(free.out, "");
+  const auto j = nlohmann::json::parse(readFile(dir / "out.json"));
+  EXPECT_EQ(j["status"], "free");
+  EXPECT_TRUE(j["toc"].is_null());
+  EXPECT_TRUE(j["link"].is_null());
+  EXPECT_EQ(j["bound"], "trajectory");
+  // A mesh file as the environment: the base box touches the post's mesh at the start.
+  const CliRun mesh = run({"ccd-robot", "--urdf", "arm.urdf", "--env", "post.obj", "--from", "0,0", "--to", "1,0"});
+  ASSERT_EQ(mesh.exit_code, 0) << mesh.err;
+  EXPECT_EQ(nlohmann::json::parse(mesh.out)["status"], "initial_contact");
+}
+
+TEST_F(CcdRobotCli, SelfCollision) {
+  // Folding the elbow drives the forearm into the base (non-adjacent); the far sphere only.
+  writeFile(dir / "far.json", R"({"obstacles": [{"sphere": 0.1, "pose": [-2, -2, 0, 1, 0, 0, 0]}]})");
+  const std::vector<std::string> base = {"ccd-robot", "--urdf", "arm.urdf", "--env", "far.json", "--from", "0,0",
+                                         "--to", "0,2.0", "--ignore-limits"};
+  CliRun r = run(base);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "free");
+  auto with = base;
+  with.push_back("--self-collision");
+  with[8] = "0,3.0";  // fold further: the forearm reaches the base
+  r = run(with);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "contact") << r.out;
+  EXPECT_EQ(j["link"], "fore");
+  EXPECT_EQ(j["other_link"], "base");
+  EXPECT_EQ(j["self_pairs"], 1);
+  with.push_back("--skip-pair");
+  with.push_back("base,fore");
+  r = run(with);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "free");
+}
+
+TEST_F(CcdRobotCli, BadInputExitsTwoWithOneMessageAndNoOutput) {
+  writeFile(dir / "ball.urdf", std::string(kArmUrdf).replace(std::string(kArmUrdf).find("revolute"), 8, "ball"));
+  writeFile(dir / "empty.json", R"({"tolerance": 1e-4})");
+  writeFile(dir / "moving.json", R"({"b": {"sphere": 0.1, "pose": [1, 1, 0, 1, 0, 0, 0],
+    "motion": {"type": "screw", "axis_point": [0, 0, 0], "axis_direction": [0, 0, 1], "angle": 1, "translation": 0}}})");
+  writeFile(dir / "broken.json", "{\"b\": ");
+  const std::vector<std::string> ok = {"--urdf", "arm.urdf", "--env", "env.json", "--from", "0,0", "--to", "1,0"};
+  auto with = [&](int index, const std::string& value) {
+    std::vector<std::string> a = {"ccd-robot"};
+    a.insert(a.end(), ok.begin(), ok.end());
+    a[index + 1] = value;
+    a.push_back("--output");
+    a.push_back("out.json");
+    return a;
+  };
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {with(5, "0,0,0"), "a joint vector has 3 values but the robot takes 2 (shoulder, elbow)"},
+      {with(7, "1"), "--to: "},
+      {with(5, "0,abc"), "--from: value 2 'abc' is not a number"},
+      {with(7, "1,"), "--to: expected comma-separated"},
+      {with(7, "2.5,0"), "--to: joint 'shoulder' = 2.5 is outside its limits [-2, 2]"},
+      {with(3, "nosuch.json"), "nosuch.json: cannot open"},
+      {with(3, "nosuch.obj"), "nosuch.obj"},
+      {with(3, "empty.json"), "empty.json: no obstacles"},
+      {with(3, "moving.json"), "b.motion"},
+      {with(3, "broken.json"), "broken.json"},
+      {with(1, "nosuch.urdf"), "nosuch.urdf"},
+      {with(1, "ball.urdf"), "unknown type 'ball'"},
+  };
+  for (const auto& [args, message] : cases) {
+    const CliRun r = run(args);
+    EXPECT_EQ(r.exit_code, 2) << message << "\n" << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << "expected '" << message << "' in: " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(r.out, "");
+    EXPECT_FALSE(std::filesystem::exists(dir / "out.json")) << message;
+  }
+  // Bad options.
+  for (const auto& extra : std::vector<std::vector<std::string>>{{"--bound", "chord"},
+                                                                {"--tolerance", "-1"},
+                                                                {"--max-iterations", "0"},
+                                                                {"--skip-pair", "base,fore"},
+                                                                {"--self-collision", "--skip-pair", "base"},
+                                                                {"--self-collision", "--skip-pair", "base,nosuch"}}) {
+    std::vector<std::string> a = {"ccd-robot"};
+    a.insert(a.end(), ok.begin(), ok.end());
+    a.insert(a.end(), extra.begin(), extra.end());
+    a.push_back("--output");
+    a.push_back("out.json");
+    const CliRun r = run(a);
+    EXPECT_EQ(r.exit_code, 2) << extra[0] << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "out.json"));
+  }
+  // A missing required option is bad usage as well.
+  const CliRun r = run({"ccd-robot", "--urdf", "arm.urdf", "--env", "env.json", "--from", "0,0"});
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+}  // namespace
+}  // namespace cdist::testing
