@@ -439,7 +439,7 @@ int main(int argc, char** argv) {
                   quantile(ms[0], 0.5), quantile(ms[0], 0.9), quantile(ms[1], 0.5), quantile(ms[1], 0.9),
                   100.0 * one[0] / n, 100.0 * one[1] / n, miss[0], late[0], miss[1], late[1], fn);
       if (fn > 0)
-        std::printf("%.1f | %d / %d | %d / %d | %.3f | %d / %d |\n", quantile(fms[0], 0.5), miss[2], late[2], miss[3], late[3],
+        std::printf("%.3g | %d / %d | %d / %d | %.3f | %d / %d |\n", quantile(fms[0], 0.5), miss[2], late[2], miss[3], late[3],
                     quantile(fms[2], 0.5), miss[4], late[4]);
       else
         std::printf("– | – | – | – | – |\n");
@@ -448,11 +448,24 @@ int main(int argc, char** argv) {
 
   // --- targets --------------------------------------------------------------------------------------------
   int placement_now = 0;
-  auto medianCalls = [&](int m, auto pred, bool full) {
+  auto callsOf = [&](int m, auto pred, bool full) {
     std::vector<double> v;
     for (const Row& r : rows)
       if (r.placement == placement_now && pred(r)) v.push_back(full ? r.m[m].distance_calls : r.m[m].iterations);
-    return quantile(v, 0.5);
+    return v;
+  };
+  auto medianCalls = [&](int m, auto pred, bool full) { return quantile(callsOf(m, pred, full), 0.5); };
+  auto meanCalls = [&](int m, auto pred, bool full) {
+    const std::vector<double> v = callsOf(m, pred, full);
+    double sum = 0;
+    for (double x : v) sum += x;
+    return v.empty() ? 0.0 : sum / v.size();
+  };
+  auto ratioText = [](double t, double d) {
+    char b[64];
+    if (d == 0 && t == 0) std::snprintf(b, sizeof b, "– (both 0)");
+    else std::snprintf(b, sizeof b, "%.2f", t / std::max(1.0, d));
+    return std::string(b);
   };
   int missed_ours = 0, late_ours = 0;
   for (const Row& r : rows)
@@ -464,17 +477,27 @@ int main(int argc, char** argv) {
   auto free_ge_4pi = [&](const Row& r) { return speeds[r.speed].second >= 4 * kPi && !r.truth.collides; };
   std::printf("\n## Targets\n");
   std::printf("- missed collisions / late tocs, both bounds, all %zu scenes: %d / %d (target 0 / 0)\n", rows.size(), missed_ours, late_ours);
+  for (int m = 0; m < 2; ++m) {
+    // How early the reported tocs are: the truth's lower bracket minus the toc, on hits.
+    std::vector<double> early;
+    for (const Row& r : rows)
+      if (r.truth.collides && r.m[m].collides) early.push_back(r.truth.toc_lo - r.m[m].toc);
+    std::printf("- %s tocs on the %zu hits: earlier than the truth's lower bracket by median %.2g, at most %.2g\n",
+                kMethods[m], early.size(), quantile(early, 0.5), early.empty() ? 0.0 : *std::max_element(early.begin(), early.end()));
+  }
   for (placement_now = 0; placement_now < (broadphase ? 2 : 1); ++placement_now)
   for (int full = 0; full < 2; ++full) {
     const char* what = full ? "full distance calls" : "distance evaluations";
     const double c_pi_d = medianCalls(0, rot_ge_pi, full), c_pi_t = medianCalls(1, rot_ge_pi, full);
     const double c_4_d = medianCalls(0, free_ge_4pi, full), c_4_t = medianCalls(1, free_ge_4pi, full);
-    std::printf("- [%s] median %s, rotation >= pi: displacement %.0f, trajectory %.0f: ratio %.2f (target >= 2)\n",
-                kPlacements[placement_now], what, c_pi_d,
-                c_pi_t, c_pi_t / std::max(1.0, c_pi_d));
-    std::printf("- [%s] median %s, free and rotation >= 4pi: displacement %.0f, trajectory %.0f: ratio %.2f (target >= 5)\n",
-                kPlacements[placement_now], what,
-                c_4_d, c_4_t, c_4_t / std::max(1.0, c_4_d));
+    std::printf("- [%s] median %s, rotation >= pi: displacement %.0f, trajectory %.0f: ratio %s (target >= 2); "
+                "means %.2f / %.2f\n",
+                kPlacements[placement_now], what, c_pi_d, c_pi_t, ratioText(c_pi_t, c_pi_d).c_str(),
+                meanCalls(0, rot_ge_pi, full), meanCalls(1, rot_ge_pi, full));
+    std::printf("- [%s] median %s, free and rotation >= 4pi: displacement %.0f, trajectory %.0f: ratio %s (target >= 5); "
+                "means %.2f / %.2f\n",
+                kPlacements[placement_now], what, c_4_d, c_4_t, ratioText(c_4_t, c_4_d).c_str(),
+                meanCalls(0, free_ge_4pi, full), meanCalls(1, free_ge_4pi, full));
   }
   std::printf("\n| pair | FCL scenes | disp ms med | naive1000 ms med | naive/disp | CA-OBBRSS ms med | CA/disp | 1 BVH distance ms (truth avg) | disp med / distance call |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
@@ -490,7 +513,7 @@ int main(int argc, char** argv) {
       if (r.m[2].run) cms.push_back(1e3 * r.m[2].seconds);
     }
     const double call = quantile(per_call, 0.5);
-    std::printf("| %s | %zu | %.3f | %.3f | %.1f | %.1f | %.0f | %.3f | %.2f |\n", p.name.c_str(), nms.size(), quantile(dms, 0.5),
+    std::printf("| %s | %zu | %.3f | %.3f | %.1f | %.3g | %.0f | %.3f | %.2f |\n", p.name.c_str(), nms.size(), quantile(dms, 0.5),
                 quantile(nms, 0.5), quantile(nms, 0.5) / quantile(dms, 0.5), quantile(cms, 0.5),
                 quantile(cms, 0.5) / quantile(dms, 0.5), call, quantile(dms_all, 0.5) / call);
   }

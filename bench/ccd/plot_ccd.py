@@ -3,7 +3,10 @@
 displacement bound and the trajectory-length bound, from the CSV of ccd_bench. Python 3
 standard library only: writes an SVG by hand (no matplotlib needed).
 
-    python3 bench/ccd/plot_ccd.py ccd_bench.csv docs/data/ccd_calls_vs_rotation.svg
+    python3 bench/ccd/plot_ccd.py ccd_bench.csv docs/data/ccd_calls_vs_rotation.svg [PLACEMENT]
+
+PLACEMENT (default "mix") selects the scenes of one placement of ccd_bench ("mix" or
+"broadphase"); CSVs without a placement column are all "mix".
 """
 import csv
 import math
@@ -12,13 +15,16 @@ import sys
 from collections import defaultdict
 
 COLOURS = {"displacement": "#1f77b4", "trajectory": "#d62728"}
+SPEEDS = [math.pi / 8 * 2 ** k for k in range(8)][:7] + [20 * math.pi]  # π/8 … 8π, 20π
 LABELS = {"displacement": "displacement bound (λ, Eq. 5)", "trajectory": "trajectory-length bound (μ)"}
 
 
-def main(src, dst):
+def main(src, dst, placement="mix"):
     pts = defaultdict(list)  # method -> [(|theta|, evals, full calls)]
     with open(src) as f:
         for row in csv.DictReader(f):
+            if row.get("placement", "mix") != placement:
+                continue
             if row["method"] in COLOURS:
                 pts[row["method"]].append((abs(float(row["theta"])), int(row["iterations"]), int(row["distance_calls"])))
     W, H, L, R, T, B = 860, 520, 80, 30, 40, 70
@@ -34,8 +40,8 @@ def main(src, dst):
 
     out = ['<svg xmlns="http://www.w3.org/2000/svg" width="%d" height="%d" font-family="sans-serif" font-size="12">' % (W, H),
            '<rect width="100%" height="100%" fill="white"/>',
-           '<text x="%d" y="22" font-size="15">CCD distance evaluations per query vs rotation per interval (%d scenes)</text>'
-           % (L, len(pts.get("displacement", [])))]
+           '<text x="%d" y="22" font-size="15">CCD distance evaluations per query vs rotation per interval (%d scenes, placement %s)</text>'
+           % (L, len(pts.get("displacement", [])), placement)]
     # axes and grid
     for k in range(int(ymax) + 1):
         v = 10 ** k - 1 if k else 0
@@ -55,15 +61,14 @@ def main(src, dst):
         dx = -2 if m == "displacement" else 2
         for theta, e, _ in p:
             out.append('<circle cx="%.1f" cy="%.1f" r="1.6" fill="%s" fill-opacity="0.25"/>' % (X(theta) + dx, Y(e), COLOURS[m]))
-        # medians per speed bucket (angles within 5 % of a bucket value)
+        # medians per speed bucket (the nearest of the benchmark's speeds on a log scale)
         buckets = defaultdict(list)
         for theta, e, _ in p:
-            k = round(math.log2(theta / (math.pi / 8)))
+            k = min(range(len(SPEEDS)), key=lambda j: abs(math.log(theta / SPEEDS[j])))
             buckets[k].append(e)
         line = []
         for k in sorted(buckets):
-            theta = math.pi / 8 * 2 ** k
-            line.append((X(theta), Y(statistics.median(buckets[k]))))
+            line.append((X(SPEEDS[k]), Y(statistics.median(buckets[k]))))
         out.append('<polyline fill="none" stroke="%s" stroke-width="2.5" points="%s"/>' % (COLOURS[m], " ".join("%.1f,%.1f" % q for q in line)))
         for q in line:
             out.append('<circle cx="%.1f" cy="%.1f" r="4" fill="%s"/>' % (q[0], q[1], COLOURS[m]))
@@ -75,6 +80,6 @@ def main(src, dst):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 3:
-        sys.exit("usage: plot_ccd.py CCD_BENCH.csv OUT.svg")
-    main(sys.argv[1], sys.argv[2])
+    if len(sys.argv) not in (3, 4):
+        sys.exit("usage: plot_ccd.py CCD_BENCH.csv OUT.svg [PLACEMENT]")
+    main(*sys.argv[1:])
