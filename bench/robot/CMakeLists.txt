@@ -8,3 +8,12 @@ add_executable(cdist_bench_table2 table2_main.cpp)
 target_include_directories(cdist_bench_table2 PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(cdist_bench_table2 PRIVATE CDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(cdist_bench_table2 PRIVATE cdist::robot cdist_warnings)
+
+# cdist_bench_edges: edge validation — certified robot CCD (both bounds) against 1 % and 0.1 %
+# discrete checkers, missed collisions against the ground truth of tests/robot_ccd.
+if(TARGET cdist::robot_ccd)
+  add_executable(cdist_bench_edges edges_main.cpp ${PROJECT_SOURCE_DIR}/tests/robot_ccd/robot_truth.cpp)
+  target_include_directories(cdist_bench_edges PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/tests/robot_ccd)
+  target_compile_definitions(cdist_bench_edges PRIVATE CDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(cdist_bench_edges PRIVATE cdist::robot_ccd fcl cdist_warnings)
+endif()

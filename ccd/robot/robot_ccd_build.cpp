@@ -51,22 +51,14 @@ RobotCcd::RobotCcd(robot::RobotModel model, std::vector<Obstacle> environment, c
   if (self.enabled) self_pairs_ = selfCollisionPairs(m, self);
 
   auto impl = std::make_shared<Impl>();
-  for (int k = n - 1; k >= 0; --k) {
-    if (shapes_[k].empty() || environment_.empty()) continue;
-    Impl::Unit unit;
-    unit.link = k;
-    for (const LinkShape& s : shapes_[k])
-      for (const Obstacle& o : environment_) unit.checkers.emplace_back(s.body, o.body);
-    impl->units.push_back(std::move(unit));
-  }
-  for (const auto& [a, b] : self_pairs_) {
-    Impl::Unit unit;
-    unit.link = b;  // the deeper link first: it usually moves more
-    unit.other = a;
-    for (const LinkShape& sa : shapes_[b])
-      for (const LinkShape& sb : shapes_[a]) unit.checkers.emplace_back(sa.body, sb.body);
-    impl->units.push_back(std::move(unit));
-  }
+  for (int k = n - 1; k >= 0; --k)
+    for (std::size_t e = 0; e < shapes_[k].size(); ++e)
+      for (std::size_t o = 0; o < environment_.size(); ++o)
+        impl->units.push_back({k, int(e), -1, int(o), CcdChecker(shapes_[k][e].body, environment_[o].body)});
+  for (const auto& [a, b] : self_pairs_)  // the deeper link first: it usually moves more
+    for (std::size_t e = 0; e < shapes_[b].size(); ++e)
+      for (std::size_t f = 0; f < shapes_[a].size(); ++f)
+        impl->units.push_back({b, int(e), a, int(f), CcdChecker(shapes_[b][e].body, shapes_[a][f].body)});
   impl_ = std::move(impl);
 }
 

@@ -35,71 +35,125 @@ struct LoopEnd {
 };
 
 struct Counters {
-  int iterations = 0, distance_calls = 0, ball_checks = 0;
+  int iterations = 0, distance_calls = 0, ball_checks = 0, slab_checks = 0;
 };
 
-// Runs the loop of one unit from t = 0 up to `end` (≤ 1): the earliest event found so far,
-// so that a loop whose link is safe until then stops there.
+// The separation of two placed bodies along direction n (unit, from A towards B): the gap
+// between their convex hulls' supporting planes, minus their inflation radii — a lower bound
+// on their distance for every n (the hulls contain the bodies' point models). `upper` gets
+// the distance of the two supporting hull vertices (minus the radii), a real distance of two
+// body points — except for a cylinder, whose hull vertices are its circumscribed prism's
+// corners (then +∞).
+struct Slab {
+  double lower = -kInf;
+  double upper = kInf;
+};
+Slab slabGap(const Body& a, const Pose& qa, const Body& b, const Pose& qb, const Vec3& n) {
+  const Vec3 na = qa.linear().transpose() * n, nb = qb.linear().transpose() * n;
+  const auto& va = a.dispModel().hull().vertices;
+  const auto& vb = b.dispModel().hull().vertices;
+  std::size_t ia = 0, ib = 0;
+  // A's hull vertex furthest towards B, and B's furthest towards A.
+  for (std::size_t i = 1; i < va.size(); ++i)
+    if (na.dot(va[i]) > na.dot(va[ia])) ia = i;
+  for (std::size_t i = 1; i < vb.size(); ++i)
+    if (nb.dot(vb[i]) < nb.dot(vb[ib])) ib = i;
+  const Vec3 pa = qa * va[ia], pb = qb * vb[ib];
+  const double radii = a.inflation() + b.inflation();
+  Slab out;
+  out.lower = n.dot(pb) - n.dot(pa) - radii;
+  if (a.kind() != ShapeKind::Cylinder && b.kind() != ShapeKind::Cylinder) out.upper = (pb - pa).norm() - radii;
+  return out;
+}
+
+// Runs the conservative-advancement loop of one unit (one element of a link against one
+// obstacle or one element of another link) from t = 0 up to `end` (≤ 1, the earliest event
+// found so far: a pair safe until then can stop there). Each turn takes the cheapest lower
+// bound on the distance that serves: the bounding balls when they settle the pair for all
+// the rest, the separating slab along the last closest-point direction when it is at least
+// half the distance of the last closest points (carried along), otherwise the exact distance.
 LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const double* q0, const double* q1,
                 JointSegmentBound& bound, const RobotCcdOptions& options, double end, Counters& count,
                 Witness& closest) {
   const double delta = options.tolerance;
-  const auto& shapes_a = ccd.linkShapes(unit.link);
-  const std::size_t others = unit.other >= 0 ? ccd.linkShapes(unit.other).size() : ccd.environment().size();
+  const CcdChecker& checker = unit.checker;
+  const Body& body_a = checker.a();
+  const Body& body_b = checker.b();
+  const Pose& origin_a = ccd.linkShapes(unit.link)[unit.element].origin;
+  const double radii = body_a.boundingRadius() + body_b.boundingRadius();
   LoopEnd out;
+  out.contact.link = unit.link;
+  out.contact.other = unit.other;
+  out.contact.obstacle = unit.other >= 0 ? -1 : unit.target;
+  bool have_witness = false;
+  Vec3 witness_a = Vec3::Zero(), witness_b = Vec3::Zero();  // last closest points, body coordinates
   double t = 0.0;
   for (int turn = 0;; ++turn) {
     if (turn >= options.max_iterations) {
       out.status = CcdStatus::Unresolved;
       out.time = t;
-      out.contact.link = unit.link;  // the link (pair) not proven safe after t
-      out.contact.other = unit.other;
       return out;
     }
     ++count.iterations;
     bound.prepareLinks(q0, q1, t, unit.link, unit.other);
     const double remaining = end - t;
-    // How far the link (pair) can move over all the rest: pairs whose balls stay further
-    // apart than that are settled without an exact distance.
+    const Pose qa = bound.linkPose(unit.link) * origin_a;
+    const Pose qb = unit.other >= 0 ? Pose(bound.linkPose(unit.other) * ccd.linkShapes(unit.other)[unit.target].origin)
+                                    : ccd.environment()[unit.target].pose;
+    const double margin = checker.distanceMargin(qa, qb);
+    if (!(margin < 0.25 * delta))
+      throw Error(ErrorCode::InvalidArgument,
+                  "robot CCD tolerance " + std::to_string(delta) + " is too small for this scene: the distance "
+                  "margin at these coordinates is " + std::to_string(margin) +
+                  " (the tolerance must exceed 4 × the margin)");
+    const Vec3 ca = qa * body_a.boundingCenter(), cb = qb * body_b.boundingCenter();
+    const double ball = (cb - ca).norm() - radii - margin;
+    // How far the link (pair) can move over all the rest: balls further apart settle the pair.
     const double need = bound.bound(unit.link, remaining, options.bound) +
                         (unit.other >= 0 ? bound.bound(unit.other, remaining, options.bound) : 0.0);
-    const Pose& pose_a = bound.linkPose(unit.link);
-    double lower = kInf;
-    for (std::size_t e = 0; e < shapes_a.size(); ++e) {
-      const Pose qa = pose_a * shapes_a[e].origin;
-      for (std::size_t o = 0; o < others; ++o) {
-        const CcdChecker& checker = unit.checkers[e * others + o];
-        const Pose qb = unit.other >= 0 ? Pose(bound.linkPose(unit.other) * ccd.linkShapes(unit.other)[o].origin)
-                                        : ccd.environment()[o].pose;
-        const double margin = checker.distanceMargin(qa, qb);
-        if (!(margin < 0.25 * delta))
-          throw Error(ErrorCode::InvalidArgument,
-                      "robot CCD tolerance " + std::to_string(delta) + " is too small for this scene: the distance "
-                      "margin at these coordinates is " + std::to_string(margin) +
-                      " (the tolerance must exceed 4 × the margin)");
-        const Vec3 ca = qa * checker.a().boundingCenter(), cb = qb * checker.b().boundingCenter();
-        const double ball = (cb - ca).norm() - checker.a().boundingRadius() - checker.b().boundingRadius() - margin;
-        if (ball - 0.5 * delta > need) {
-          ++count.ball_checks;
-          lower = std::min(lower, ball);
-          if (ball < closest.distance)
-            closest = Witness{ball, ca, cb, ca, cb, unit.link, unit.other, unit.other >= 0 ? -1 : int(o)};
-          continue;
-        }
-        const Separation s = checker.separation(qa, qb);
-        ++count.distance_calls;
-        Witness w{s.upper, s.point_a, s.point_b, ca, cb, unit.link, unit.other, unit.other >= 0 ? -1 : int(o)};
-        if (s.upper <= delta) {
-          out.status = t == 0.0 ? CcdStatus::InitialContact : CcdStatus::Contact;
-          out.time = t;
-          out.contact = w;
-          return out;
-        }
-        if (s.upper < closest.distance) closest = w;
-        lower = std::min(lower, std::max(s.lower, ball));
+    Witness w{ball, ca, cb, ca, cb, out.contact.link, out.contact.other, out.contact.obstacle};
+    double lower = ball;
+    if (ball - 0.5 * delta > need) {
+      ++count.ball_checks;
+      if (ball < closest.distance) closest = w;
+      return out;  // safe up to `end`
+    }
+    // The slab's direction: the last closest points, moved with the bodies (their distance is
+    // a real distance, an upper bound), or else the line between the balls' centres.
+    bool exact = true;
+    Vec3 dir = cb - ca;
+    double upper = kInf;
+    if (have_witness) {
+      dir = qb * witness_b - qa * witness_a;
+      upper = dir.norm();
+    }
+    if (dir.norm() > 0) {
+      const Slab slab = slabGap(body_a, qa, body_b, qb, dir / dir.norm());
+      upper = std::min(upper, slab.upper);
+      const double slab_lower = slab.lower - margin;
+      if (slab_lower > delta && slab_lower >= 0.5 * upper) {
+        exact = false;
+        lower = std::max(lower, slab_lower);
+        ++count.slab_checks;
       }
     }
-    // Every point of the step keeps the link (pair) at least δ/2 from what it is checked against.
+    if (exact) {
+      const Separation s = checker.separation(qa, qb);
+      ++count.distance_calls;
+      w.distance = s.upper, w.a = s.point_a, w.b = s.point_b;
+      if (s.upper <= delta) {
+        out.status = t == 0.0 ? CcdStatus::InitialContact : CcdStatus::Contact;
+        out.time = t;
+        out.contact = w;
+        return out;
+      }
+      if (s.upper < closest.distance) closest = w;
+      lower = std::max(s.lower, ball);
+      witness_a = qa.inverse(Eigen::Isometry) * s.point_a;
+      witness_b = qb.inverse(Eigen::Isometry) * s.point_b;
+      have_witness = true;
+    }
+    // Every point of the step keeps the pair at least δ/2 apart.
     const double step = bound.largestStep(unit.link, unit.other, lower - 0.5 * delta, options.bound, remaining);
     if (step >= remaining) return out;  // safe up to `end`
     t += step;
@@ -153,6 +207,7 @@ RobotCcdResult RobotCcd::query(const double* q0, const double* q1, Workspace& ws
   r.iterations = count.iterations;
   r.distance_calls = count.distance_calls;
   r.ball_checks = count.ball_checks;
+  r.slab_checks = count.slab_checks;
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }

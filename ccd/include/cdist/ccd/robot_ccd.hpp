@@ -4,21 +4,33 @@
 /// joint space, q(τ) = q0 + τ (q1 − q0), τ ∈ [0, 1] — a planner's roadmap edge — against a
 /// static environment, and optionally against itself.
 ///
-/// Method: conservative advancement (ARCHITECTURE.md) run separately for every link that has
-/// collision geometry (against all obstacles) and for every checked pair of links (self-
-/// collision). Each of these loops keeps its own time t:
+/// Method: conservative advancement (ARCHITECTURE.md) run separately for every pair of a
+/// link's collision element and an obstacle, and (self-collision) of two elements of a checked
+/// link pair. Each of these loops keeps its own time t:
 ///
-///     s ← a certified lower bound on the distance of the link (pair) to the obstacles at q(t)
+///     s ← a certified lower bound on the pair's distance at q(t)
 ///     if the computed distance is ≤ δ: contact at t
-///     Δ ← the largest step with  B_k(t, Δ) ≤ s − δ/2       (a pair: B_a + B_b ≤ s − δ/2)
+///     Δ ← the largest step with  B_k(t, Δ) ≤ s − δ/2       (two links: B_a + B_b ≤ s − δ/2)
 ///     t ← t + Δ, until t reaches the end (1, or the earliest contact found so far)
 ///
 /// where B_k is the joint-space bound of cdist/robot/joint_bound.hpp: the chord form of
 /// ARCHITECTURE fact 8, Σ_j 2 sin(min(|Δq_j|, π)/2) η_jk (+ |Δq_j| for prismatic joints), or
-/// as an option the trajectory-length form Σ_j |Δq_j| η_jk. Both bound the displacement of
-/// every point of link k over the whole sub-interval, so every interval a loop steps over
-/// keeps the link at least δ/2 from everything it is checked against.
+/// as an option the trajectory-length form Σ_j |Δq_j| η_jk, with η_jk recomputed at q(t) each
+/// turn. Both bound the displacement of every point of link k over the whole sub-interval, so
+/// every interval a loop steps over keeps the pair at least δ/2 apart. A pair near one
+/// obstacle does not hold back the pairs of other obstacles or links.
 ///
+/// The lower bound s of a turn is the cheapest that serves, in this order (as in ccd.hpp):
+/// 1. the bounding balls, when they stay apart over the whole rest of the segment (B_k over
+///    the rest ≤ their gap − δ/2): the pair is settled — links far from the environment cost
+///    no distance call at all;
+/// 2. the separating slab of the convex hulls along the direction of the last closest points
+///    (moved with the bodies) or of the balls' centres, when it exceeds δ and is at least half
+///    a real distance of two body points (the moved closest points, or the two supporting
+///    vertices) — so a step on it is at least about half as long as one on the exact distance;
+/// 3. the exact distance of the rigid layer (CcdChecker::separation) and its certified lower
+///    bound; its closest points seed the next turn's slab.
+
 /// Guarantees (the same as the rigid CcdChecker, ccd.hpp):
 /// - `Free` proves that no checked link touches any obstacle (or checked link) on [0, 1];
 /// - `Contact`: toc is never later than the true first contact, and at toc the reported link
@@ -27,11 +39,7 @@
 /// - `Unresolved`: a loop spent its iteration budget; collides is true and toc is the last
 ///   time proven safe for all links.
 ///
-/// Links far from the environment settle early: before an exact distance, the loop compares
-/// the bounding balls of each (link element, obstacle) pair with the bound over the rest of
-/// the segment; a pair whose balls stay apart for the whole rest costs no distance call, and
-/// a link whose every pair does is settled in one loop turn. Once a contact is found at time
-/// T, the remaining loops only have to reach T.
+/// Once a contact is found at time T, the remaining loops only have to reach T.
 ///
 /// Geometry: each collision element of a link (cdist::robot::CollisionShape) becomes one
 /// cdist::ccd::Body — a mesh as its triangle soup, a box, cylinder or sphere as FCL's solid
@@ -99,7 +107,7 @@ struct SelfCollisionSetup {
 struct RobotCcdOptions {
   robot::BoundForm bound = robot::BoundForm::Chord;  ///< fact 8's chord bound or the trajectory length
   double tolerance = 1e-4;     ///< δ > 0: contact once a distance is ≤ δ (base-frame units)
-  int max_iterations = 10000;  ///< ≥ 1: loop turns per link (and per pair) before "unresolved"
+  int max_iterations = 10000;  ///< ≥ 1: loop turns per (element, obstacle) or (element, element) pair before "unresolved"
   bool check_limits = true;    ///< checked query: reject joint vectors outside the URDF limits
 };
 
@@ -108,9 +116,10 @@ struct RobotCcdResult {
   bool collides = false;               ///< true for Contact, InitialContact and Unresolved
   double toc = 0.0;                    ///< first contact / last safe time; NaN when Free
   CcdStatus status = CcdStatus::Free;  ///< see the file comment
-  int iterations = 0;                  ///< loop turns, summed over all links and pairs
+  int iterations = 0;                  ///< loop turns, summed over all pairs
   int distance_calls = 0;              ///< exact distance evaluations (CcdChecker::separation)
-  int ball_checks = 0;                 ///< bounding-ball tests that settled a pair without one
+  int ball_checks = 0;                 ///< bounding-ball tests that settled a pair for the rest of the segment
+  int slab_checks = 0;                 ///< loop turns that stepped on a separating-slab bound instead of a distance call
   /// The link in contact (index into the model's links()); −1 when Free.
   int link = -1;
   int other_link = -1;  ///< self-collision: the other link; −1 otherwise

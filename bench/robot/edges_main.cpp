@@ -1,0 +1,278 @@
+// Edge validation, the query a sampling-based planner makes for every roadmap edge: a robot
+// moving on a straight joint-space segment among obstacles. Compares cdist's certified robot
+// CCD (cdist::robot_ccd, with the chord bound of ARCHITECTURE fact 8 and with the
+// trajectory-length bound) against the discrete checker planners use (FCL collision tests at
+// 1 % and 0.1 % of the edge), on the puma560 (arm), irb2400 and ur5 of ../shared/meshes.
+//
+// Usage: cdist_bench_edges [--edges N] [--seed S] [--csv FILE]
+// Edges: random joint vectors within 0.8 of each joint's limits, both ends collision-free,
+// half of them long (two independent samples) and half short (q0 + N(0, 0.5) per joint),
+// among four boxes scaled to the arm's reach (one a thin plate). Every method runs once per
+// edge; times are per edge (median, p90). A missed collision is an edge on which the ground
+// truth (tests/robot_ccd/robot_truth.hpp: FCL distances, Lipschitz-certified bisection) finds
+// the robot within 1e-5 of an obstacle and the method answers "free".
+// Output: a human table on stdout and, with --csv, one CSV row per (model, method).
+#include <cdist/ccd/robot_ccd.hpp>
+#include <cdist/robot/urdf.hpp>
+
+#include <fcl/narrowphase/collision.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "robot_truth.hpp"
+#include "support/mesh_paths.hpp"
+
+using namespace cdist;
+using cdist::robot_ccd_test::TruthObstacle;
+using cdist::robot_ccd_test::TruthScene;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTolerance = 1e-4;  // the CCD tolerance δ; the truth's contact distance is δ / 10
+
+struct ModelSpec {
+  const char* label;
+  const char* urdf;
+};
+const ModelSpec kModels[] = {{"Puma 560 (arm)", "puma560/puma560_description/urdf/puma560_robot_expanded.urdf"},
+                             {"IRB 2400", "irb2400/urdf/irb2400.urdf"},
+                             {"UR5", "ur5/urdf/ur5_robot.urdf"}};
+
+struct BoxSpec {
+  Vec3 size;
+  Vec3 centre;
+};
+
+// Four boxes around the arm, scaled to its reach R; the third is a thin plate.
+std::vector<BoxSpec> obstacleSet(double R) {
+  return {{Vec3(0.2, 0.2, 0.8) * R, Vec3(0.55, 0.3, 0.3) * R},
+          {Vec3(0.15, 0.5, 0.15) * R, Vec3(-0.4, 0.5, 0.6) * R},
+          {Vec3(0.005, 0.5, 0.5) * R, Vec3(0.2, -0.6, 0.4) * R},
+          {Vec3(0.3, 0.3, 0.3) * R, Vec3(-0.5, -0.45, 0.2) * R}};
+}
+
+Pose at(const Vec3& c) {
+  Pose p = Pose::Identity();
+  p.translation() = c;
+  return p;
+}
+
+std::vector<double> randomWithinLimits(const robot::RobotModel& m, std::mt19937_64& rng, double range) {
+  std::uniform_real_distribution<double> U(0, 1);
+  std::vector<double> q(m.jointVectorSize(), 0.0);
+  for (int j : m.actuatedJoints()) {
+    const robot::Joint& joint = m.joints()[j];
+    const double lo = std::isfinite(joint.lower) ? joint.lower : -kPi;
+    const double hi = std::isfinite(joint.upper) ? joint.upper : kPi;
+    const double mid = 0.5 * (lo + hi), half = 0.5 * (hi - lo) * range;
+    q[joint.value_index] = mid - half + 2 * half * U(rng);
+  }
+  return q;
+}
+
+double reach(const robot::RobotModel& m) {
+  std::mt19937_64 rng(1);
+  double r = 0;
+  for (int i = 0; i < 50; ++i) {
+    const auto poses = m.forwardKinematics(randomWithinLimits(m, rng, 1.0));
+    for (std::size_t k = 0; k < m.links().size(); ++k)
+      for (const auto& p : m.links()[k].points) r = std::max(r, (poses[k] * p).norm());
+  }
+  return r;
+}
+
+// The discrete checker: FCL collision tests of every link element against every obstacle at
+// τ = i / steps, i = 0..steps, stopping at the first collision; each pair is first tested with
+// its bounding balls (as a broad phase would). It uses the same FCL geometries as the CCD.
+class DiscreteChecker {
+ public:
+  explicit DiscreteChecker(const ccd::RobotCcd& ccd) : ccd_(ccd), poses_(ccd.model().links().size()) {}
+  bool collides(const std::vector<double>& q0, const std::vector<double>& q1, int steps) {
+    std::vector<double> q(q0.size());
+    for (int i = 0; i <= steps; ++i) {
+      const double s = double(i) / steps;
+      for (std::size_t c = 0; c < q.size(); ++c) q[c] = q0[c] + s * (q1[c] - q0[c]);
+      ccd_.model().forwardKinematics(q.data(), poses_.data());
+      for (std::size_t k = 0; k < poses_.size(); ++k)
+        for (const auto& shape : ccd_.linkShapes(int(k))) {
+          const Pose pa = poses_[k] * shape.origin;
+          const Vec3 ca = pa * shape.body.boundingCenter();
+          for (const auto& o : ccd_.environment()) {
+            const Vec3 cb = o.pose * o.body.boundingCenter();
+            if ((ca - cb).norm() > shape.body.boundingRadius() + o.body.boundingRadius()) continue;
+            fcl::CollisionRequest<double> request;
+            fcl::CollisionResult<double> result;
+            if (fcl::collide(shape.body.fclGeometry().get(), pa, o.body.fclGeometry().get(), o.pose, request, result) > 0)
+              return true;
+          }
+        }
+    }
+    return false;
+  }
+
+ private:
+  const ccd::RobotCcd& ccd_;
+  std::vector<Pose> poses_;
+};
+
+struct Method {
+  std::string name;
+  std::vector<double> seconds;  // per edge
+  int collides = 0, missed = 0;
+  long distance_calls = 0, iterations = 0, slab_checks = 0, ball_checks = 0;
+};
+
+double percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[std::min(v.size() - 1, std::size_t(p * double(v.size() - 1) + 0.5))];
+}
+
+std::string fmt(double v, int digits = 1) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
+struct Row {
+  std::string label;
+  int edges = 0, truth_contacts = 0;
+  std::vector<Method> methods;
+};
+
+Row run(const ModelSpec& spec, const std::string& path, int edges, std::uint64_t seed) {
+  const robot::RobotModel model = robot::loadUrdf(path);
+  const double R = reach(model);
+  std::vector<ccd::Obstacle> obstacles;
+  std::vector<TruthObstacle> truth_obstacles;
+  for (const auto& b : obstacleSet(R)) {
+    obstacles.push_back({ccd::Body::box(b.size), at(b.centre), "box"});
+    truth_obstacles.push_back({robot_ccd_test::boxMesh(b.size), at(b.centre)});
+  }
+  const ccd::RobotCcd ccd(model, obstacles);
+  const TruthScene truth(model, truth_obstacles);
+  DiscreteChecker discrete(ccd);
+  auto ws = ccd.makeWorkspace();
+
+  Row row;
+  row.label = spec.label;
+  row.methods.resize(4);
+  row.methods[0].name = "ours (displacement bound)";
+  row.methods[1].name = "ours (trajectory bound)";
+  row.methods[2].name = "discrete 1 % (101 samples)";
+  row.methods[3].name = "discrete 0.1 % (1001 samples)";
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> N(0.0, 0.5);
+  using Clock = std::chrono::steady_clock;
+  while (row.edges < edges) {
+    const auto q0 = randomWithinLimits(model, rng, 0.8);
+    auto q1 = randomWithinLimits(model, rng, 0.8);
+    if (row.edges % 2) {
+      for (std::size_t c = 0; c < q1.size(); ++c) q1[c] = q0[c] + N(rng);
+    }
+    // A planner's edge joins two free configurations.
+    if (truth.collides(q0) || truth.collides(q1)) continue;
+    ++row.edges;
+    const bool touches = truth.firstTouch(q0, q1, kTolerance / 10).touches;
+    row.truth_contacts += touches;
+    for (int m = 0; m < 4; ++m) {
+      Method& method = row.methods[m];
+      bool hit = false;
+      const auto start = Clock::now();
+      if (m < 2) {
+        ccd::RobotCcdOptions options;
+        options.tolerance = kTolerance;
+        options.bound = m == 0 ? robot::BoundForm::Chord : robot::BoundForm::Trajectory;
+        const auto r = ccd.query(q0.data(), q1.data(), ws, options);
+        hit = r.collides;
+        method.distance_calls += r.distance_calls;
+        method.iterations += r.iterations;
+        method.slab_checks += r.slab_checks;
+        method.ball_checks += r.ball_checks;
+      } else {
+        hit = discrete.collides(q0, q1, m == 2 ? 100 : 1000);
+      }
+      method.seconds.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+      method.collides += hit;
+      method.missed += touches && !hit;
+    }
+  }
+  return row;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int edges = 200;
+  std::uint64_t seed = 2024;
+  std::string csv_path;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--edges" && i + 1 < argc) edges = std::max(2, std::atoi(argv[++i]));
+    else if (a == "--seed" && i + 1 < argc) seed = std::strtoull(argv[++i], nullptr, 10);
+    else if (a == "--csv" && i + 1 < argc) csv_path = argv[++i];
+    else {
+      std::cerr << "usage: cdist_bench_edges [--edges N] [--seed S] [--csv FILE]\n";
+      return a == "--help" ? 0 : 2;
+    }
+  }
+  std::vector<Row> rows;
+  for (const auto& spec : kModels) {
+    const std::string path = cdist::testing::findRealMesh(spec.urdf);
+    if (path.empty()) {
+      std::cerr << "skipping " << spec.label << ": " << cdist::testing::missingMeshMessage(spec.urdf) << "\n";
+      continue;
+    }
+    rows.push_back(run(spec, path, edges, seed));
+  }
+  std::cout << "Edge validation: " << edges << " random edges per model (seed " << seed
+            << "), both ends free; times per edge in µs\n\n"
+               "| model | method | median | p90 | edges reported colliding | missed (truth collides, method says free) | distance calls per edge | loop turns per edge | slab steps per edge | pairs settled by balls per edge |\n"
+               "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  std::ostringstream csv;
+  csv << "model,method,edges,truth_contacts,us_median,us_p90,reported_colliding,missed,distance_calls_per_edge,"
+         "loop_turns_per_edge,slab_steps_per_edge,ball_settled_per_edge\n";
+  for (const auto& r : rows) {
+    for (const auto& m : r.methods) {
+      const bool ours = m.name.rfind("ours", 0) == 0;
+      std::cout << "| " << r.label << " | " << m.name << " | " << fmt(1e6 * percentile(m.seconds, 0.5)) << " | "
+                << fmt(1e6 * percentile(m.seconds, 0.9)) << " | " << m.collides << " | " << m.missed << " of "
+                << r.truth_contacts << " | " << (ours ? fmt(double(m.distance_calls) / r.edges, 1) : "—") << " | "
+                << (ours ? fmt(double(m.iterations) / r.edges, 1) : "—") << " | "
+                << (ours ? fmt(double(m.slab_checks) / r.edges, 1) : "—") << " | "
+                << (ours ? fmt(double(m.ball_checks) / r.edges, 1) : "—") << " |\n";
+      csv << '"' << r.label << "\",\"" << m.name << "\"," << r.edges << ',' << r.truth_contacts << ','
+          << 1e6 * percentile(m.seconds, 0.5) << ',' << 1e6 * percentile(m.seconds, 0.9) << ',' << m.collides << ','
+          << m.missed << ',' << (ours ? double(m.distance_calls) / r.edges : 0.0) << ','
+          << (ours ? double(m.iterations) / r.edges : 0.0) << ',' << (ours ? double(m.slab_checks) / r.edges : 0.0) << ','
+          << (ours ? double(m.ball_checks) / r.edges : 0.0) << '\n';
+    }
+  }
+  std::cout << "\nRatios (same run): distance calls trajectory / displacement bound; time per edge (median) "
+               "0.1 % discrete / ours (displacement)\n";
+  for (const auto& r : rows)
+    std::cout << "  " << r.label << ": "
+              << fmt(double(r.methods[1].distance_calls) / std::max(1L, r.methods[0].distance_calls), 3) << ", "
+              << fmt(percentile(r.methods[3].seconds, 0.5) / percentile(r.methods[0].seconds, 0.5), 2) << "\n";
+  if (!csv_path.empty()) {
+    std::ofstream out(csv_path);
+    out << csv.str();
+    if (!out) {
+      std::cerr << csv_path << ": cannot write the CSV\n";
+      return 2;
+    }
+  }
+  return 0;
+}
