@@ -11,55 +11,20 @@
 #include <thread>
 
 #include "body_screw.hpp"
-#include "gauss_walk.hpp"
 #include "candidate.hpp"
+#include "gauss_walk.hpp"
+#include "point_scan.hpp"
 #include "ssv_tree.hpp"
 
 namespace cdist {
 
 using detail::Candidate;
+using detail::PointArrays;
 
 namespace {
 
 double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-// Points as three coordinate arrays, scanned by the plain-loop methods.
-struct PointArrays {
-  std::vector<double> x, y, z;
-  explicit PointArrays(const std::vector<Vec3>& p = {}) : x(p.size()), y(p.size()), z(p.size()) {
-    for (std::size_t i = 0; i < p.size(); ++i) x[i] = p[i].x(), y[i] = p[i].y(), z[i] = p[i].z();
-  }
-  std::size_t size() const { return x.size(); }
-};
-
-// max ‖M p + b‖² over the points (ARCHITECTURE fact 3).
-Candidate scanDisplacement(const PointArrays& p, const Mat3& M, const Vec3& b) {
-  Candidate best;
-  const double m00 = M(0, 0), m01 = M(0, 1), m02 = M(0, 2), m10 = M(1, 0), m11 = M(1, 1), m12 = M(1, 2),
-               m20 = M(2, 0), m21 = M(2, 1), m22 = M(2, 2), b0 = b[0], b1 = b[1], b2 = b[2];
-  for (std::size_t i = 0, n = p.size(); i < n; ++i) {
-    const double x = p.x[i], y = p.y[i], z = p.z[i];
-    const double u = m00 * x + m01 * y + m02 * z + b0;
-    const double v = m10 * x + m11 * y + m12 * z + b1;
-    const double w = m20 * x + m21 * y + m22 * z + b2;
-    const double d = u * u + v * v + w * w;
-    if (d > best.value) best.value = d, best.index = static_cast<std::uint32_t>(i);
-  }
-  return best;
-}
-
-// max squared distance of the points to the line through a along the unit vector w (Eq. 3).
-Candidate scanDistanceToLine(const PointArrays& p, const Vec3& a, const Vec3& w) {
-  Candidate best;
-  for (std::size_t i = 0, n = p.size(); i < n; ++i) {
-    const double rx = p.x[i] - a[0], ry = p.y[i] - a[1], rz = p.z[i] - a[2];
-    const double along = rx * w[0] + ry * w[1] + rz * w[2];
-    const double d = rx * rx + ry * ry + rz * rz - along * along;
-    if (d > best.value) best.value = d, best.index = static_cast<std::uint32_t>(i);
-  }
-  return best;
 }
 
 }  // namespace
@@ -89,7 +54,8 @@ struct RigidModel::Impl {
   Vec3 centre = Vec3::Zero();   // subtracted from every point below
   PointArrays all;              // centred model vertices
   ConvexHull hull;              // as given (uncentred)
-  PointArrays hull_points;      // centred hull vertices
+  std::vector<Vec3> centred_hull;  // centred hull vertices
+  PointArrays hull_points;      // the same, for the scans
   detail::SsvTree tree;         // over centred hull vertices
   detail::GaussMapWalk walk;    // over centred hull
   DispMethod auto_method = DispMethod::Hull;
@@ -104,7 +70,7 @@ Candidate RigidModel::Impl::run(const Pose& q0, const Pose& q1, DispMethod metho
   if (method == DispMethod::Brute || method == DispMethod::Hull || method == DispMethod::Auto) {
     const Mat3 M = q1.linear() - q0.linear();
     const Vec3 b = q1.translation() - q0.translation() + M * centre;
-    return scanDisplacement(method == DispMethod::Brute ? all : hull_points, M, b);
+    return (method == DispMethod::Brute ? all : hull_points).maxDisplacementSq(M, b);
   }
   // Axis, Walk, Ssv: the vertex farthest from the screw axis (Eq. 3), in body coordinates.
   const detail::BodyScrew screw(q0, q1, centre);
@@ -112,17 +78,16 @@ Candidate RigidModel::Impl::run(const Pose& q0, const Pose& q1, DispMethod metho
   if (!screw.usable_axis) {
     // No rotation (every point moves by tb), or one so small that the axis is out of
     // floating-point range: the displacement form is the stable one.
-    return scanDisplacement(hull_points, M, screw.tb);
+    return hull_points.maxDisplacementSq(M, screw.tb);
   }
   const Vec3& a = screw.axis_point;
   const Vec3& w = screw.axis_direction;
-  Candidate c = method == DispMethod::Axis   ? scanDistanceToLine(hull_points, a, w)
+  Candidate c = method == DispMethod::Axis   ? hull_points.maxDistanceToLineSq(a, w)
                 : method == DispMethod::Walk ? walk.maxDistanceToLineSq(a, w)
                                              : tree.farthestFromLine(a, w);
   if (method == DispMethod::Ssv) {
     // Report the value in the displacement-vector form, exactly as Hull computes it.
-    const Vec3 y(hull_points.x[c.index], hull_points.y[c.index], hull_points.z[c.index]);
-    c.value = (M * y + screw.tb).squaredNorm();
+    c.value = (M * centred_hull[c.index] + screw.tb).squaredNorm();
   } else {
     const double r = std::sqrt(std::max(0.0, c.value)) * screw.two_sin_half;  // Eq. 3
     c.value = r * r + screw.translation * screw.translation;
@@ -145,6 +110,7 @@ RigidModel::RigidModel(std::vector<Vec3> points, const RigidModelOptions& option
   impl->centre = 0.5 * (lo + hi);
   std::vector<Vec3> centred(impl->hull.vertices.size());
   for (std::size_t i = 0; i < centred.size(); ++i) centred[i] = impl->hull.vertices[i] - impl->centre;
+  impl->centred_hull = centred;
   impl->hull_points = PointArrays(centred);
   std::vector<Vec3> all(impl->vertices.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = impl->vertices[i] - impl->centre;

@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
+
+#include "simd_lanes.hpp"
 
 namespace cdist::detail {
 namespace {
@@ -59,6 +62,12 @@ std::size_t splitMedian(std::vector<std::uint32_t>& ids, std::size_t begin, std:
   return mid;
 }
 
+// A float that is not smaller than x.
+float roundUp(double x) {
+  const float f = static_cast<float>(x);
+  return double(f) >= x ? f : std::nextafter(f, std::numeric_limits<float>::infinity());
+}
+
 }  // namespace
 
 SsvTree::SsvTree(const std::vector<Vec3>& points) : points_(points) {
@@ -68,8 +77,11 @@ SsvTree::SsvTree(const std::vector<Vec3>& points) : points_(points) {
   nodes_.reserve(points.size() / 4 + 4);
   root_ = ids.size() <= std::size_t(kLeafSize) ? ~makeLeaf(ids, 0, ids.size(), points) : build(ids, 0, ids.size(), points);
   for (const auto& p : points) extent_ = std::max(extent_, p.norm());
+  addSeeds();
+}
 
-  // Seeds: the extreme points along the 13 directions of a 26-DOP (both ways), distinct.
+// Seeds: the extreme points along the 13 directions of a 26-DOP (both ways), distinct.
+void SsvTree::addSeeds() {
   std::vector<std::uint32_t> seeds;
   for (int i = -1; i <= 1; ++i)
     for (int j = -1; j <= 1; ++j)
@@ -77,25 +89,29 @@ SsvTree::SsvTree(const std::vector<Vec3>& points) : points_(points) {
         if (i == 0 && j == 0 && k == 0) continue;
         const Vec3 d(i, j, k);
         std::uint32_t best = 0;
-        for (std::uint32_t s = 1; s < x_.size(); ++s)
-          if (d.dot(Vec3(x_[s], y_[s], z_[s])) > d.dot(Vec3(x_[best], y_[best], z_[best]))) best = s;
+        for (std::uint32_t s = 1; s < points_.size(); ++s)
+          if (d.dot(points_[s]) > d.dot(points_[best])) best = s;
         if (std::find(seeds.begin(), seeds.end(), best) == seeds.end()) seeds.push_back(best);
       }
   while (seeds.size() % 4 != 0) seeds.push_back(seeds.back());
   for (auto s : seeds) {
-    sx_.push_back(x_[s]), sy_.push_back(y_[s]), sz_.push_back(z_[s]), sn_.push_back(n_[s]);
-    sslot_.push_back(double(s));
+    const float x = float(points_[s].x()), y = float(points_[s].y()), z = float(points_[s].z());
+    sx_.push_back(x), sy_.push_back(y), sz_.push_back(z);
+    sn_.push_back(float(double(x) * x + double(y) * y + double(z) * z));
   }
+  seed_ids_ = std::move(seeds);
 }
 
 std::int32_t SsvTree::makeLeaf(const std::vector<std::uint32_t>& ids, std::size_t begin, std::size_t end,
                                const std::vector<Vec3>& pts) {
-  const auto leaf = static_cast<std::int32_t>(leaves_++);
+  const auto leaf = static_cast<std::int32_t>(leaf_points_.size());
+  Leaf& l = leaf_points_.emplace_back();
   for (int k = 0; k < kLeafSize; ++k) {
     // Pad with copies of the last point: a copy never changes a maximum.
     const auto id = ids[std::min(begin + k, end - 1)];
     const Vec3& p = pts[id];
-    x_.push_back(p.x()), y_.push_back(p.y()), z_.push_back(p.z()), n_.push_back(p.squaredNorm());
+    l.x[k] = float(p.x()), l.y[k] = float(p.y()), l.z[k] = float(p.z());
+    l.n[k] = float(double(l.x[k]) * l.x[k] + double(l.y[k]) * l.y[k] + double(l.z[k]) * l.z[k]);
     original_.push_back(id);
   }
   return leaf;
@@ -122,7 +138,13 @@ std::int32_t SsvTree::build(std::vector<std::uint32_t>& ids, std::size_t begin, 
     Vec3 c;
     double r;
     enclose(pts, ids.data() + b, e - b, c, r);
-    node.cx[k] = c.x(), node.cy[k] = c.y(), node.cz[k] = c.z(), node.cc[k] = c.squaredNorm(), node.r[k] = r;
+    // The sphere as stored: its centre rounded to float, its radius about that centre
+    // rounded up, so that it still holds every point.
+    const Vec3 cf(float(c.x()), float(c.y()), float(c.z()));
+    double rf = 0;
+    for (auto i = b; i < e; ++i) rf = std::max(rf, (pts[ids[i]] - cf).norm());
+    node.cx[k] = float(cf.x()), node.cy[k] = float(cf.y()), node.cz[k] = float(cf.z());
+    node.cc[k] = float(cf.squaredNorm()), node.r[k] = roundUp(rf);
     node.child[k] = node.leaf_children ? makeLeaf(ids, b, e, pts) : build(ids, b, e, pts);
   }
   nodes_[id] = node;
@@ -134,111 +156,168 @@ Candidate SsvTree::farthestFromPoint(const Vec3& p) const { return search(p, Vec
 
 namespace {
 
-// Four doubles as one value: GCC lowers these to SSE2 pairs in the portable build, and the
-// target_clones below add an AVX2 version chosen at load time on machines that have it.
-typedef double Lanes __attribute__((vector_size(32)));
-typedef long long LaneMask __attribute__((vector_size(32)));
+constexpr double kFloatEpsilon = 0x1p-24;  // unit roundoff of float
 
-#define CDIST_LOAD_LANES(name, source) \
-  Lanes name;                             \
-  __builtin_memcpy(&name, source, sizeof name)
+// Where a survivor of the four-child test goes: kCompress[mask] lists the passing lanes
+// first, kCount[mask] counts them.
+const Int4 kCompress[16] = {{0, 1, 2, 3}, {0, 1, 2, 3}, {1, 0, 2, 3}, {0, 1, 2, 3}, {2, 0, 1, 3}, {0, 2, 1, 3},
+                            {1, 2, 0, 3}, {0, 1, 2, 3}, {3, 0, 1, 2}, {0, 3, 1, 2}, {1, 3, 0, 2}, {0, 1, 3, 2},
+                            {2, 3, 0, 1}, {0, 2, 3, 1}, {1, 2, 3, 0}, {0, 1, 2, 3}};
+const std::uint8_t kCount[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+
+inline unsigned laneBits(const Mask4f& m) {
+#if defined(__SSE__)
+  return unsigned(__builtin_ia32_movmskps(reinterpret_cast<Float4>(m)));
+#else
+  return unsigned(m[0] & 1) | unsigned(m[1] & 2) | unsigned(m[2] & 4) | unsigned(m[3] & 8);
+#endif
+}
+
+
+// The lanes of an eight-lane mask as bits, from its two halves.
+inline unsigned laneBits8(const Mask8f& m) {
+  const Mask4f lo = {m[0], m[1], m[2], m[3]}, hi = {m[4], m[5], m[6], m[7]};
+  return laneBits(lo) | laneBits(hi) << 4;
+}
 
 }  // namespace
 
-// The seeds, then the level-by-level sweep, then the scan of the surviving leaves. Returns
-// the best value of D and its leaf slot.
-__attribute__((target_clones("avx2", "default"))) Candidate SsvTree::sweep(
-    const Vec3& a, const Vec3& w, double a2, std::int32_t* frontier, std::int32_t* next,
-    std::int32_t* leaves) const {
-  const Lanes ax = {a.x(), a.x(), a.x(), a.x()}, ay = {a.y(), a.y(), a.y(), a.y()}, az = {a.z(), a.z(), a.z(), a.z()};
-  const Lanes wx = {w.x(), w.x(), w.x(), w.x()}, wy = {w.y(), w.y(), w.y(), w.y()}, wz = {w.z(), w.z(), w.z(), w.z()};
-  // The best D so far per lane, and its leaf slot (as a double: exact below 2^53); kept
-  // without branches and reduced over the lanes at the end.
-  Lanes best_d = {-1e300, -1e300, -1e300, -1e300};
-  Lanes best_slot = {0, 0, 0, 0};
-  auto scan4 = [&](const double* x_in, const double* y_in, const double* z_in, const double* n_in,
-                   const Lanes& slots) {
-    CDIST_LOAD_LANES(x, x_in);
-    CDIST_LOAD_LANES(y, y_in);
-    CDIST_LOAD_LANES(z, z_in);
-    CDIST_LOAD_LANES(n, n_in);
-    const Lanes along = wx * x + wy * y + wz * z;
-    const Lanes d = n - along * along - 2.0 * (ax * x + ay * y + az * z);
-    const LaneMask better = d > best_d;
-    best_d = better ? d : best_d;
-    best_slot = better ? slots : best_slot;
-  };
-  auto reduce = [&]() {
-    Candidate c;
-    c.value = best_d[0], c.index = static_cast<std::uint32_t>(best_slot[0]);
-    for (int k = 1; k < 4; ++k)
-      if (best_d[k] > c.value) c.value = best_d[k], c.index = static_cast<std::uint32_t>(best_slot[k]);
-    return c;
-  };
-  for (std::size_t s = 0; s < sx_.size(); s += 4) {
-    CDIST_LOAD_LANES(slots, &sslot_[s]);
-    scan4(&sx_[s], &sy_[s], &sz_[s], &sn_[s], slots);
+// The plain double-precision scan, for lines too far away for the float search.
+Candidate SsvTree::scanAll(const Vec3& a, const Vec3& w) const {
+  Candidate best;
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    const double d = exactDistanceSq(std::uint32_t(i), a, w);
+    if (d > best.value) best.value = d, best.index = std::uint32_t(i);
   }
-  const Candidate seed_best = reduce();
+  return best;
+}
+
+// The seeds, the level-by-level sweep and the scan of the surviving leaves, all in float;
+// then the double-precision decision among the points that float cannot separate.
+CDIST_SIMD_CLONES Candidate SsvTree::sweep(const Vec3& a, const Vec3& w, double a2, std::int32_t* frontier,
+                                           std::int32_t* next, std::int32_t* leaves) const {
+  // Every float value of D below, and every culling threshold, is within E of its exact
+  // value: inputs rounded to float (relative 2^-24) and a few float operations on terms
+  // of size ≤ extent² + 2‖a‖·extent (the analysis gives about 30·2^-24 of that).
+  const double a_norm = std::sqrt(a2);
+  const double E = 64.0 * kFloatEpsilon * (extent_ * extent_ + a_norm * extent_) + 1e-300;
+  const float ax = float(a.x()), ay = float(a.y()), az = float(a.z());
+  const float wx = float(w.x()), wy = float(w.y()), wz = float(w.z());
+
+  // Seeds: the best float D and its seed.
+  const Float4 ax4 = (Float4{} + ax), ay4 = (Float4{} + ay), az4 = (Float4{} + az);
+  const Float4 wx4 = (Float4{} + wx), wy4 = (Float4{} + wy), wz4 = (Float4{} + wz);
+  Float4 seed_d = (Float4{} + -std::numeric_limits<float>::infinity()), seed_slot = (Float4{} + 0);
+  for (std::size_t s = 0; s < sx_.size(); s += 4) {
+    const Float4 x = CDIST_CONST_LANES_AT(Float4, &sx_[s]), y = CDIST_CONST_LANES_AT(Float4, &sy_[s]), z = CDIST_CONST_LANES_AT(Float4, &sz_[s]);
+    const Float4 along = wx4 * x + wy4 * y + wz4 * z;
+    const Float4 d = CDIST_CONST_LANES_AT(Float4, &sn_[s]) - along * along - 2.0f * (ax4 * x + ay4 * y + az4 * z);
+    const Mask4f better = d > seed_d;
+    seed_d = better ? d : seed_d;
+    seed_slot = better ? float(s) + Float4{0, 1, 2, 3} : seed_slot;
+  }
+  int seed_lane = 0;
+  for (int k = 1; k < 4; ++k)
+    if (seed_d[k] > seed_d[seed_lane]) seed_lane = k;
+  Candidate best;
+  best.index = seed_ids_[std::size_t(seed_slot[seed_lane])];
+  best.value = exactDistanceSq(best.index, a, w);
 
   std::size_t n_leaves = 0;
   if (root_ < 0) {
     leaves[n_leaves++] = ~root_;
   } else {
-    const double r_best = std::sqrt(std::max(0.0, a2 + seed_best.value));
-    // Rounding in D is of the order ε (‖y‖² + 2‖a‖‖y‖); a margin far above it keeps the
-    // culling conservative (exactness is then limited by this margin, ~1e-13 relative).
-    const double margin = 1e-13 * (extent_ * extent_ + 2.0 * std::sqrt(a2) * extent_);
-    const double lowered = seed_best.value - margin;
-    const Lanes best_v = {lowered, lowered, lowered, lowered};
-    const Lanes r_v = {r_best, r_best, r_best, r_best};
+    // Points must beat r, the distance that the seed's D is known to reach (L ≤ its exact
+    // D); the thresholds are lowered by 2E more for the float error of each side.
+    const double L = double(seed_d[seed_lane]) - E;
+    const double r = std::sqrt(std::max(0.0, a2 + L));
+    const Float4 lowered4 = (Float4{} + float(L - 2.0 * E));
+    const Float4 r4 = (Float4{} + float(r)), r_keep4 = (Float4{} + float(r * (1.0 - 1e-6)));
     std::size_t n_frontier = 1;
     frontier[0] = root_;
     while (n_frontier > 0) {
       std::size_t n_next = 0;
       for (std::size_t f = 0; f < n_frontier; ++f) {
-        const Node& node = nodes_[frontier[f]];
-        CDIST_LOAD_LANES(cx, node.cx);
-        CDIST_LOAD_LANES(cy, node.cy);
-        CDIST_LOAD_LANES(cz, node.cz);
-        CDIST_LOAD_LANES(cc, node.cc);
-        CDIST_LOAD_LANES(rho, node.r);
-        const Lanes along = wx * cx + wy * cy + wz * cz;
-        const Lanes dc = cc - along * along - 2.0 * (ax * cx + ay * cy + az * cz);
-        // Cannot beat r_best ⇔ dist(c) + ρ ≤ r_best ⇔ (ρ ≤ r_best and D(c) ≤ D_best − 2ρ r_best + ρ²).
-        const LaneMask pass = (rho > r_v) | (dc > best_v - 2.0 * rho * r_v + rho * rho);
+        const Node& node = nodes_[std::size_t(frontier[f])];
+        const Float4 cx = CDIST_CONST_LANES_AT(Float4, node.cx), cy = CDIST_CONST_LANES_AT(Float4, node.cy), cz = CDIST_CONST_LANES_AT(Float4, node.cz);
+        const Float4 rho = CDIST_CONST_LANES_AT(Float4, node.r);
+        const Float4 along = wx4 * cx + wy4 * cy + wz4 * cz;
+        const Float4 dc = CDIST_CONST_LANES_AT(Float4, node.cc) - along * along - 2.0f * (ax4 * cx + ay4 * cy + az4 * cz);
+        // Cannot beat r ⇔ dist(c) + ρ ≤ r ⇔ (ρ ≤ r and D(c) ≤ L − 2ρ r + ρ²).
+        const Mask4f pass = (rho > r_keep4) | (dc > lowered4 - 2.0f * rho * r4 + rho * rho);
+        const unsigned bits = laneBits(pass);
         std::int32_t* out = node.leaf_children ? leaves : next;
         std::size_t& n_out = node.leaf_children ? n_leaves : n_next;
-        for (int k = 0; k < 4; ++k) {
+        for (unsigned k = 0; k < 4; ++k) {
           out[n_out] = node.child[k];
-          n_out += pass[k] != 0;
+          n_out += (bits >> k) & 1u;
         }
       }
       std::swap(frontier, next);
       n_frontier = n_next;
     }
   }
-  static_assert(kLeafSize % 4 == 0, "leaves are scanned in blocks of four");
-  const Lanes lane = {0, 1, 2, 3};
-  for (std::size_t l = 0; l < n_leaves; ++l)
-    for (std::size_t s = std::size_t(leaves[l]) * kLeafSize, e = s + kLeafSize; s < e; s += 4)
-      scan4(&x_[s], &y_[s], &z_[s], &n_[s], double(s) + lane);
-  return reduce();
+
+  // The surviving leaves, eight points at a time. Per lane: the best float value, the leaf
+  // it came from, and the second best (to know whether the best alone can decide).
+  const Float8 ax8 = (Float8{} + ax), ay8 = (Float8{} + ay), az8 = (Float8{} + az);
+  const Float8 wx8 = (Float8{} + wx), wy8 = (Float8{} + wy), wz8 = (Float8{} + wz);
+  const Float8 lowest = Float8{} - std::numeric_limits<float>::infinity();
+  Float8 top = lowest, second = lowest, top_leaf = Float8{};
+  static_assert(kLeafSize == 8, "a leaf is one vector of eight floats");
+  // D of a leaf's eight points (an output parameter: inlined, it stays in this clone's registers).
+  auto leafD = [&](std::size_t position, Float8& d) {
+    const Leaf& leaf = leaf_points_[std::size_t(leaves[position])];
+    const Float8 x = CDIST_CONST_LANES_AT(Float8, leaf.x), y = CDIST_CONST_LANES_AT(Float8, leaf.y),
+                 z = CDIST_CONST_LANES_AT(Float8, leaf.z);
+    const Float8 along = wx8 * x + wy8 * y + wz8 * z;
+    d = CDIST_CONST_LANES_AT(Float8, leaf.n) - along * along - 2.0f * (ax8 * x + ay8 * y + az8 * z);
+  };
+  for (std::size_t l = 0; l < n_leaves; ++l) {
+    Float8 d;
+    leafD(l, d);
+    const Mask8f better = d > top;
+    second = better ? top : (d > second ? d : second);
+    top = better ? d : top;
+    top_leaf = better ? Float8{} + float(l) : top_leaf;
+  }
+  float best_float = top[0];
+  for (int k = 1; k < kLeafSize; ++k) best_float = std::max(best_float, top[k]);
+
+  // The maximum's float value is within 2E of the best float value: decide among those
+  // points in double precision. Usually they are lane winners; when a lane's runner-up is
+  // also that close (near ties, padding copies), every surviving leaf is looked at again.
+  const Float8 cut = (Float8{} + float(double(best_float) - 2.0 * E));
+  auto consider = [&](std::size_t leaf_position, std::size_t k) {
+    const std::uint32_t index = original_[std::size_t(leaves[leaf_position]) * kLeafSize + k];
+    const double d = exactDistanceSq(index, a, w);
+    if (d > best.value) best.value = d, best.index = index;
+  };
+  if (laneBits8(second >= cut) == 0) {
+    for (unsigned bits = laneBits8(top >= cut); bits != 0; bits &= bits - 1) {
+      const auto k = std::size_t(__builtin_ctz(bits));
+      consider(std::size_t(top_leaf[k]), k);
+    }
+  } else {
+    for (std::size_t l = 0; l < n_leaves; ++l) {
+      Float8 d;
+      leafD(l, d);
+      for (unsigned bits = laneBits8(d >= cut); bits != 0; bits &= bits - 1) consider(l, std::size_t(__builtin_ctz(bits)));
+    }
+  }
+  return best;
 }
 
 Candidate SsvTree::search(const Vec3& a_in, const Vec3& w, bool is_line) const {
-  Candidate result;
-  if (points_.empty()) return result;
+  if (points_.empty()) return Candidate{};
   // Use the point of the line closest to the origin: then dist² = ‖a‖² + D(y).
   const Vec3 a = is_line ? Vec3(a_in - w * w.dot(a_in)) : a_in;
+  const double a2 = a.squaredNorm();
+  if (!(a2 < kFarLine * kFarLine * std::max(extent_ * extent_, 1e-300))) return scanAll(a, w);
   static thread_local std::vector<std::int32_t> frontier, next, leaves;
-  if (leaves.size() < leaves_ + 1) leaves.resize(leaves_ + 1);
-  if (frontier.size() < nodes_.size() + 1) frontier.resize(nodes_.size() + 1), next.resize(nodes_.size() + 1);
-  const Candidate best = sweep(a, w, a.squaredNorm(), frontier.data(), next.data(), leaves.data());
-  result.index = original_[best.index];
-  const Vec3 r = points_[result.index] - a;
-  result.value = (r - w * w.dot(r)).squaredNorm();
-  return result;
+  if (leaves.size() < leaf_points_.size() + 4) leaves.resize(leaf_points_.size() + 4);
+  if (frontier.size() < nodes_.size() + 4) frontier.resize(nodes_.size() + 4), next.resize(nodes_.size() + 4);
+  return sweep(a, w, a2, frontier.data(), next.data(), leaves.data());
 }
 
 }  // namespace cdist::detail

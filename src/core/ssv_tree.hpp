@@ -13,8 +13,15 @@
 // a test with no square root. A query first evaluates a few seed vertices (the model's
 // extreme vertices along 13 axis pairs, a k-DOP) to start from a near-optimal r, then sweeps
 // the tree level by level keeping, without branches, only the children that pass, and
-// finally scans the surviving leaves. Every node's children are all inner nodes or all
-// leaves, so the sweep knows per node where the survivors go.
+// scans the surviving leaves. Every node's children are all inner nodes or all leaves, so
+// the sweep knows per node where the survivors go.
+//
+// The search runs in single precision, twice as many values per instruction, with every
+// test widened by a bound E on the float error of D (see errorBound in the .cpp): it keeps
+// every leaf that could hold the maximum, and the points whose float D is within 2E of the
+// best are then evaluated again in double precision, which decides. The answer is the
+// exact double-precision maximum; lines so far away that float could lose it (‖a‖ beyond
+// 10^6 model sizes) take a plain double-precision scan instead.
 
 #include <cstdint>
 #include <vector>
@@ -42,31 +49,40 @@ class SsvTree {
   std::size_t nodeCount() const { return nodes_.size(); }
 
  private:
-  static constexpr int kLeafSize = 8;  // points per leaf (padded with copies)
+  static constexpr double kFarLine = 1e6;  // ‖a‖ / extent beyond which the scan decides
+  static constexpr int kLeafSize = 8;  // points per leaf, one 8-float vector (padded with copies)
 
   struct alignas(32) Node {
-    double cx[4], cy[4], cz[4], cc[4], r[4];  // children's spheres; cc = ‖c‖²
-    std::int32_t child[4];                    // node index, or leaf index if leaf_children
-    std::int32_t leaf_children;               // 1: the children are leaves
+    float cx[4], cy[4], cz[4], cc[4], r[4];  // children's spheres; cc = ‖c‖²
+    std::int32_t child[4];                   // node index, or leaf index if leaf_children
+    std::int32_t leaf_children;              // 1: the children are leaves
+  };
+  struct alignas(32) Leaf {
+    float x[kLeafSize], y[kLeafSize], z[kLeafSize], n[kLeafSize];  // n = ‖y‖²
   };
 
   std::int32_t build(std::vector<std::uint32_t>& ids, std::size_t begin, std::size_t end,
                      const std::vector<Vec3>& pts);
   std::int32_t makeLeaf(const std::vector<std::uint32_t>& ids, std::size_t begin, std::size_t end,
                         const std::vector<Vec3>& pts);
+  void addSeeds();
   Candidate search(const Vec3& a, const Vec3& w, bool is_line) const;
+  Candidate scanAll(const Vec3& a, const Vec3& w) const;
   Candidate sweep(const Vec3& a, const Vec3& w, double a2, std::int32_t* frontier, std::int32_t* next,
                   std::int32_t* leaves) const;
+  double exactDistanceSq(std::uint32_t index, const Vec3& a, const Vec3& w) const {
+    const Vec3 r = points_[index] - a;
+    return (r - w * w.dot(r)).squaredNorm();
+  }
 
   std::vector<Node> nodes_;
-  std::vector<double> x_, y_, z_, n_;        // leaf points (n = ‖y‖²), kLeafSize per leaf
-  std::vector<std::uint32_t> original_;      // leaf slot → constructor index
-  std::vector<double> sx_, sy_, sz_, sn_;    // seed points, a multiple of four
-  std::vector<double> sslot_;                // seed → leaf slot (as double, for the lanes)
-  std::vector<Vec3> points_;                 // constructor points (for direct evaluation)
-  std::int32_t root_ = -1;                   // < 0: the root itself is the leaf ~root_
-  std::size_t leaves_ = 0;
-  double extent_ = 0;                        // largest ‖point‖ (scales the rounding margin)
+  std::vector<Leaf> leaf_points_;         // float copies of the points, kLeafSize per leaf
+  std::vector<std::uint32_t> original_;   // leaf slot → constructor index
+  std::vector<float> sx_, sy_, sz_, sn_;  // seed points, a multiple of four
+  std::vector<std::uint32_t> seed_ids_;   // seed → constructor index
+  std::vector<Vec3> points_;              // constructor points (the double-precision values)
+  std::int32_t root_ = -1;                // < 0: the root itself is the leaf ~root_
+  double extent_ = 0;                     // largest ‖point‖ (scales the rounding bound)
 };
 
 }  // namespace cdist::detail

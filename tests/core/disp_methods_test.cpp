@@ -182,3 +182,71 @@ TEST(DispMethods, IdenticalPosesGiveExactlyZero) {
       ASSERT_EQ(model.disp(q, q, m).disp, 0.0) << toString(m);
   }
 }
+
+namespace {
+// max over the points of the distance to the line through a along w (w = 0: to the point a).
+double bruteDistanceToLine(const std::vector<Vec3>& pts, const Vec3& a, const Vec3& w) {
+  const double n = w.norm();
+  double best = 0;
+  for (const auto& p : pts) {
+    const Vec3 r = p - a;
+    best = std::max(best, n > 0 ? (r - w * (w.dot(r) / (n * n))).norm() : r.norm());
+  }
+  return best;
+}
+}  // namespace
+
+// η (the largest distance of the model to a line) for lines through the model and up to 10^7
+// model sizes away: the single-precision SSV search with its double-precision decision, and,
+// beyond 10^6 sizes, the plain scan that takes over.
+TEST(DispMethods, MaxDistanceToNearAndFarLinesEqualsBruteForce) {
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> N;
+  std::vector<std::vector<Vec3>> models = {randomCloud(3000, rng), loadMesh(cdist::testing::projectMesh("torus_knot.ply")).vertices,
+                                           loadMesh(cdist::testing::projectMesh("far_knot.obj")).vertices};
+  for (const auto& pts : models) {
+    RigidModel model(pts);
+    const double size = modelSize(pts);
+    Vec3 centre = Vec3::Zero();
+    for (const auto& p : pts) centre += p / double(pts.size());
+    for (double reach : {0.0, 0.3, 1.0, 10.0, 1e3, 1e5, 9e5, 1.1e6, 1e7}) {
+      for (int i = 0; i < 200; ++i) {
+        const Vec3 w(N(rng), N(rng), N(rng));
+        const Vec3 a = centre + Vec3(N(rng), N(rng), N(rng)).normalized() * reach * size;
+        const double ref = bruteDistanceToLine(pts, a, w);
+        ASSERT_NEAR(model.maxDistanceToLine(a, w), ref, 1e-12 * ref) << "reach " << reach << " line " << i;
+        const double ref_point = bruteDistanceToLine(pts, a, Vec3::Zero());
+        ASSERT_NEAR(model.maxDistanceToPoint(a), ref_point, 1e-12 * ref_point) << "reach " << reach;
+      }
+    }
+  }
+}
+
+// Points that tie in single precision: a regular prism around the query line puts every
+// vertex at distance 1, except three up to 1 + 4e-9 — differences float cannot see (2^-24 ≈
+// 6e-8) but the answer must: the double-precision decision has to look at every close one.
+TEST(DispMethods, NearTiesAroundTheAxisEqualBruteForce) {
+  std::vector<Vec3> prism;
+  for (int k = 0; k < 4000; ++k) {
+    const double t = 2 * M_PI * k / 4000.0;
+    prism.emplace_back(std::cos(t), std::sin(t), k % 2 ? 1.0 : -1.0);
+  }
+  for (int special : {0, 1234, 3999}) prism[special].head<2>() *= 1 + 1e-12 * (1 + special);
+  // Tilted, so that float rounds every coordinate and every product differently.
+  const Mat3 tilt = makePose(Vec3::Zero(), 0.9, 0.3, -0.2, 0.25).linear();
+  for (auto& p : prism) p = tilt * p;
+  const Vec3 axis = tilt * Vec3::UnitZ();
+  RigidModel model(prism);
+  const double ref = bruteDistanceToLine(prism, Vec3::Zero(), axis);
+  EXPECT_NEAR(ref, 1 + 4e-9, 1e-12);
+  std::uint32_t vertex = 0;
+  EXPECT_NEAR(model.maxDistanceToLine(Vec3::Zero(), axis, &vertex), ref, 1e-14);
+  EXPECT_EQ(vertex, 3999u);
+  // A quarter turn about that axis: vertex 3999 moves farthest.
+  const Pose q0 = Pose::Identity();
+  const Vec3 quarter_turn = std::sin(M_PI / 4) * axis;
+  const Pose q1 = makePose(Vec3::Zero(), std::cos(M_PI / 4), quarter_turn.x(), quarter_turn.y(), quarter_turn.z());
+  const double disp_ref = dispBruteForce(prism, q0, q1).disp;
+  for (auto m : {DispMethod::Hull, DispMethod::Axis, DispMethod::Walk, DispMethod::Ssv})
+    EXPECT_NEAR(model.disp(q0, q1, m).disp, disp_ref, 1e-12) << toString(m);
+}

@@ -1,0 +1,39 @@
+#pragma once
+// Internal: the short vectors the scanning loops compute with, and the attribute that
+// compiles such a loop twice on x86-64.
+//
+// GCC's vector extensions lower these types to whatever the target has (SSE2 pairs in the
+// portable x86-64 build, scalar code elsewhere). CDIST_SIMD_CLONES adds a second version
+// for x86-64-v3 processors (AVX2, FMA; chosen by CPU features, not model, once at load
+// time), so a portable binary
+// still runs the wide version where the machine has it.
+
+#include <cstdint>
+
+namespace cdist::detail {
+
+typedef double Double4 __attribute__((vector_size(32)));
+typedef std::int64_t Mask4d __attribute__((vector_size(32)));
+typedef float Float4 __attribute__((vector_size(16)));
+typedef std::int32_t Mask4f __attribute__((vector_size(16)));
+typedef std::int32_t Int4 __attribute__((vector_size(16)));
+typedef float Float8 __attribute__((vector_size(32)));
+typedef std::int32_t Mask8f __attribute__((vector_size(32)));
+
+/// Views memory as a vector: `lanesAt<Float8>(p)` reads or writes the eight floats at p,
+/// which need be aligned only to a float (the types below carry aligned(4) and may_alias).
+template <class V> struct Unaligned;
+template <> struct Unaligned<Float4> { typedef float type __attribute__((vector_size(16), aligned(4), may_alias)); };
+template <> struct Unaligned<Float8> { typedef float type __attribute__((vector_size(32), aligned(4), may_alias)); };
+template <> struct Unaligned<Int4> { typedef std::int32_t type __attribute__((vector_size(16), aligned(4), may_alias)); };
+template <> struct Unaligned<Double4> { typedef double type __attribute__((vector_size(32), aligned(8), may_alias)); };
+#define CDIST_LANES_AT(V, pointer) (*reinterpret_cast<::cdist::detail::Unaligned<V>::type*>(pointer))
+#define CDIST_CONST_LANES_AT(V, pointer) (*reinterpret_cast<const ::cdist::detail::Unaligned<V>::type*>(pointer))
+
+}  // namespace cdist::detail
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define CDIST_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define CDIST_SIMD_CLONES
+#endif
