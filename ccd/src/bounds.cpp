@@ -76,6 +76,29 @@ double maxStep(const MotionBound& a, const MotionBound& b, BoundKind kind, doubl
   for (double shrink = 1e-15; lo > 0 && f(lo) > budget; shrink = std::min(0.5, 4 * shrink)) lo *= 1 - shrink;
   if (kind == BoundKind::Trajectory) return lo;  // μ is linear: budget / rate is its root
   double hi = max_delta;
+  if (a.v_par == 0 && b.v_par == 0) {
+    // Then λ_A + λ_B = Σ 2 sin(min(Δ|ω|, π)/2) η + Δ (|v⊥_A| + |v⊥_B|) is concave in Δ (each
+    // term is), so its tangent lies above it: Newton's iterates from a feasible lo stay
+    // feasible and increase to the root, quadratically. Each is re-checked in floating point;
+    // one that rounding makes infeasible becomes the upper end of the bracket refined below.
+    auto slope = [](const MotionBound& m, double d) {
+      const double x = d * m.omega;
+      return (x < kPi ? m.omega * m.eta * std::cos(0.5 * x) : 0.0) + m.v_perp;
+    };
+    for (int i = 0; i < 50; ++i) {
+      const double rest = budget - f(lo);
+      const double g = slope(a, lo) + slope(b, lo);
+      if (!(rest > 1e-15 * budget) || !(g > 0)) return lo;
+      const double next = std::min(max_delta, lo + rest / g);
+      if (!(next > lo)) return lo;
+      if (f(next) > budget) {
+        hi = next;
+        break;
+      }
+      if (next - lo <= 1e-13 * next) return next;
+      lo = next;
+    }
+  }
   double f_lo = f(lo) - budget, f_hi = f(hi) - budget;  // f_lo ≤ 0 < f_hi
   // Illinois (a safeguarded regula falsi) on the monotone envelope, bisection as fallback.
   int side = 0;

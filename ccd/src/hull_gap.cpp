@@ -16,12 +16,19 @@ constexpr double kRelativeGap = 1e-3;  // stop once the bound is within 0.1 % of
 // Johnson's sub-algorithm by exhaustion: the point of the convex hull of w[0..n) (n ≤ 4)
 // closest to the origin; keeps in w only the vertices of the sub-simplex realising it.
 // Returns false if the origin is inside the tetrahedron (the hulls overlap).
-bool closestInSimplex(Vec3* w, int* ia, int* ib, double* weight, int& n, Vec3& v) {
+// `with_last`: only sub-simplices that contain the newest vertex w[n − 1] are tried first
+// (GJK's theory: after a support point that makes progress, the closest sub-simplex contains
+// it), all of them if none qualifies. Any answer is a point of the hull of w — a valid upper
+// bound —, so this only changes which iterate GJK takes, never the certified bound.
+bool closestInSimplex(Vec3* w, int* ia, int* ib, double* weight, int& n, Vec3& v, bool with_last = false) {
   double best = 1e300;
   int best_mask = 0;
   Vec3 best_point = Vec3::Zero();
   double best_weights[4] = {1, 0, 0, 0};
+  const int last = 1 << (n - 1);
+  for (int pass = with_last ? 0 : 1; pass < 2 && best_mask == 0; ++pass)
   for (int mask = 1; mask < (1 << n); ++mask) {
+    if (pass == 0 && !(mask & last)) continue;
     int idx[4], k = 0;
     for (int i = 0; i < n; ++i)
       if (mask & (1 << i)) idx[k++] = i;
@@ -173,7 +180,7 @@ HullGap hullGap(const SupportPoints& pa, const Pose& qa, const SupportPoints& pb
       if (ia[i] == int(a) && ib[i] == int(b)) duplicate = true;
     if (duplicate) break;  // no progress possible
     w[n] = wn, ia[n] = int(a), ib[n] = int(b), ++n;
-    if (!closestInSimplex(w, ia, ib, weight, n, v)) {  // overlapping hulls: the bound stays as found
+    if (!closestInSimplex(w, ia, ib, weight, n, v, true)) {  // overlapping hulls: the bound stays as found
       overlap = true;
       break;
     }

@@ -206,6 +206,35 @@ TEST(SlabBound, HoldsOverEverySubIntervalAndIsTighter) {
   }
 }
 
+// The step inversion on projected bounds (no velocity along the axis: Newton's method on a
+// concave sum): feasible, and maximal to 1e-9 against bisection, for one or both rotating,
+// below and past half a turn, with and without a closing speed.
+TEST(SlabBound, StepInversionIsFeasibleAndMaximal) {
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int k = 0; k < 2000; ++k) {
+    MotionBound a, b;
+    a.eta = u(rng), a.omega = k % 3 ? 40 * u(rng) : 0.0, a.v_perp = k % 2 ? 3 * u(rng) : 0.0;
+    b.eta = u(rng), b.omega = k % 5 ? 20 * u(rng) : 0.0;
+    if (a.omega == 0) a.eta = 0;
+    if (b.omega == 0) b.eta = 0;
+    const double budget = 3 * u(rng) * u(rng) + 1e-9, max_delta = 0.2 + 0.8 * u(rng);
+    const double step = maxStep(a, b, BoundKind::Displacement, budget, max_delta);
+    auto f = [&](double d) { return a.displacement(d) + b.displacement(d); };
+    ASSERT_LE(f(step), budget) << k;
+    if (step < max_delta) {
+      double lo = step, hi = max_delta;
+      for (int i = 0; i < 200; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (f(mid) <= budget ? lo : hi) = mid;
+      }
+      EXPECT_LE(lo - step, 1e-9 * std::max(1.0, lo))
+          << k << ": a " << a.eta << " " << a.omega << " " << a.v_perp << ", b " << b.eta << " " << b.omega << ", budget "
+          << budget << ", max " << max_delta << ", step " << step;
+    }
+  }
+}
+
 struct ConvexCase {
   Body body;
   truth::TruthBody truth;
