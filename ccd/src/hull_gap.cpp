@@ -13,6 +13,119 @@ namespace {
 constexpr int kMaxIterations = 40;
 constexpr double kRelativeGap = 1e-3;  // stop once the bound is within 0.1 % of GJK's distance
 
+// Keeps the vertices `keep[0..k)` of the simplex with the given weights; v = Σ weight w.
+void reduceSimplex(Vec3* w, int* ia, int* ib, double* weight, int& n, Vec3& v, const int* keep, const double* kw,
+                   int k) {
+  Vec3 kw_[4] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  int ka[4], kb[4];
+  for (int j = 0; j < k; ++j) kw_[j] = w[keep[j]], ka[j] = ia[keep[j]], kb[j] = ib[keep[j]];
+  v = Vec3::Zero();
+  for (int j = 0; j < k; ++j) w[j] = kw_[j], ia[j] = ka[j], ib[j] = kb[j], weight[j] = kw[j], v += kw[j] * kw_[j];
+  n = k;
+}
+
+// The closest point of a segment or triangle to the origin by its Voronoi regions (Ericson,
+// Real-Time Collision Detection, §5.1.2 and §5.1.5). Returns false, leaving everything as
+// it was, for a (nearly) degenerate simplex: the exhaustive search below handles those.
+bool closestInSmallSimplex(Vec3* w, int* ia, int* ib, double* weight, int& n, Vec3& v) {
+  if (n == 1) {
+    weight[0] = 1, v = w[0];
+    return true;
+  }
+  const Vec3 a = w[0], b = w[1];
+  const Vec3 ab = b - a;
+  if (n == 2) {
+    const double g = ab.squaredNorm();
+    if (!(g > 1e-24 * std::max(a.squaredNorm(), b.squaredNorm()))) return false;
+    const double t = -a.dot(ab) / g;
+    const int k0[1] = {0}, k1[1] = {1}, k01[2] = {0, 1};
+    const double one[1] = {1}, wt[2] = {1 - t, t};
+    if (t <= 0) reduceSimplex(w, ia, ib, weight, n, v, k0, one, 1);
+    else if (t >= 1) reduceSimplex(w, ia, ib, weight, n, v, k1, one, 1);
+    else reduceSimplex(w, ia, ib, weight, n, v, k01, wt, 2);
+    return true;
+  }
+  if (n != 3) return false;
+  const Vec3 c = w[2];
+  const Vec3 ac = c - a;
+  const double scale = std::max({ab.squaredNorm(), ac.squaredNorm(), (c - b).squaredNorm()});
+  if (!(ab.cross(ac).squaredNorm() > 1e-18 * scale * scale)) return false;
+  const double d1 = -ab.dot(a), d2 = -ac.dot(a);
+  const double d3 = -ab.dot(b), d4 = -ac.dot(b);
+  const double d5 = -ab.dot(c), d6 = -ac.dot(c);
+  const double vc = d1 * d4 - d3 * d2, vb = d5 * d2 - d1 * d6, va = d3 * d6 - d5 * d4;
+  const double one[1] = {1};
+  if (d1 <= 0 && d2 <= 0) {
+    const int k[1] = {0};
+    reduceSimplex(w, ia, ib, weight, n, v, k, one, 1);
+  } else if (d3 >= 0 && d4 <= d3) {
+    const int k[1] = {1};
+    reduceSimplex(w, ia, ib, weight, n, v, k, one, 1);
+  } else if (d6 >= 0 && d5 <= d6) {
+    const int k[1] = {2};
+    reduceSimplex(w, ia, ib, weight, n, v, k, one, 1);
+  } else if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    const double t = d1 / (d1 - d3);
+    const int k[2] = {0, 1};
+    const double wt[2] = {1 - t, t};
+    reduceSimplex(w, ia, ib, weight, n, v, k, wt, 2);
+  } else if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    const double t = d2 / (d2 - d6);
+    const int k[2] = {0, 2};
+    const double wt[2] = {1 - t, t};
+    reduceSimplex(w, ia, ib, weight, n, v, k, wt, 2);
+  } else if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) {
+    const double t = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    const int k[2] = {1, 2};
+    const double wt[2] = {1 - t, t};
+    reduceSimplex(w, ia, ib, weight, n, v, k, wt, 2);
+  } else {
+    const double den = 1.0 / (va + vb + vc);
+    const double wb = vb * den, wc = vc * den;
+    const int k[3] = {0, 1, 2};
+    const double wt[3] = {1 - wb - wc, wb, wc};
+    reduceSimplex(w, ia, ib, weight, n, v, k, wt, 3);
+  }
+  return true;
+}
+
+// The closest point of a tetrahedron to the origin (Ericson §5.1.6): the best of the closest
+// points of the faces whose plane separates the origin from the opposite vertex. Sets
+// `inside` when no face does (the origin is inside). Returns false, leaving everything as it
+// was, for a (nearly) flat tetrahedron or face: the exhaustive search handles those.
+bool closestInTetrahedron(Vec3* w, int* ia, int* ib, double* weight, int& n, Vec3& v, bool& inside) {
+  static constexpr int kFaces[4][4] = {{0, 1, 2, 3}, {0, 1, 3, 2}, {0, 2, 3, 1}, {1, 2, 3, 0}};  // face, opposite
+  const double scale = std::max({(w[1] - w[0]).squaredNorm(), (w[2] - w[0]).squaredNorm(), (w[3] - w[0]).squaredNorm()});
+  const double volume = (w[1] - w[0]).cross(w[2] - w[0]).dot(w[3] - w[0]);
+  if (!(std::abs(volume) > 1e-12 * scale * std::sqrt(scale))) return false;
+  double best = 1e300;
+  Vec3 bw[4], bv = Vec3::Zero();
+  int ba[4], bb[4], bn = 0;
+  double bwt[4] = {1, 0, 0, 0};
+  inside = true;
+  for (const auto& f : kFaces) {
+    const Vec3& a = w[f[0]];
+    const Vec3 normal = (w[f[1]] - a).cross(w[f[2]] - a);
+    const double origin_side = -a.dot(normal), opposite_side = (w[f[3]] - a).dot(normal);
+    if (!(origin_side * opposite_side < 0)) continue;  // the origin is not beyond this face
+    inside = false;
+    Vec3 tw[4] = {w[f[0]], w[f[1]], w[f[2]], Vec3::Zero()};
+    int ta[4] = {ia[f[0]], ia[f[1]], ia[f[2]]}, tb[4] = {ib[f[0]], ib[f[1]], ib[f[2]]}, tn = 3;
+    double twt[4] = {1, 0, 0, 0};
+    Vec3 tv;
+    if (!closestInSmallSimplex(tw, ta, tb, twt, tn, tv)) return false;
+    if (tv.squaredNorm() < best) {
+      best = tv.squaredNorm(), bv = tv, bn = tn;
+      for (int j = 0; j < tn; ++j) bw[j] = tw[j], ba[j] = ta[j], bb[j] = tb[j], bwt[j] = twt[j];
+    }
+  }
+  if (inside) return true;
+  for (int j = 0; j < bn; ++j) w[j] = bw[j], ia[j] = ba[j], ib[j] = bb[j], weight[j] = bwt[j];
+  n = bn;
+  v = bv;
+  return true;
+}
+
 // Johnson's sub-algorithm by exhaustion: the point of the convex hull of w[0..n) (n ≤ 4)
 // closest to the origin; keeps in w only the vertices of the sub-simplex realising it.
 // Returns false if the origin is inside the tetrahedron (the hulls overlap).
@@ -21,6 +134,11 @@ constexpr double kRelativeGap = 1e-3;  // stop once the bound is within 0.1 % of
 // it), all of them if none qualifies. Any answer is a point of the hull of w — a valid upper
 // bound —, so this only changes which iterate GJK takes, never the certified bound.
 bool closestInSimplex(Vec3* w, int* ia, int* ib, double* weight, int& n, Vec3& v, bool with_last = false) {
+  if (n <= 3 && closestInSmallSimplex(w, ia, ib, weight, n, v)) return true;
+  if (n == 4) {
+    bool inside = false;
+    if (closestInTetrahedron(w, ia, ib, weight, n, v, inside)) return !inside;
+  }
   double best = 1e300;
   int best_mask = 0;
   Vec3 best_point = Vec3::Zero();
@@ -186,20 +304,33 @@ HullGap hullGap(const SupportPoints& pa, const Pose& qa, const SupportPoints& pb
     }
     have_simplex = true;
   }
-  gap.upper = overlap ? 0.0 : std::min(gap.vertex_pair, have_simplex ? v.norm() : 1e300);
   if (warm) {
     warm->n = overlap ? n - 1 : n;
     for (int i = 0; i < warm->n; ++i) warm->a[i] = std::uint32_t(ia[i]), warm->b[i] = std::uint32_t(ib[i]);
   }
   if (have_simplex) {
-    // The closest points of the hulls as GJK left them: Σ weight_i a_i and Σ weight_i b_i.
-    Vec3 ca = Vec3::Zero(), cb = Vec3::Zero();
+    // The closest points of the hulls as GJK left them: Σ weight_i a_i and Σ weight_i b_i,
+    // with the weights clamped to ≥ 0 and normalised — a true convex combination, so the
+    // points are points of the hulls and their distance an upper bound, whatever the
+    // sub-simplex solver's rounding.
     // (On overlap the last point was added after the weights: they are those of the others.)
     const int m = overlap ? n - 1 : n;
-    for (int i = 0; i < m; ++i) ca += weight[i] * (qa * pa.point(ia[i])), cb += weight[i] * (qb * pb.point(ib[i]));
+    double sum = 0;
+    for (int i = 0; i < m; ++i) sum += std::max(0.0, weight[i]);
+    Vec3 ca = Vec3::Zero(), cb = Vec3::Zero();
+    if (sum > 0) {
+      for (int i = 0; i < m; ++i) {
+        const double wi = std::max(0.0, weight[i]) / sum;
+        ca += wi * (qa * pa.point(ia[i])), cb += wi * (qb * pb.point(ib[i]));
+      }
+    } else {
+      ca = qa * pa.point(ia[0]), cb = qb * pb.point(ib[0]);
+    }
     gap.hull_a = ca, gap.hull_b = cb;
+    gap.upper = overlap ? 0.0 : std::min(gap.vertex_pair, (ca - cb).norm());
   } else {
     gap.hull_a = gap.point_a, gap.hull_b = gap.point_b;
+    gap.upper = gap.vertex_pair;
   }
   return gap;
 }

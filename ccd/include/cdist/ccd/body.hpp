@@ -9,7 +9,9 @@
 /// capsule and cylinder along z):
 /// - mesh: its vertices (Theorem 1: the hull vertices realise every maximum), r = 0. A mesh is
 ///   a triangle soup: its distance to another body is the distance of its triangles, as FCL
-///   computes it.
+///   computes it. A closed convex mesh (its triangles cover the boundary of its convex hull,
+///   e.g. a convex hull's own facets; recognised when built) is measured by the CCD loop
+///   with the hulls alone, which is the same distance once the hulls are apart.
 /// - box: its 8 corners, r = 0 (exact).
 /// - sphere: P = {0}, r = radius (exact).
 /// - capsule: P = the two end points of its segment, r = radius (exact: a capsule IS that

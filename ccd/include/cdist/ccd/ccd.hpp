@@ -23,14 +23,22 @@
 ///
 /// Distances: the separation used to step is a lower bound on the true distance. It comes
 /// from a cascade: the bounding balls (‖c_A − c_B‖ − r_A − r_B); a separating-slab bound of
-/// the convex hulls (GJK picks the direction, exact support values certify it), used when it
-/// is at least half the distance of the closest vertex pair found (far apart) or the bodies
-/// are convex primitives; then the exact distance —
+/// the convex hulls (GJK picks the direction, warm-started from the previous turn's simplex;
+/// exact support values certify it), used when it is at least half the distance of the
+/// closest vertex pair found (far apart) or when it is the bodies' distance — both bodies
+/// convex primitives or closed convex meshes (a mesh whose triangles provably cover its
+/// hull's boundary, e.g. a convex hull; then GJK's iterate also decides contact, with no
+/// exact distance at all); then the exact distance —
 /// FCL's BVH distance (exact triangle-pair distances, `rel_err = abs_err = 0`) for
 /// mesh–mesh and mesh–box (the box as its 12 triangles), cdist's own traversal of the mesh's
 /// BVH with exact point/segment–triangle distances for mesh–sphere and mesh–capsule, and
 /// FCL's GJK for the remaining primitive pairs — minus a safety margin that covers
 /// floating-point rounding and GJK's tolerance (distanceMargin()).
+///
+/// Steps: a ball or slab gap is a gap along one direction d, so it steps with the motion
+/// bounds projected on d (only the closing speed along d and the rotation's part across d
+/// count; never longer than needed, never shorter than the plain step); the exact distance
+/// steps with the plain bounds of bounds.hpp.
 ///
 /// Bodies: meshes are triangle soups (their surface), primitives are solids (as in FCL). A
 /// mesh entirely inside a closed mesh at τ = 0 is therefore not a contact, exactly as FCL's
@@ -72,7 +80,9 @@ struct CcdResult {
   CcdStatus status = CcdStatus::Free;
   int iterations = 0;      ///< loop turns (time steps attempted)
   int distance_calls = 0;  ///< exact (BVH / GJK) distance evaluations
-  int hull_calls = 0;      ///< cheap convex-hull lower-bound evaluations (second cascade level)
+  /// Convex-hull evaluations (second cascade level): a lower bound, and for two convex
+  /// bodies (primitives or closed convex meshes) their distance to GJK's 0.1 %.
+  int hull_calls = 0;
   /// Closest points of A and B (world): at toc for Contact and InitialContact; otherwise
   /// those of the smallest distance computed during the query (for a query settled by the
   /// bounding balls alone, the balls' centres).
