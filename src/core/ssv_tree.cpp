@@ -47,19 +47,31 @@ void enclose(const std::vector<Vec3>& pts, const std::uint32_t* ids, std::size_t
   radius = std::min(r_ritter, r_box);
 }
 
-// Splits ids[begin, end) at the median along its principal axis; returns the split index.
-std::size_t splitMedian(std::vector<std::uint32_t>& ids, std::size_t begin, std::size_t end,
-                        const std::vector<Vec3>& pts) {
+// Reorders ids[begin, end) along its principal axis so that the first `left` come first.
+void splitAlongPrincipalAxis(std::vector<std::uint32_t>& ids, std::size_t begin, std::size_t end, std::size_t left,
+                             const std::vector<Vec3>& pts) {
   Vec3 mean = Vec3::Zero();
   for (auto i = begin; i < end; ++i) mean += pts[ids[i]];
   mean /= double(end - begin);
   Mat3 cov = Mat3::Zero();
   for (auto i = begin; i < end; ++i) cov += (pts[ids[i]] - mean) * (pts[ids[i]] - mean).transpose();
   const Vec3 axis = Eigen::SelfAdjointEigenSolver<Mat3>(cov).eigenvectors().col(2);
-  const auto mid = begin + (end - begin) / 2;
-  std::nth_element(ids.begin() + begin, ids.begin() + mid, ids.begin() + end,
+  std::nth_element(ids.begin() + begin, ids.begin() + begin + left, ids.begin() + end,
                    [&](auto a, auto b) { return pts[a].dot(axis) < pts[b].dot(axis); });
-  return mid;
+}
+
+// Cuts ids[begin, end) into `groups` compact groups by recursive splits along principal
+// axes, every group but the last of exactly `capacity` points, writing the group boundaries
+// to bounds[0 ... groups].
+void splitIntoGroups(std::vector<std::uint32_t>& ids, std::size_t begin, std::size_t end, int groups,
+                     std::size_t capacity, std::size_t* bounds, const std::vector<Vec3>& pts) {
+  bounds[0] = begin, bounds[groups] = end;
+  if (groups == 1) return;
+  const int left_groups = groups / 2;
+  const std::size_t left = capacity * std::size_t(left_groups);
+  splitAlongPrincipalAxis(ids, begin, end, left, pts);
+  splitIntoGroups(ids, begin, begin + left, left_groups, capacity, bounds, pts);
+  splitIntoGroups(ids, begin + left, end, groups - left_groups, capacity, bounds + left_groups, pts);
 }
 
 // A float that is not smaller than x.
@@ -74,7 +86,7 @@ SsvTree::SsvTree(const std::vector<Vec3>& points) : points_(points) {
   if (points.empty()) return;
   std::vector<std::uint32_t> ids(points.size());
   std::iota(ids.begin(), ids.end(), 0u);
-  nodes_.reserve(points.size() / 4 + 4);
+  nodes_.reserve(points.size() / (kFanout * kLeafSize) * 2 + 4);
   root_ = ids.size() <= std::size_t(kLeafSize) ? ~makeLeaf(ids, 0, ids.size(), points) : build(ids, 0, ids.size(), points);
   for (const auto& p : points) extent_ = std::max(extent_, p.norm());
   addSeeds();
@@ -119,21 +131,27 @@ std::int32_t SsvTree::makeLeaf(const std::vector<std::uint32_t>& ids, std::size_
 
 std::int32_t SsvTree::build(std::vector<std::uint32_t>& ids, std::size_t begin, std::size_t end,
                             const std::vector<Vec3>& pts) {
-  const std::size_t count = end - begin;  // ≥ 4, so that no child is empty
+  const std::size_t count = end - begin;  // > kLeafSize
   const auto id = static_cast<std::int32_t>(nodes_.size());
   nodes_.emplace_back();
-  // Four children from two levels of median splits along the principal axes: compact
-  // groups, so that dense clusters get small spheres. Up to 4 leaves' worth of points the
-  // children are leaves (each gets at most kLeafSize); beyond, they are all inner nodes
-  // (each gets at least kLeafSize ≥ 4 points).
-  std::size_t bounds[5];
-  bounds[0] = begin, bounds[4] = end;
-  bounds[2] = splitMedian(ids, begin, end, pts);
-  bounds[1] = splitMedian(ids, begin, bounds[2], pts);
-  bounds[3] = splitMedian(ids, bounds[2], end, pts);
+  // The children are leaves (up to kFanout leaves' worth of points) or inner nodes, and
+  // every group of points but the last fills its child completely: a subtree of height h
+  // holds up to kLeafSize·kFanout^h points, so the leaves are full and the tree is as
+  // shallow as possible. Groups come from splits along principal axes: compact, so that
+  // dense clusters get small spheres. Unused child slots hold a sphere that never passes.
   Node node{};
-  node.leaf_children = count <= std::size_t(4 * kLeafSize) ? 1 : 0;
-  for (int k = 0; k < 4; ++k) {
+  node.leaf_children = count <= std::size_t(kFanout * kLeafSize) ? 1 : 0;
+  std::size_t capacity = kLeafSize;  // points per child
+  while (count > capacity * kFanout) capacity *= kFanout;
+  const int children = int((count + capacity - 1) / capacity);
+  std::size_t bounds[kFanout + 1];
+  splitIntoGroups(ids, begin, end, children, capacity, bounds, pts);
+  for (int k = children; k < kFanout; ++k) {
+    node.cx[k] = node.cy[k] = node.cz[k] = node.r[k] = 0;
+    node.cc[k] = -std::numeric_limits<float>::infinity();  // D(c) = −∞: never beats anything
+    node.child[k] = -1;
+  }
+  for (int k = 0; k < children; ++k) {
     const std::size_t b = bounds[k], e = bounds[k + 1];
     Vec3 c;
     double r;
@@ -157,13 +175,6 @@ Candidate SsvTree::farthestFromPoint(const Vec3& p) const { return search(p, Vec
 namespace {
 
 constexpr double kFloatEpsilon = 0x1p-24;  // unit roundoff of float
-
-// Where a survivor of the four-child test goes: kCompress[mask] lists the passing lanes
-// first, kCount[mask] counts them.
-const Int4 kCompress[16] = {{0, 1, 2, 3}, {0, 1, 2, 3}, {1, 0, 2, 3}, {0, 1, 2, 3}, {2, 0, 1, 3}, {0, 2, 1, 3},
-                            {1, 2, 0, 3}, {0, 1, 2, 3}, {3, 0, 1, 2}, {0, 3, 1, 2}, {1, 3, 0, 2}, {0, 1, 3, 2},
-                            {2, 3, 0, 1}, {0, 2, 3, 1}, {1, 2, 3, 0}, {0, 1, 2, 3}};
-const std::uint8_t kCount[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
 
 inline unsigned laneBits(const Mask4f& m) {
 #if defined(__SSE__)
@@ -203,6 +214,8 @@ CDIST_SIMD_CLONES Candidate SsvTree::sweep(const Vec3& a, const Vec3& w, double 
   const double E = 64.0 * kFloatEpsilon * (extent_ * extent_ + a_norm * extent_) + 1e-300;
   const float ax = float(a.x()), ay = float(a.y()), az = float(a.z());
   const float wx = float(w.x()), wy = float(w.y()), wz = float(w.z());
+  const Float8 ax8 = (Float8{} + ax), ay8 = (Float8{} + ay), az8 = (Float8{} + az);
+  const Float8 wx8 = (Float8{} + wx), wy8 = (Float8{} + wy), wz8 = (Float8{} + wz);
 
   // Seeds: the best float D and its seed.
   const Float4 ax4 = (Float4{} + ax), ay4 = (Float4{} + ay), az4 = (Float4{} + az);
@@ -231,24 +244,23 @@ CDIST_SIMD_CLONES Candidate SsvTree::sweep(const Vec3& a, const Vec3& w, double 
     // D); the thresholds are lowered by 2E more for the float error of each side.
     const double L = double(seed_d[seed_lane]) - E;
     const double r = std::sqrt(std::max(0.0, a2 + L));
-    const Float4 lowered4 = (Float4{} + float(L - 2.0 * E));
-    const Float4 r4 = (Float4{} + float(r)), r_keep4 = (Float4{} + float(r * (1.0 - 1e-6)));
+    const Float8 lowered8 = (Float8{} + float(L - 2.0 * E));
+    const Float8 r8 = (Float8{} + float(r)), r_keep8 = (Float8{} + float(r * (1.0 - 1e-6)));
     std::size_t n_frontier = 1;
     frontier[0] = root_;
     while (n_frontier > 0) {
       std::size_t n_next = 0;
       for (std::size_t f = 0; f < n_frontier; ++f) {
         const Node& node = nodes_[std::size_t(frontier[f])];
-        const Float4 cx = CDIST_CONST_LANES_AT(Float4, node.cx), cy = CDIST_CONST_LANES_AT(Float4, node.cy), cz = CDIST_CONST_LANES_AT(Float4, node.cz);
-        const Float4 rho = CDIST_CONST_LANES_AT(Float4, node.r);
-        const Float4 along = wx4 * cx + wy4 * cy + wz4 * cz;
-        const Float4 dc = CDIST_CONST_LANES_AT(Float4, node.cc) - along * along - 2.0f * (ax4 * cx + ay4 * cy + az4 * cz);
+        const Float8 cx = CDIST_CONST_LANES_AT(Float8, node.cx), cy = CDIST_CONST_LANES_AT(Float8, node.cy),
+                     cz = CDIST_CONST_LANES_AT(Float8, node.cz), rho = CDIST_CONST_LANES_AT(Float8, node.r);
+        const Float8 along = wx8 * cx + wy8 * cy + wz8 * cz;
+        const Float8 dc = CDIST_CONST_LANES_AT(Float8, node.cc) - along * along - 2.0f * (ax8 * cx + ay8 * cy + az8 * cz);
         // Cannot beat r ⇔ dist(c) + ρ ≤ r ⇔ (ρ ≤ r and D(c) ≤ L − 2ρ r + ρ²).
-        const Mask4f pass = (rho > r_keep4) | (dc > lowered4 - 2.0f * rho * r4 + rho * rho);
-        const unsigned bits = laneBits(pass);
+        const unsigned bits = laneBits8((rho > r_keep8) | (dc > lowered8 - 2.0f * rho * r8 + rho * rho));
         std::int32_t* out = node.leaf_children ? leaves : next;
         std::size_t& n_out = node.leaf_children ? n_leaves : n_next;
-        for (unsigned k = 0; k < 4; ++k) {
+        for (unsigned k = 0; k < kFanout; ++k) {
           out[n_out] = node.child[k];
           n_out += (bits >> k) & 1u;
         }
@@ -260,8 +272,6 @@ CDIST_SIMD_CLONES Candidate SsvTree::sweep(const Vec3& a, const Vec3& w, double 
 
   // The surviving leaves, eight points at a time. Per lane: the best float value, the leaf
   // it came from, and the second best (to know whether the best alone can decide).
-  const Float8 ax8 = (Float8{} + ax), ay8 = (Float8{} + ay), az8 = (Float8{} + az);
-  const Float8 wx8 = (Float8{} + wx), wy8 = (Float8{} + wy), wz8 = (Float8{} + wz);
   const Float8 lowest = Float8{} - std::numeric_limits<float>::infinity();
   Float8 top = lowest, second = lowest, top_leaf = Float8{};
   static_assert(kLeafSize == 8, "a leaf is one vector of eight floats");

@@ -3,7 +3,7 @@
 // "which vertex is farthest from this line?" — η of Eq. 3, the quantity that DISP needs
 // (DISP² = 4 sin²(θ/2) η² + d², maximised at the vertex farthest from the screw axis).
 //
-// A 4-ary tree of point-swept spheres (centre c, radius ρ). For the line through a along
+// An 8-ary tree of point-swept spheres (centre c, radius ρ). For the line through a along
 // the unit vector ω, with a chosen ⊥ ω, write the squared distance of y as
 //     dist²(y) = ‖a‖² + D(y),   D(y) = ‖y‖² − (ω·y)² − 2 a·y,
 // which stays accurate when the line is far away (small rotations put the screw axis far
@@ -50,11 +50,12 @@ class SsvTree {
 
  private:
   static constexpr double kFarLine = 1e6;  // ‖a‖ / extent beyond which the scan decides
+  static constexpr int kFanout = 8;    // children per node, one 8-float vector
   static constexpr int kLeafSize = 8;  // points per leaf, one 8-float vector (padded with copies)
 
   struct alignas(32) Node {
-    float cx[4], cy[4], cz[4], cc[4], r[4];  // children's spheres; cc = ‖c‖²
-    std::int32_t child[4];                   // node index, or leaf index if leaf_children
+    float cx[kFanout], cy[kFanout], cz[kFanout], cc[kFanout], r[kFanout];  // children's spheres; cc = ‖c‖²
+    std::int32_t child[kFanout];  // node index, or leaf index if leaf_children
     std::int32_t leaf_children;              // 1: the children are leaves
   };
   struct alignas(32) Leaf {

@@ -250,3 +250,20 @@ TEST(DispMethods, NearTiesAroundTheAxisEqualBruteForce) {
   for (auto m : {DispMethod::Hull, DispMethod::Axis, DispMethod::Walk, DispMethod::Ssv})
     EXPECT_NEAR(model.disp(q0, q1, m).disp, disp_ref, 1e-12) << toString(m);
 }
+
+// Tree shapes at the capacity boundaries: with every point a hull vertex (points on an
+// ellipsoid), counts around 8 (a leaf), 64 (a node of leaves) and 512 (two levels).
+TEST(DispMethods, TreeSizesAtCapacityBoundariesEqualBruteForce) {
+  std::mt19937_64 rng(10);
+  std::normal_distribution<double> N;
+  for (int n : {1, 2, 7, 8, 9, 63, 64, 65, 511, 512, 513, 4097}) {
+    std::vector<Vec3> pts(static_cast<std::size_t>(n));
+    for (auto& p : pts) p = Vec3(N(rng), N(rng), N(rng)).normalized().cwiseProduct(Vec3(3, 1, 0.5));
+    RigidModel model(pts);
+    for (int i = 0; i < 300; ++i) {
+      const Pose q0 = randomPose(rng, 2), q1 = randomPose(rng, 2);
+      const double ref = dispBruteForce(pts, q0, q1).disp;
+      ASSERT_NEAR(model.disp(q0, q1, DispMethod::Ssv).disp, ref, 1e-12 * std::max(1.0, ref)) << n << " points, query " << i;
+    }
+  }
+}
