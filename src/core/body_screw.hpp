@@ -27,18 +27,20 @@ struct BodyScrew {
     const Mat3 R0t = q0.linear().transpose();
     Rb = R0t * q1.linear();
     tb = R0t * (q1.translation() - q0.translation()) + (Rb * centre - centre);
+    // The quaternion (w, v) of Rb up to scale: v ∥ axis, w/|v| = cot(θ/2), w ≥ 0. One square
+    // root and one division on the way to the axis (the query waits for it).
     Eigen::Quaterniond q(Rb);
-    if (q.w() < 0) q.coeffs() = -q.coeffs();
-    const double qn = q.norm();
-    const Vec3 v = q.vec() / qn;
-    const double s = v.norm(), c = q.w() / qn;  // sin(θ/2), cos(θ/2)
-    two_sin_half = 2.0 * s;
-    if (!(s > 0)) return;
-    axis_direction = v / s;
+    const double w = std::abs(q.w());
+    const Vec3 v = q.w() < 0 ? Vec3(-q.vec()) : Vec3(q.vec());
+    const double vv = v.squaredNorm();
+    two_sin_half = 2.0 * std::sqrt(vv / (vv + w * w));
+    if (!(vv > 0)) return;
+    const double inv_v = 1.0 / std::sqrt(vv);
+    axis_direction = v * inv_v;
     translation = axis_direction.dot(tb);
     const Vec3 t_perp = tb - translation * axis_direction;
-    axis_point = 0.5 * (t_perp + (c / s) * axis_direction.cross(t_perp));
-    usable_axis = axis_point.allFinite() && axis_point.norm() < 1e100;
+    axis_point = 0.5 * (t_perp + (w * inv_v) * axis_direction.cross(t_perp));
+    usable_axis = axis_point.allFinite() && axis_point.squaredNorm() < 1e200;
   }
 };
 
