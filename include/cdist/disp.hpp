@@ -84,8 +84,11 @@ class RigidModel {
   /// @param[in]  q0    the common start configuration
   /// @param[in]  q1    `count` end configurations
   /// @param[out] out   `count` results, out[i] for q1[i]
+  /// @param[in]  max_threads  0: batches of a few thousand queries or more are split over
+  ///             the hardware threads; 1: everything on the calling thread (e.g. inside a
+  ///             planner's own thread pool); n: at most n threads.
   void dispBatch(const Pose& q0, const Pose* q1, std::size_t count, DispResult* out,
-                 DispMethod method = DispMethod::Auto) const;
+                 DispMethod method = DispMethod::Auto, unsigned max_threads = 0) const;
 
   /// η: the largest distance of the model (body coordinates) to the line through `point`
   /// along `direction` (need not be unit; a zero direction means distance to the point).

@@ -173,13 +173,14 @@ DispResult RigidModel::disp(const Pose& q0, const Pose& q1, DispMethod method) c
 }
 
 void RigidModel::dispBatch(const Pose& q0, const Pose* q1, std::size_t count, DispResult* out,
-                           DispMethod method) const {
+                           DispMethod method, unsigned max_threads) const {
   auto range = [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) out[i] = disp(q0, q1[i], method);
   };
   // Large batches are split over the hardware threads (queries are const and independent);
   // below a few thousand queries starting threads would cost more than it saves.
-  const std::size_t threads = std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), count / 2048);
+  const unsigned available = max_threads > 0 ? max_threads : std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t threads = std::min<std::size_t>(available, count / 2048);
   if (threads <= 1) return range(0, count);
   std::vector<std::thread> workers;
   const std::size_t chunk = (count + threads - 1) / threads;

@@ -48,14 +48,16 @@ TEST(DispMethods, BatchEqualsSingleQueries) {
   std::vector<Pose> q1(10000);
   for (auto& q : q1) q = randomPose(rng, 2);
   std::vector<DispResult> out(q1.size());
-  for (auto m : {DispMethod::Ssv, DispMethod::Hull, DispMethod::Walk}) {
-    model.dispBatch(q0, q1.data(), q1.size(), out.data(), m);
-    for (std::size_t i = 0; i < q1.size(); ++i) {
-      const auto single = model.disp(q0, q1[i], m);
-      ASSERT_EQ(out[i].disp, single.disp) << toString(m) << " #" << i;
-      ASSERT_EQ(out[i].vertex, single.vertex) << toString(m) << " #" << i;
+  for (auto m : {DispMethod::Ssv, DispMethod::Hull, DispMethod::Walk})
+    for (unsigned threads : {0u, 1u, 3u}) {
+      std::fill(out.begin(), out.end(), DispResult{-1.0, 0});
+      model.dispBatch(q0, q1.data(), q1.size(), out.data(), m, threads);
+      for (std::size_t i = 0; i < q1.size(); ++i) {
+        const auto single = model.disp(q0, q1[i], m);
+        ASSERT_EQ(out[i].disp, single.disp) << toString(m) << " threads " << threads << " #" << i;
+        ASSERT_EQ(out[i].vertex, single.vertex) << toString(m) << " threads " << threads << " #" << i;
+      }
     }
-  }
 }
 
 // Edge poses: identical poses, pure translation, a quaternion and its negation, tiny angles,
