@@ -5,8 +5,7 @@
 // GCC's vector extensions lower these types to whatever the target has (SSE2 pairs in the
 // portable x86-64 build, scalar code elsewhere). CDIST_SIMD_CLONES adds a second version
 // for x86-64-v3 processors (AVX2, FMA; chosen by CPU features, not model, once at load
-// time), so a portable binary
-// still runs the wide version where the machine has it.
+// time), so a portable binary still runs the wide version where the machine has it.
 
 #include <cstdint>
 
@@ -32,7 +31,9 @@ template <> struct Unaligned<Double4> { typedef double type __attribute__((vecto
 
 }  // namespace cdist::detail
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+// A build that already targets AVX2 (e.g. -march=native) needs no clones; GCC 12 also stops
+// with an internal compiler error on these clones under -march=native with AVX-512.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__AVX2__)
 #define CDIST_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
 #else
 #define CDIST_SIMD_CLONES
