@@ -18,6 +18,9 @@ namespace {
 using robot::JointSegmentBound;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// A slab bound steps alone when it is at least this share of a real distance (tuned on
+// bench/robot: a turn on it costs a few µs, an exact distance tens).
+constexpr double kSlabShare = 0.2;
 
 // The closest pair seen so far (for the result's witness points).
 struct Witness {
@@ -47,6 +50,7 @@ struct Counters {
 struct Slab {
   double lower = -kInf;
   double upper = kInf;
+  Vec3 between = Vec3::Zero();  // from A's supporting vertex to B's: a better direction to try next
 };
 Slab slabGap(const Body& a, const Pose& qa, const Body& b, const Pose& qb, const Vec3& n) {
   const Vec3 na = qa.linear().transpose() * n, nb = qb.linear().transpose() * n;
@@ -62,6 +66,7 @@ Slab slabGap(const Body& a, const Pose& qa, const Body& b, const Pose& qb, const
   const double radii = a.inflation() + b.inflation();
   Slab out;
   out.lower = n.dot(pb) - n.dot(pa) - radii;
+  out.between = pb - pa;
   if (a.kind() != ShapeKind::Cylinder && b.kind() != ShapeKind::Cylinder) out.upper = (pb - pa).norm() - radii;
   return out;
 }
@@ -71,7 +76,8 @@ Slab slabGap(const Body& a, const Pose& qa, const Body& b, const Pose& qb, const
 // found so far: a pair safe until then can stop there). Each turn takes the cheapest lower
 // bound on the distance that serves: the bounding balls when they settle the pair for all
 // the rest, the separating slab along the last closest-point direction when it is at least
-// half the distance of the last closest points (carried along), otherwise the exact distance.
+// kSlabShare of a real distance (the last closest points, carried along), otherwise the exact
+// distance.
 LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const double* q0, const double* q1,
                 JointSegmentBound& bound, const RobotCcdOptions& options, double end, Counters& count,
                 Witness& closest) {
@@ -127,15 +133,20 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
       dir = qb * witness_b - qa * witness_a;
       upper = dir.norm();
     }
-    if (dir.norm() > 0) {
+    // Up to three directions: each next one joins the supporting vertices of the last (a
+    // step of a GJK-like descent); the best lower bound and the least upper bound count.
+    double slab_lower = -kInf;
+    for (int refine = 0; refine < 3 && dir.norm() > 0; ++refine) {
       const Slab slab = slabGap(body_a, qa, body_b, qb, dir / dir.norm());
       upper = std::min(upper, slab.upper);
-      const double slab_lower = slab.lower - margin;
-      if (slab_lower > delta && slab_lower >= 0.5 * upper) {
+      slab_lower = std::max(slab_lower, slab.lower - margin);
+      if (slab_lower > delta && slab_lower >= kSlabShare * upper) {
         exact = false;
         lower = std::max(lower, slab_lower);
         ++count.slab_checks;
+        break;
       }
+      dir = slab.between;
     }
     if (exact) {
       const Separation s = checker.separation(qa, qb);

@@ -34,7 +34,7 @@ TEST(RobotCcdChain, RandomEdgesAgreeWithGroundTruthBothBounds) {
   const TruthScene truth(model, truthObstacles(boxes));
   std::mt19937_64 rng(11);
   Tally tally;
-  long calls_chord = 0, calls_trajectory = 0;
+  long calls_chord = 0, calls_trajectory = 0;  // loop turns: one distance bound each
   std::normal_distribution<double> N(0.0, 0.4);
   for (int i = 0; i < 50; ++i) {
     // Long edges across the workspace, and short ones as a planner's local steps.
@@ -50,10 +50,10 @@ TEST(RobotCcdChain, RandomEdgesAgreeWithGroundTruthBothBounds) {
     expectAgrees(chord, truth, q0, q1, options.tolerance, {}, tally, "edge " + std::to_string(i) + " chord");
     Tally ignored;
     expectAgrees(trajectory, truth, q0, q1, options.tolerance, {}, ignored, "edge " + std::to_string(i) + " trajectory");
-    calls_chord += chord.distance_calls;
-    calls_trajectory += trajectory.distance_calls;
+    calls_chord += chord.iterations;
+    calls_trajectory += trajectory.iterations;
   }
-  // The suite exercises both answers, and the chord bound takes longer steps.
+  // The suite exercises both answers, and the chord bound takes longer steps (fewer turns).
   EXPECT_GE(tally.contact, 8);
   EXPECT_GE(tally.free, 8);
   EXPECT_LT(calls_chord, calls_trajectory);

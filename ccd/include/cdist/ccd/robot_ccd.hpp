@@ -25,12 +25,13 @@
 ///    the rest ≤ their gap − δ/2): the pair is settled — links far from the environment cost
 ///    no distance call at all;
 /// 2. the separating slab of the convex hulls along the direction of the last closest points
-///    (moved with the bodies) or of the balls' centres, when it exceeds δ and is at least half
-///    a real distance of two body points (the moved closest points, or the two supporting
-///    vertices) — so a step on it is at least about half as long as one on the exact distance;
+///    (moved with the bodies) or of the balls' centres, refined twice towards the supporting
+///    vertices, when it exceeds δ and is at least a fifth of a real distance of two body points
+///    (the moved closest points, or two supporting vertices): a turn on it costs a few µs, an
+///    exact distance tens, so several shorter steps are cheaper than one exact one;
 /// 3. the exact distance of the rigid layer (CcdChecker::separation) and its certified lower
 ///    bound; its closest points seed the next turn's slab.
-
+///
 /// Guarantees (the same as the rigid CcdChecker, ccd.hpp):
 /// - `Free` proves that no checked link touches any obstacle (or checked link) on [0, 1];
 /// - `Contact`: toc is never later than the true first contact, and at toc the reported link
