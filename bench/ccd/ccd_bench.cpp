@@ -129,8 +129,9 @@ struct Answer {
 const char* kMethods[] = {"displacement", "trajectory", "fcl_ca_obbrss", "fcl_ca_rss", "fcl_naive1000"};
 constexpr int kMethodCount = 5;
 constexpr int kRepeats = 3;
-// Scene placements. "mix": the obstacle close (two thirds: bounding balls from overlapping by
-// half their radii to 0.3 radii apart) or far (a third). "broadphase": the obstacle's bounding
+// Scene placements. "mix": the obstacle close (two thirds: the bounding balls overlap by up
+// to 43 % of the sum of their radii or are up to 3 % apart) or far (a third: 28–98 % of the
+// sum apart). "broadphase": the obstacle's bounding
 // ball one to two moving-body radii away from the moving body's — the pairs a swept-volume
 // broadphase hands to the narrow phase for a spinning body (its sweep reaches about η + |d|
 // from the axis), most of them free. Generated after the mix with their own random stream,
