@@ -245,125 +245,126 @@ int main(int argc, char** argv) {
   std::uniform_real_distribution<double> U(0.0, 1.0);
   std::vector<Row> rows;
   const auto t_all = std::chrono::steady_clock::now();
-  for (int placement = 0; placement < (broadphase ? 2 : 1); ++placement)
-  for (PairSetup& p : pairs) {
-    std::mt19937_64& rng = placement ? rng_broad : rng_mix;
-    if (!only_pair.empty() && p.name != only_pair) continue;
-    const auto t_pair = std::chrono::steady_clock::now();
-    for (std::size_t si = 0; si < speeds.size(); ++si) {
-      const int count = std::max(1, static_cast<int>(std::lround(scale * p.per_speed)));
-      for (int k = 0; k < count; ++k) {
-        // --- the scene: A's bounding centre at the origin, B around it, A on a screw -------------
-        truth::TruthScene ts;
-        ts.tolerance = tolerance;
-        ts.a = p.a->truth;
-        ts.b = p.b->truth;
-        Pose qa, qb;
-        truth::TruthMotion ma;
-        double theta = 0.0;
-        Vec3 axis_point, axis_dir;
-        double d = 0.0;
-        for (int attempt = 0;; ++attempt) {
-          const Eigen::Quaterniond ra = randomRotation(rng), rb = randomRotation(rng);
-          qa = Pose::Identity();
-          qa.linear() = ra.toRotationMatrix();
-          qa.translation() = -(ra * p.a->center);
-          const Vec3 u = randomUnit(rng);
-          // a third of the scenes far (bounding balls apart by up to their radii), the rest close
-          const bool far = U(rng) < 1.0 / 3.0;
-          const double gap = far ? 1.5 + 2.0 * U(rng) : -0.5 + 1.3 * U(rng);  // relative to the bounding radii
-          // broadphase: the balls' gap is 1 to 2 radii of A
-          // (drawn only there: the mix's random stream stays as it was)
-          const double broad_gap = placement ? p.a->radius * (1.0 + U(rng)) : 0.0;
-          qb = Pose::Identity();
-          if (p.b->slab) {  // slab normal toward A
-            const Eigen::Quaterniond to_u = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), u);
-            qb.linear() = (to_u * Eigen::AngleAxisd(2 * kPi * U(rng), Vec3::UnitZ())).toRotationMatrix();
-            qb.translation() = u * (placement ? p.a->radius + broad_gap + 0.5 * p.b->body->parameters().z()
-                                              : p.a->radius * (0.7 + 0.6 * gap));
-          } else {
-            qb.linear() = rb.toRotationMatrix();
-            qb.translation() = u * (placement ? p.a->radius + p.b->radius + broad_gap
-                                              : (p.a->radius + p.b->radius) * (0.75 + 0.35 * gap)) -
-                               rb * p.b->center;
-          }
-          theta = speeds[si].second * (1.0 - 0.04 * U(rng)) * (U(rng) < 0.5 ? -1.0 : 1.0);
-          axis_dir = randomUnit(rng);
-          axis_point = 0.4 * p.a->radius * Vec3(U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5) * 2.0;
-          d = p.a->radius * (1.6 * U(rng) - 0.8);
-          ts.a.pose = qa;
-          ts.b.pose = qb;
-          ts.a.motion = truth::screwMotion(axis_point, axis_dir, theta, d);
-          ts.b.motion = truth::staticMotion();
-          bool contact = false;
-          truth::separationAt(ts, 0.0, &contact);
-          if (!contact || attempt > 50) break;  // not in contact at τ = 0
-        }
-        Row row;
-        row.pair = p.name;
-        row.speed = static_cast<int>(si);
-        row.theta = theta;
-        row.placement = placement;
-        const auto t0 = std::chrono::steady_clock::now();
-        row.truth = truth::groundTruth(ts);
-        row.truth_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        row.cls = row.truth.collides ? "hit" : (row.truth.min_distance <= 0.1 * p.a->radius ? "free near" : "free far");
-
-        // --- cdist, both bounds ---------------------------------------------------------------------
-        const ccd::Motion cm_a = ccd::Motion::screw(qa, axis_point, axis_dir, theta, d);
-        const ccd::Motion cm_b = ccd::Motion::stationary(qb);
-        for (int m = 0; m < 2; ++m) {
-          ccd::CcdOptions o;
-          o.bound = m == 0 ? ccd::BoundKind::Displacement : ccd::BoundKind::Trajectory;
-          o.tolerance = tolerance;
-          o.max_iterations = 100000;
-          ccd::CcdResult r;
-          Answer& a = row.m[m];
-          a.seconds = 1e300;
-          for (int rep = 0; rep < kRepeats; ++rep) {  // the fastest of a few runs: the machine is shared
-            const auto q0 = std::chrono::steady_clock::now();
-            r = p.checker->query(cm_a, cm_b, o);
-            a.seconds = std::min(a.seconds, std::chrono::duration<double>(std::chrono::steady_clock::now() - q0).count());
-          }
-          a.run = true;
-          a.collides = r.collides;
-          a.toc = r.collides ? r.toc : 1.0;
-          a.distance_calls = r.distance_calls;
-          a.iterations = r.iterations;
-        }
-        // --- FCL, where it can express the motion (|θ| < π) -----------------------------------------
-        if (std::abs(theta) < kPi) {
-          const Pose qa1 = ts.a.motion.worldMotion(1.0) * qa;
-          for (int m = 2; m < kMethodCount; ++m) {
-            if (m < 4 && (!fcl_ca || placement > 0 || (!p.ca_all && k > 0))) continue;
-            const auto* ga = (m == 3 ? p.a->fcl_rss : p.a->fcl_obbrss).get();
-            const auto* gb = (m == 3 ? p.b->fcl_rss : p.b->fcl_obbrss).get();
-            // FCL 0.7's conservative advancement of a primitive against a mesh crashes (a null
-            // BV in ShapeMeshConservativeAdvancementTraversalNode); mesh-first order works.
-            const bool swap = p.a->body->kind() != ccd::ShapeKind::Mesh && p.b->body->kind() == ccd::ShapeKind::Mesh;
-            const FclMethod fm = m == 4 ? FclMethod::NaiveScrew : FclMethod::CaScrew;
-            const int budget = m == 4 ? 1000 : 10000;
-            cdist::bench::FclCcdAnswer f;
-            f.seconds = 1e300;
-            for (int rep = 0; rep < (m == 4 ? kRepeats : 1); ++rep) {
-              const auto g = swap ? cdist::bench::fclContinuous(gb, qb, qb, ga, qa, qa1, fm, budget, tolerance)
-                                  : cdist::bench::fclContinuous(ga, qa, qa1, gb, qb, qb, fm, budget, tolerance);
-              const double best = std::min(f.seconds, g.seconds);
-              f = g;
-              f.seconds = best;
+  for (int placement = 0; placement < (broadphase ? 2 : 1); ++placement) {
+    for (PairSetup& p : pairs) {
+      std::mt19937_64& rng = placement ? rng_broad : rng_mix;
+      if (!only_pair.empty() && p.name != only_pair) continue;
+      const auto t_pair = std::chrono::steady_clock::now();
+      for (std::size_t si = 0; si < speeds.size(); ++si) {
+        const int count = std::max(1, static_cast<int>(std::lround(scale * p.per_speed)));
+        for (int k = 0; k < count; ++k) {
+          // --- the scene: A's bounding centre at the origin, B around it, A on a screw -------------
+          truth::TruthScene ts;
+          ts.tolerance = tolerance;
+          ts.a = p.a->truth;
+          ts.b = p.b->truth;
+          Pose qa, qb;
+          truth::TruthMotion ma;
+          double theta = 0.0;
+          Vec3 axis_point, axis_dir;
+          double d = 0.0;
+          for (int attempt = 0;; ++attempt) {
+            const Eigen::Quaterniond ra = randomRotation(rng), rb = randomRotation(rng);
+            qa = Pose::Identity();
+            qa.linear() = ra.toRotationMatrix();
+            qa.translation() = -(ra * p.a->center);
+            const Vec3 u = randomUnit(rng);
+            // a third of the scenes far (bounding balls apart by up to their radii), the rest close
+            const bool far = U(rng) < 1.0 / 3.0;
+            const double gap = far ? 1.5 + 2.0 * U(rng) : -0.5 + 1.3 * U(rng);  // relative to the bounding radii
+            // broadphase: the balls' gap is 1 to 2 radii of A
+            // (drawn only there: the mix's random stream stays as it was)
+            const double broad_gap = placement ? p.a->radius * (1.0 + U(rng)) : 0.0;
+            qb = Pose::Identity();
+            if (p.b->slab) {  // slab normal toward A
+              const Eigen::Quaterniond to_u = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), u);
+              qb.linear() = (to_u * Eigen::AngleAxisd(2 * kPi * U(rng), Vec3::UnitZ())).toRotationMatrix();
+              qb.translation() = u * (placement ? p.a->radius + broad_gap + 0.5 * p.b->body->parameters().z()
+                                                : p.a->radius * (0.7 + 0.6 * gap));
+            } else {
+              qb.linear() = rb.toRotationMatrix();
+              qb.translation() = u * (placement ? p.a->radius + p.b->radius + broad_gap
+                                                : (p.a->radius + p.b->radius) * (0.75 + 0.35 * gap)) -
+                                 rb * p.b->center;
             }
-            Answer& a = row.m[m];
-            a.run = true;
-            a.collides = f.collides;
-            a.toc = f.toc;
-            a.seconds = f.seconds;
+            theta = speeds[si].second * (1.0 - 0.04 * U(rng)) * (U(rng) < 0.5 ? -1.0 : 1.0);
+            axis_dir = randomUnit(rng);
+            axis_point = 0.4 * p.a->radius * Vec3(U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5) * 2.0;
+            d = p.a->radius * (1.6 * U(rng) - 0.8);
+            ts.a.pose = qa;
+            ts.b.pose = qb;
+            ts.a.motion = truth::screwMotion(axis_point, axis_dir, theta, d);
+            ts.b.motion = truth::staticMotion();
+            bool contact = false;
+            truth::separationAt(ts, 0.0, &contact);
+            if (!contact || attempt > 50) break;  // not in contact at τ = 0
           }
+          Row row;
+          row.pair = p.name;
+          row.speed = static_cast<int>(si);
+          row.theta = theta;
+          row.placement = placement;
+          const auto t0 = std::chrono::steady_clock::now();
+          row.truth = truth::groundTruth(ts);
+          row.truth_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          row.cls = row.truth.collides ? "hit" : (row.truth.min_distance <= 0.1 * p.a->radius ? "free near" : "free far");
+
+          // --- cdist, both bounds ---------------------------------------------------------------------
+          const ccd::Motion cm_a = ccd::Motion::screw(qa, axis_point, axis_dir, theta, d);
+          const ccd::Motion cm_b = ccd::Motion::stationary(qb);
+          for (int m = 0; m < 2; ++m) {
+            ccd::CcdOptions o;
+            o.bound = m == 0 ? ccd::BoundKind::Displacement : ccd::BoundKind::Trajectory;
+            o.tolerance = tolerance;
+            o.max_iterations = 100000;
+            ccd::CcdResult r;
+            Answer& a = row.m[m];
+            a.seconds = 1e300;
+            for (int rep = 0; rep < kRepeats; ++rep) {  // the fastest of a few runs: the machine is shared
+              const auto q0 = std::chrono::steady_clock::now();
+              r = p.checker->query(cm_a, cm_b, o);
+              a.seconds = std::min(a.seconds, std::chrono::duration<double>(std::chrono::steady_clock::now() - q0).count());
+            }
+            a.run = true;
+            a.collides = r.collides;
+            a.toc = r.collides ? r.toc : 1.0;
+            a.distance_calls = r.distance_calls;
+            a.iterations = r.iterations;
+          }
+          // --- FCL, where it can express the motion (|θ| < π) -----------------------------------------
+          if (std::abs(theta) < kPi) {
+            const Pose qa1 = ts.a.motion.worldMotion(1.0) * qa;
+            for (int m = 2; m < kMethodCount; ++m) {
+              if (m < 4 && (!fcl_ca || placement > 0 || (!p.ca_all && k > 0))) continue;
+              const auto* ga = (m == 3 ? p.a->fcl_rss : p.a->fcl_obbrss).get();
+              const auto* gb = (m == 3 ? p.b->fcl_rss : p.b->fcl_obbrss).get();
+              // FCL 0.7's conservative advancement of a primitive against a mesh crashes (a null
+              // BV in ShapeMeshConservativeAdvancementTraversalNode); mesh-first order works.
+              const bool swap = p.a->body->kind() != ccd::ShapeKind::Mesh && p.b->body->kind() == ccd::ShapeKind::Mesh;
+              const FclMethod fm = m == 4 ? FclMethod::NaiveScrew : FclMethod::CaScrew;
+              const int budget = m == 4 ? 1000 : 10000;
+              cdist::bench::FclCcdAnswer f;
+              f.seconds = 1e300;
+              for (int rep = 0; rep < (m == 4 ? kRepeats : 1); ++rep) {
+                const auto g = swap ? cdist::bench::fclContinuous(gb, qb, qb, ga, qa, qa1, fm, budget, tolerance)
+                                    : cdist::bench::fclContinuous(ga, qa, qa1, gb, qb, qb, fm, budget, tolerance);
+                const double best = std::min(f.seconds, g.seconds);
+                f = g;
+                f.seconds = best;
+              }
+              Answer& a = row.m[m];
+              a.run = true;
+              a.collides = f.collides;
+              a.toc = f.toc;
+              a.seconds = f.seconds;
+            }
+          }
+          rows.push_back(std::move(row));
         }
-        rows.push_back(std::move(row));
       }
+      std::fprintf(stderr, "%-22s %4zu scenes so far, %.1f s for this pair\n", p.name.c_str(), rows.size(),
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t_pair).count());
     }
-    std::fprintf(stderr, "%-22s %4zu scenes so far, %.1f s for this pair\n", p.name.c_str(), rows.size(),
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t_pair).count());
   }
   const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();
 
@@ -397,54 +398,54 @@ int main(int argc, char** argv) {
               "# ratio: trajectory / displacement medians. FCL columns: scenes with |rotation| < pi only.\n\n");
   const char* classes[] = {"free far", "free near", "hit", "all"};
   for (int placement = 0; placement < (broadphase ? 2 : 1); ++placement) {
-  std::printf("\n### Placement: %s\n\n", kPlacements[placement]);
-  std::printf("| speed | class | n | disp evals | traj evals | evals ratio | disp full | traj full | full ratio | disp ms | traj ms | "
-              "disp 1-step | traj 1-step | disp missed/late | traj missed/late | FCL n | CA-OBBRSS ms | CA-OBBRSS missed/late | "
-              "CA-RSS missed/late | naive ms | naive missed/late |\n");
-  std::printf("|---|---|---:|---|---|---:|---|---|---:|---|---|---:|---:|---|---|---:|---:|---|---|---:|---|\n");
-  for (std::size_t si = 0; si <= speeds.size(); ++si)
-    for (const char* cls : classes) {
-      const bool all_speeds = si == speeds.size();
-      if (all_speeds && std::string(cls) != "all") continue;
-      std::vector<double> calls[2], evals[2], ms[2], fms[3];
-      int n = 0, one[2] = {0, 0}, miss[kMethodCount] = {0}, late[kMethodCount] = {0}, fn = 0;
-      for (const Row& r : rows) {
-        if (r.placement != placement) continue;
-        if (!all_speeds && r.speed != static_cast<int>(si)) continue;
-        if (std::string(cls) != "all" && r.cls != cls) continue;
-        ++n;
-        for (int m = 0; m < kMethodCount; ++m) {
-          const Answer& a = r.m[m];
-          if (!a.run) continue;
-          if (m < 2) {
-            calls[m].push_back(a.distance_calls);
-            evals[m].push_back(a.iterations);
-            ms[m].push_back(1e3 * a.seconds);
-            one[m] += a.iterations <= 1;
-          } else {
-            fms[m - 2].push_back(1e3 * a.seconds);
+    std::printf("\n### Placement: %s\n\n", kPlacements[placement]);
+    std::printf("| speed | class | n | disp evals | traj evals | evals ratio | disp full | traj full | full ratio | disp ms | traj ms | "
+                "disp 1-step | traj 1-step | disp missed/late | traj missed/late | FCL n | CA-OBBRSS ms | CA-OBBRSS missed/late | "
+                "CA-RSS missed/late | naive ms | naive missed/late |\n");
+    std::printf("|---|---|---:|---|---|---:|---|---|---:|---|---|---:|---:|---|---|---:|---:|---|---|---:|---|\n");
+    for (std::size_t si = 0; si <= speeds.size(); ++si)
+      for (const char* cls : classes) {
+        const bool all_speeds = si == speeds.size();
+        if (all_speeds && std::string(cls) != "all") continue;
+        std::vector<double> calls[2], evals[2], ms[2], fms[3];
+        int n = 0, one[2] = {0, 0}, miss[kMethodCount] = {0}, late[kMethodCount] = {0}, fn = 0;
+        for (const Row& r : rows) {
+          if (r.placement != placement) continue;
+          if (!all_speeds && r.speed != static_cast<int>(si)) continue;
+          if (std::string(cls) != "all" && r.cls != cls) continue;
+          ++n;
+          for (int m = 0; m < kMethodCount; ++m) {
+            const Answer& a = r.m[m];
+            if (!a.run) continue;
+            if (m < 2) {
+              calls[m].push_back(a.distance_calls);
+              evals[m].push_back(a.iterations);
+              ms[m].push_back(1e3 * a.seconds);
+              one[m] += a.iterations <= 1;
+            } else {
+              fms[m - 2].push_back(1e3 * a.seconds);
+            }
+            miss[m] += r.truth.collides && !a.collides;
+            late[m] += r.truth.collides && a.collides && a.toc > r.truth.toc_hi;
           }
-          miss[m] += r.truth.collides && !a.collides;
-          late[m] += r.truth.collides && a.collides && a.toc > r.truth.toc_hi;
+          fn += r.m[4].run;
         }
-        fn += r.m[4].run;
+        if (n == 0) continue;
+        const std::string sp = all_speeds ? "all" : speeds[si].first;
+        auto ratio = [](double t, double d) { return d > 0 ? t / d : (t > 0 ? INFINITY : 1.0); };
+        std::printf("| %s | %s | %d | %.0f / %.0f | %.0f / %.0f | %.2f | %.0f / %.0f | %.0f / %.0f | %.2f | %.3f / %.3f | %.3f / %.3f | %.0f%% | %.0f%% | %d / %d | %d / %d | %d | ",
+                    sp.c_str(), cls, n, quantile(evals[0], 0.5), quantile(evals[0], 0.9), quantile(evals[1], 0.5),
+                    quantile(evals[1], 0.9), ratio(quantile(evals[1], 0.5), quantile(evals[0], 0.5)),
+                    quantile(calls[0], 0.5), quantile(calls[0], 0.9), quantile(calls[1], 0.5),
+                    quantile(calls[1], 0.9), ratio(quantile(calls[1], 0.5), quantile(calls[0], 0.5)),
+                    quantile(ms[0], 0.5), quantile(ms[0], 0.9), quantile(ms[1], 0.5), quantile(ms[1], 0.9),
+                    100.0 * one[0] / n, 100.0 * one[1] / n, miss[0], late[0], miss[1], late[1], fn);
+        if (fn > 0)
+          std::printf("%.3g | %d / %d | %d / %d | %.3f | %d / %d |\n", quantile(fms[0], 0.5), miss[2], late[2], miss[3], late[3],
+                      quantile(fms[2], 0.5), miss[4], late[4]);
+        else
+          std::printf("– | – | – | – | – |\n");
       }
-      if (n == 0) continue;
-      const std::string sp = all_speeds ? "all" : speeds[si].first;
-      auto ratio = [](double t, double d) { return d > 0 ? t / d : (t > 0 ? INFINITY : 1.0); };
-      std::printf("| %s | %s | %d | %.0f / %.0f | %.0f / %.0f | %.2f | %.0f / %.0f | %.0f / %.0f | %.2f | %.3f / %.3f | %.3f / %.3f | %.0f%% | %.0f%% | %d / %d | %d / %d | %d | ",
-                  sp.c_str(), cls, n, quantile(evals[0], 0.5), quantile(evals[0], 0.9), quantile(evals[1], 0.5),
-                  quantile(evals[1], 0.9), ratio(quantile(evals[1], 0.5), quantile(evals[0], 0.5)),
-                  quantile(calls[0], 0.5), quantile(calls[0], 0.9), quantile(calls[1], 0.5),
-                  quantile(calls[1], 0.9), ratio(quantile(calls[1], 0.5), quantile(calls[0], 0.5)),
-                  quantile(ms[0], 0.5), quantile(ms[0], 0.9), quantile(ms[1], 0.5), quantile(ms[1], 0.9),
-                  100.0 * one[0] / n, 100.0 * one[1] / n, miss[0], late[0], miss[1], late[1], fn);
-      if (fn > 0)
-        std::printf("%.3g | %d / %d | %d / %d | %.3f | %d / %d |\n", quantile(fms[0], 0.5), miss[2], late[2], miss[3], late[3],
-                    quantile(fms[2], 0.5), miss[4], late[4]);
-      else
-        std::printf("– | – | – | – | – |\n");
-    }
   }
 
   // --- targets --------------------------------------------------------------------------------------------
@@ -486,19 +487,20 @@ int main(int argc, char** argv) {
     std::printf("- %s tocs on the %zu hits: earlier than the truth's lower bracket by median %.2g, at most %.2g\n",
                 kMethods[m], early.size(), quantile(early, 0.5), early.empty() ? 0.0 : *std::max_element(early.begin(), early.end()));
   }
-  for (placement_now = 0; placement_now < (broadphase ? 2 : 1); ++placement_now)
-  for (int full = 0; full < 2; ++full) {
-    const char* what = full ? "full distance calls" : "distance evaluations";
-    const double c_pi_d = medianCalls(0, rot_ge_pi, full), c_pi_t = medianCalls(1, rot_ge_pi, full);
-    const double c_4_d = medianCalls(0, free_ge_4pi, full), c_4_t = medianCalls(1, free_ge_4pi, full);
-    std::printf("- [%s] median %s, rotation >= pi: displacement %.0f, trajectory %.0f: ratio %s (target >= 2); "
-                "means %.2f / %.2f\n",
-                kPlacements[placement_now], what, c_pi_d, c_pi_t, ratioText(c_pi_t, c_pi_d).c_str(),
-                meanCalls(0, rot_ge_pi, full), meanCalls(1, rot_ge_pi, full));
-    std::printf("- [%s] median %s, free and rotation >= 4pi: displacement %.0f, trajectory %.0f: ratio %s (target >= 5); "
-                "means %.2f / %.2f\n",
-                kPlacements[placement_now], what, c_4_d, c_4_t, ratioText(c_4_t, c_4_d).c_str(),
-                meanCalls(0, free_ge_4pi, full), meanCalls(1, free_ge_4pi, full));
+  for (placement_now = 0; placement_now < (broadphase ? 2 : 1); ++placement_now) {
+    for (int full = 0; full < 2; ++full) {
+      const char* what = full ? "full distance calls" : "distance evaluations";
+      const double c_pi_d = medianCalls(0, rot_ge_pi, full), c_pi_t = medianCalls(1, rot_ge_pi, full);
+      const double c_4_d = medianCalls(0, free_ge_4pi, full), c_4_t = medianCalls(1, free_ge_4pi, full);
+      std::printf("- [%s] median %s, rotation >= pi: displacement %.0f, trajectory %.0f: ratio %s (target >= 2); "
+                  "means %.2f / %.2f\n",
+                  kPlacements[placement_now], what, c_pi_d, c_pi_t, ratioText(c_pi_t, c_pi_d).c_str(),
+                  meanCalls(0, rot_ge_pi, full), meanCalls(1, rot_ge_pi, full));
+      std::printf("- [%s] median %s, free and rotation >= 4pi: displacement %.0f, trajectory %.0f: ratio %s (target >= 5); "
+                  "means %.2f / %.2f\n",
+                  kPlacements[placement_now], what, c_4_d, c_4_t, ratioText(c_4_t, c_4_d).c_str(),
+                  meanCalls(0, free_ge_4pi, full), meanCalls(1, free_ge_4pi, full));
+    }
   }
   std::printf("\n| pair | FCL scenes | disp ms med | naive1000 ms med | naive/disp | CA-OBBRSS ms med | CA/disp | 1 BVH distance ms (truth avg) | disp med / distance call |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");

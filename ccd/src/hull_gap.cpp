@@ -129,9 +129,10 @@ bool closestInTetrahedron(Vec3* w, int* ia, int* ib, double* weight, int& n, Vec
 // Johnson's sub-algorithm by exhaustion: the point of the convex hull of w[0..n) (n ≤ 4)
 // closest to the origin; keeps in w only the vertices of the sub-simplex realising it.
 // Returns false if the origin is inside the tetrahedron (the hulls overlap).
-// `with_last`: only sub-simplices that contain the newest vertex w[n − 1] are tried first
-// (GJK's theory: after a support point that makes progress, the closest sub-simplex contains
-// it), all of them if none qualifies. Any answer is a point of the hull of w — a valid upper
+// `with_last`: only sub-simplices that contain the newest vertex w[n − 1] are tried (GJK's
+// theory: after a support point that makes progress, the closest sub-simplex contains it).
+// Segments, triangles and tetrahedra go to the Voronoi-region solvers first; this search is
+// left for the (nearly) flat ones. Any answer is a point of the hull of w — a valid upper
 // bound —, so this only changes which iterate GJK takes, never the certified bound.
 bool closestInSimplex(Vec3* w, int* ia, int* ib, double* weight, int& n, Vec3& v, bool with_last = false) {
   if (n <= 3 && closestInSmallSimplex(w, ia, ib, weight, n, v)) return true;
@@ -143,10 +144,9 @@ bool closestInSimplex(Vec3* w, int* ia, int* ib, double* weight, int& n, Vec3& v
   int best_mask = 0;
   Vec3 best_point = Vec3::Zero();
   double best_weights[4] = {1, 0, 0, 0};
-  const int last = 1 << (n - 1);
-  for (int pass = with_last ? 0 : 1; pass < 2 && best_mask == 0; ++pass)
+  const int required = with_last ? 1 << (n - 1) : 0;  // ({w[n − 1]} alone always qualifies)
   for (int mask = 1; mask < (1 << n); ++mask) {
-    if (pass == 0 && !(mask & last)) continue;
+    if ((mask & required) != required) continue;
     int idx[4], k = 0;
     for (int i = 0; i < n; ++i)
       if (mask & (1 << i)) idx[k++] = i;
