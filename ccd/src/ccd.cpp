@@ -156,10 +156,13 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
       hullWitness();
       break;
     }
-    // Use it alone when it is at least half of a real distance, that of the support vertex
-    // of one body to the other body (or when it is the distance, see hull_is_distance).
+    // The step the slab alone allows (0 when it does not separate by more than δ/2).
+    const double hull_step = hull_lower > 0.5 * delta ? slabStep(hull.direction, hull_lower, remaining) : 0.0;
+    // Use it alone when it settles the rest of the interval (free, whatever the exact distance
+    // would say), when it is at least half of a real distance — that of the support vertex of
+    // one body to the other body —, or when it is the distance (see hull_is_distance).
     // Only above δ: every step then has a budget ≥ δ/2, so the loop cannot stall short of δ.
-    bool use_hull = hull_lower > delta && hull_is_distance;
+    bool use_hull = hull_lower > delta && (hull_is_distance || hull_step >= remaining);
     if (hull_lower > delta && !use_hull) {
       // (A cylinder's support vertices are corners of its circumscribed prism, not its points.)
       double upper = std::numeric_limits<double>::infinity();
@@ -168,8 +171,6 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
         upper = std::min(upper, detail::pointToBody(ia, qa, hull.point_b) - ib.inflation);
       use_hull = hull_lower >= 0.5 * upper;
     }
-    // The step the slab alone allows (0 when it does not separate by more than δ/2).
-    const double hull_step = hull_lower > 0.5 * delta ? slabStep(hull.direction, hull_lower, remaining) : 0.0;
     if (use_hull) {
       if (hull_len - inflation < best_distance) {
         best_distance = hull_len - inflation;
