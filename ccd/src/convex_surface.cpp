@@ -39,9 +39,9 @@ bool coversHullBoundary(const Mesh& mesh, const ConvexHull& hull) {
       if (i == j) return false;
       if (++edges[key(i, j)] > 1) return false;
     }
-  for (const auto& [e, count] : edges) {
-    (void)count;
-    if (edges.find((e << 32) | (e >> 32)) == edges.end()) return false;
+  for (const auto& entry : edges) {
+    const std::uint64_t e = entry.first;
+    if (edges.find((e << 32) | (e >> 32)) == edges.end()) return false;  // (j, i) of (i, j)
   }
   // Hull facets around each hull vertex.
   std::vector<std::vector<std::uint32_t>> facets_at(hull.vertices.size());
