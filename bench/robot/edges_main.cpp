@@ -4,11 +4,13 @@
 // trajectory-length bound) against the discrete checker planners use (FCL collision tests at
 // 1 % and 0.1 % of the edge), on the puma560 (arm), irb2400 and ur5 of ../shared/meshes.
 //
-// Usage: cdist_bench_edges [--edges N] [--seed S] [--csv FILE]
-// Edges: random joint vectors within 0.8 of each joint's limits, both ends collision-free,
-// half of them long (two independent samples) and half short (q0 + N(0, 0.5) per joint),
-// among four boxes scaled to the arm's reach (one a thin plate). Every method runs once per
-// edge; times are per edge (median, p90). A missed collision is an edge on which the ground
+// Usage: cdist_bench_edges [--edges N] [--grazing N] [--seed S] [--csv FILE]
+// Random edges: random joint vectors within 0.8 of each joint's limits, both ends
+// collision-free, half of them long (two independent samples) and half short (q0 + N(0, 0.5)
+// per joint), among four boxes scaled to the arm's reach (one a thin plate). Grazing edges: a
+// fast sweep of the first joint past a 1 mm cube that overlaps the tip link by 0.05–0.5 mm
+// mid-edge (a wire, a sharp edge). Every method runs once per edge, in an order that rotates
+// from edge to edge; times are per edge (median, p90). A missed collision is an edge on which the ground
 // truth (tests/robot_ccd/robot_truth.hpp: FCL distances, Lipschitz-certified bisection) finds
 // the robot within 1e-5 of an obstacle and the method answers "free".
 // Output: a human table on stdout and, with --csv, one CSV row per (model, method).
@@ -152,8 +154,54 @@ struct Row {
   std::vector<Method> methods;
 };
 
-Row run(const ModelSpec& spec, const std::string& path, int edges, std::uint64_t seed) {
-  const robot::RobotModel model = robot::loadUrdf(path);
+Row emptyRow(const std::string& label) {
+  Row row;
+  row.label = label;
+  row.methods.resize(4);
+  row.methods[0].name = "ours (displacement bound)";
+  row.methods[1].name = "ours (trajectory bound)";
+  row.methods[2].name = "discrete 1 % (101 samples)";
+  row.methods[3].name = "discrete 0.1 % (1001 samples)";
+  return row;
+}
+
+// Runs the four methods on one edge and adds their outcomes to the row. The order of the
+// methods rotates from edge to edge, so that none always runs first (on cold caches).
+void measure(Row& row, const ccd::RobotCcd& ccd, const TruthScene& truth, const std::vector<double>& q0,
+             const std::vector<double>& q1) {
+  using Clock = std::chrono::steady_clock;
+  DiscreteChecker discrete(ccd);
+  auto ws = ccd.makeWorkspace();
+  ++row.edges;
+  const bool touches = truth.firstTouch(q0, q1, kTolerance / 10).touches;
+  row.truth_contacts += touches;
+  for (int turn = 0; turn < 4; ++turn) {
+    const int m = (turn + row.edges) % 4;
+    Method& method = row.methods[m];
+    bool hit = false;
+    const auto start = Clock::now();
+    if (m < 2) {
+      ccd::RobotCcdOptions options;
+      options.tolerance = kTolerance;
+      options.bound = m == 0 ? robot::BoundForm::Chord : robot::BoundForm::Trajectory;
+      options.check_limits = false;  // the short edges may leave the limits a little
+      const auto r = ccd.query(q0.data(), q1.data(), ws, options);
+      hit = r.collides;
+      method.distance_calls += r.distance_calls;
+      method.iterations += r.iterations;
+      method.slab_checks += r.slab_checks;
+      method.ball_checks += r.ball_checks;
+    } else {
+      hit = discrete.collides(q0, q1, m == 2 ? 100 : 1000);
+    }
+    method.seconds.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+    method.collides += hit;
+    method.missed += touches && !hit;
+  }
+}
+
+// Random edges among the obstacle set.
+Row runRandom(const ModelSpec& spec, const robot::RobotModel& model, int edges, std::uint64_t seed) {
   const double R = reach(model);
   std::vector<ccd::Obstacle> obstacles;
   std::vector<TruthObstacle> truth_obstacles;
@@ -163,19 +211,9 @@ Row run(const ModelSpec& spec, const std::string& path, int edges, std::uint64_t
   }
   const ccd::RobotCcd ccd(model, obstacles);
   const TruthScene truth(model, truth_obstacles);
-  DiscreteChecker discrete(ccd);
-  auto ws = ccd.makeWorkspace();
-
-  Row row;
-  row.label = spec.label;
-  row.methods.resize(4);
-  row.methods[0].name = "ours (displacement bound)";
-  row.methods[1].name = "ours (trajectory bound)";
-  row.methods[2].name = "discrete 1 % (101 samples)";
-  row.methods[3].name = "discrete 0.1 % (1001 samples)";
+  Row row = emptyRow(spec.label);
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> N(0.0, 0.5);
-  using Clock = std::chrono::steady_clock;
   while (row.edges < edges) {
     const auto q0 = randomWithinLimits(model, rng, 0.8);
     auto q1 = randomWithinLimits(model, rng, 0.8);
@@ -184,88 +222,116 @@ Row run(const ModelSpec& spec, const std::string& path, int edges, std::uint64_t
     }
     // A planner's edge joins two free configurations.
     if (truth.collides(q0) || truth.collides(q1)) continue;
-    ++row.edges;
-    const bool touches = truth.firstTouch(q0, q1, kTolerance / 10).touches;
-    row.truth_contacts += touches;
-    for (int m = 0; m < 4; ++m) {
-      Method& method = row.methods[m];
-      bool hit = false;
-      const auto start = Clock::now();
-      if (m < 2) {
-        ccd::RobotCcdOptions options;
-        options.tolerance = kTolerance;
-        options.bound = m == 0 ? robot::BoundForm::Chord : robot::BoundForm::Trajectory;
-        const auto r = ccd.query(q0.data(), q1.data(), ws, options);
-        hit = r.collides;
-        method.distance_calls += r.distance_calls;
-        method.iterations += r.iterations;
-        method.slab_checks += r.slab_checks;
-        method.ball_checks += r.ball_checks;
-      } else {
-        hit = discrete.collides(q0, q1, m == 2 ? 100 : 1000);
-      }
-      method.seconds.push_back(std::chrono::duration<double>(Clock::now() - start).count());
-      method.collides += hit;
-      method.missed += touches && !hit;
-    }
+    measure(row, ccd, truth, q0, q1);
   }
   return row;
+}
+
+// Grazing edges: the first joint sweeps 2.5 rad (the others random, fixed), and a 1 mm cube
+// (a wire, a sharp edge) overlaps the tip link by 0.05–0.5 mm at a random time in
+// [0.45, 0.55], across the link's motion — the contacts a discrete checker can step over.
+Row runGrazing(const ModelSpec& spec, const robot::RobotModel& model, int edges, std::uint64_t seed) {
+  int tip = -1;
+  for (std::size_t k = 0; k < model.links().size(); ++k)
+    if (!model.links()[k].points.empty()) tip = int(k);
+  Row row = emptyRow(spec.label);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> U(0, 1);
+  const double side = 1e-3;
+  while (row.edges < edges) {
+    auto q0 = randomWithinLimits(model, rng, 0.5), q1 = q0;
+    q0[0] = -1.25;
+    q1[0] = 1.25;
+    const double tm = 0.45 + 0.1 * U(rng), depth = 5e-5 + 4.5e-4 * U(rng);
+    std::vector<double> qm(q0.size()), qa(q0.size());
+    for (std::size_t i = 0; i < qm.size(); ++i)
+      qm[i] = q0[i] + tm * (q1[i] - q0[i]), qa[i] = q0[i] + (tm + 1e-4) * (q1[i] - q0[i]);
+    const auto poses = model.forwardKinematics(qm), ahead = model.forwardKinematics(qa);
+    const auto& points = model.links()[tip].points;
+    Vec3 v = Vec3::Zero();
+    for (const auto& p : points)
+      if ((ahead[tip] * p - poses[tip] * p).norm() > v.norm()) v = ahead[tip] * p - poses[tip] * p;
+    const Vec3 u = v.cross(Vec3::UnitZ()).normalized(), w = v.cross(u).normalized();
+    const Vec3 dirs[4] = {u, -u, w, -w};
+    const Vec3 n = dirs[rng() % 4];
+    Vec3 extreme = poses[tip] * points[0];
+    for (const auto& p : points)
+      if (n.dot(poses[tip] * p) > n.dot(extreme)) extreme = poses[tip] * p;
+    const Pose cube = at(extreme + n * (0.5 * side - depth));
+    const ccd::RobotCcd ccd(model, {{ccd::Body::box(Vec3::Constant(side)), cube, "cube"}});
+    const TruthScene truth(model, {{robot_ccd_test::boxMesh(Vec3::Constant(side)), cube}});
+    if (truth.collides(q0) || truth.collides(q1)) continue;
+    measure(row, ccd, truth, q0, q1);
+  }
+  return row;
+}
+
+void printTable(const std::string& title, const std::vector<Row>& rows, std::ostringstream& csv, const std::string& set) {
+  std::cout << title << "\n\n"
+               "| model | method | median | p90 | edges reported colliding | missed (truth collides, method says free) | distance calls per edge | loop turns per edge | slab steps per edge | pairs settled by balls per edge |\n"
+               "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const auto& r : rows) {
+    for (const auto& m : r.methods) {
+      const bool ours = m.name.rfind("ours", 0) == 0;
+      auto per = [&](long v) { return ours ? fmt(double(v) / r.edges, 1) : std::string("—"); };
+      std::cout << "| " << r.label << " | " << m.name << " | " << fmt(1e6 * percentile(m.seconds, 0.5)) << " | "
+                << fmt(1e6 * percentile(m.seconds, 0.9)) << " | " << m.collides << " | " << m.missed << " of "
+                << r.truth_contacts << " | " << per(m.distance_calls) << " | " << per(m.iterations) << " | "
+                << per(m.slab_checks) << " | " << per(m.ball_checks) << " |\n";
+      csv << set << ",\"" << r.label << "\",\"" << m.name << "\"," << r.edges << ',' << r.truth_contacts << ','
+          << 1e6 * percentile(m.seconds, 0.5) << ',' << 1e6 * percentile(m.seconds, 0.9) << ',' << m.collides << ','
+          << m.missed << ',' << (ours ? double(m.distance_calls) / r.edges : 0.0) << ','
+          << (ours ? double(m.iterations) / r.edges : 0.0) << ',' << (ours ? double(m.slab_checks) / r.edges : 0.0)
+          << ',' << (ours ? double(m.ball_checks) / r.edges : 0.0) << '\n';
+    }
+  }
+  std::cout << "\nRatios (same run): trajectory / displacement bound for distance calls and for loop turns; "
+               "median time per edge 0.1 % discrete / ours (displacement)\n";
+  for (const auto& r : rows)
+    std::cout << "  " << r.label << ": "
+              << fmt(double(r.methods[1].distance_calls) / std::max(1L, r.methods[0].distance_calls), 3) << ", "
+              << fmt(double(r.methods[1].iterations) / std::max(1L, r.methods[0].iterations), 3) << ", "
+              << fmt(percentile(r.methods[3].seconds, 0.5) / percentile(r.methods[0].seconds, 0.5), 2) << "\n";
+  std::cout << "\n";
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  int edges = 200;
+  int edges = 200, grazing = 40;
   std::uint64_t seed = 2024;
   std::string csv_path;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--edges" && i + 1 < argc) edges = std::max(2, std::atoi(argv[++i]));
+    else if (a == "--grazing" && i + 1 < argc) grazing = std::max(2, std::atoi(argv[++i]));
     else if (a == "--seed" && i + 1 < argc) seed = std::strtoull(argv[++i], nullptr, 10);
     else if (a == "--csv" && i + 1 < argc) csv_path = argv[++i];
     else {
-      std::cerr << "usage: cdist_bench_edges [--edges N] [--seed S] [--csv FILE]\n";
+      std::cerr << "usage: cdist_bench_edges [--edges N] [--grazing N] [--seed S] [--csv FILE]\n";
       return a == "--help" ? 0 : 2;
     }
   }
-  std::vector<Row> rows;
+  std::vector<Row> random_rows, grazing_rows;
   for (const auto& spec : kModels) {
     const std::string path = cdist::testing::findRealMesh(spec.urdf);
     if (path.empty()) {
       std::cerr << "skipping " << spec.label << ": " << cdist::testing::missingMeshMessage(spec.urdf) << "\n";
       continue;
     }
-    rows.push_back(run(spec, path, edges, seed));
+    const robot::RobotModel model = robot::loadUrdf(path);
+    random_rows.push_back(runRandom(spec, model, edges, seed));
+    grazing_rows.push_back(runGrazing(spec, model, grazing, seed + 1));
   }
-  std::cout << "Edge validation: " << edges << " random edges per model (seed " << seed
-            << "), both ends free; times per edge in µs\n\n"
-               "| model | method | median | p90 | edges reported colliding | missed (truth collides, method says free) | distance calls per edge | loop turns per edge | slab steps per edge | pairs settled by balls per edge |\n"
-               "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   std::ostringstream csv;
-  csv << "model,method,edges,truth_contacts,us_median,us_p90,reported_colliding,missed,distance_calls_per_edge,"
+  csv << "set,model,method,edges,truth_contacts,us_median,us_p90,reported_colliding,missed,distance_calls_per_edge,"
          "loop_turns_per_edge,slab_steps_per_edge,ball_settled_per_edge\n";
-  for (const auto& r : rows) {
-    for (const auto& m : r.methods) {
-      const bool ours = m.name.rfind("ours", 0) == 0;
-      std::cout << "| " << r.label << " | " << m.name << " | " << fmt(1e6 * percentile(m.seconds, 0.5)) << " | "
-                << fmt(1e6 * percentile(m.seconds, 0.9)) << " | " << m.collides << " | " << m.missed << " of "
-                << r.truth_contacts << " | " << (ours ? fmt(double(m.distance_calls) / r.edges, 1) : "—") << " | "
-                << (ours ? fmt(double(m.iterations) / r.edges, 1) : "—") << " | "
-                << (ours ? fmt(double(m.slab_checks) / r.edges, 1) : "—") << " | "
-                << (ours ? fmt(double(m.ball_checks) / r.edges, 1) : "—") << " |\n";
-      csv << '"' << r.label << "\",\"" << m.name << "\"," << r.edges << ',' << r.truth_contacts << ','
-          << 1e6 * percentile(m.seconds, 0.5) << ',' << 1e6 * percentile(m.seconds, 0.9) << ',' << m.collides << ','
-          << m.missed << ',' << (ours ? double(m.distance_calls) / r.edges : 0.0) << ','
-          << (ours ? double(m.iterations) / r.edges : 0.0) << ',' << (ours ? double(m.slab_checks) / r.edges : 0.0) << ','
-          << (ours ? double(m.ball_checks) / r.edges : 0.0) << '\n';
-    }
-  }
-  std::cout << "\nRatios (same run): distance calls trajectory / displacement bound; time per edge (median) "
-               "0.1 % discrete / ours (displacement)\n";
-  for (const auto& r : rows)
-    std::cout << "  " << r.label << ": "
-              << fmt(double(r.methods[1].distance_calls) / std::max(1L, r.methods[0].distance_calls), 3) << ", "
-              << fmt(percentile(r.methods[3].seconds, 0.5) / percentile(r.methods[0].seconds, 0.5), 2) << "\n";
+  printTable("Random edges: " + std::to_string(edges) + " per model (seed " + std::to_string(seed) +
+                 "), both ends free, among four boxes scaled to the reach; times per edge in µs",
+             random_rows, csv, "random");
+  printTable("Grazing edges: " + std::to_string(grazing) + " per model (seed " + std::to_string(seed + 1) +
+                 "), a 1 mm cube overlapping the tip link by 0.05-0.5 mm mid-sweep; times per edge in µs",
+             grazing_rows, csv, "grazing");
   if (!csv_path.empty()) {
     std::ofstream out(csv_path);
     out << csv.str();

@@ -137,21 +137,47 @@ double JointSegmentBound::bound(int link, double delta, BoundForm form) const {
 }
 
 double JointSegmentBound::largestStep(int link, double budget, BoundForm form, double max_delta) const {
-  if (!(max_delta > 0) || !(budget >= 0)) return 0;
-  if (bound(link, max_delta, form) <= budget) return max_delta;
-  double lo = 0, hi = max_delta;  // bound(lo) ≤ budget < bound(hi)
-  while (hi - lo > 1e-12 * max_delta) {
-    const double mid = 0.5 * (lo + hi);
-    (bound(link, mid, form) <= budget ? lo : hi) = mid;
-  }
-  return lo;
+  return largestStep(link, -1, budget, form, max_delta);
 }
 
 double JointSegmentBound::largestStep(int link_a, int link_b, double budget, BoundForm form, double max_delta) const {
-  if (link_b < 0) return largestStep(link_a, budget, form, max_delta);
   if (!(max_delta > 0) || !(budget >= 0)) return 0;
-  const auto sum = [&](double d) { return bound(link_a, d, form) + bound(link_b, d, form); };
+  const auto sum = [&](double d) { return bound(link_a, d, form) + (link_b >= 0 ? bound(link_b, d, form) : 0.0); };
   if (sum(max_delta) <= budget) return max_delta;
+  // Without floating joints every term is concave in Δ (linear, or a chord 2 sin(min(Δr, π)/2) η),
+  // so Newton's method started below the root stays below it (the tangent lies above the
+  // curve) and climbs to it: a few evaluations instead of bisection's forty. The start is the
+  // root of the linear trajectory form, which is never above the chord form's root.
+  bool concave = true;
+  double slope = 0;  // d bound / dΔ at Δ = 0 (the trajectory form's constant slope)
+  for (int k : {link_a, link_b}) {
+    if (k < 0) continue;
+    for (const Term& term : terms_[k]) {
+      concave = concave && !term.floating;
+      slope += term.translation_rate + term.rotation_rate * term.eta;
+    }
+  }
+  if (concave && slope > 0) {
+    double lo = std::min(max_delta, budget / slope);
+    while (lo > 0 && sum(lo) > budget) lo *= 1 - 1e-12;  // rounding: back off to a step that holds
+    if (form == BoundForm::Trajectory) return lo;
+    for (int iteration = 0; iteration < 30; ++iteration) {
+      double value = 0, derivative = 0;
+      for (int k : {link_a, link_b}) {
+        if (k < 0) continue;
+        for (const Term& term : terms_[k]) {
+          const double angle = lo * term.rotation_rate;
+          value += lo * term.translation_rate + chordOfAngle(angle) * term.eta;
+          derivative += term.translation_rate + (angle < kPi ? term.rotation_rate * term.eta * std::cos(0.5 * angle) : 0.0);
+        }
+      }
+      if (!(derivative > 0) || !(budget > value)) break;
+      const double next = std::min(max_delta, lo + (budget - value) / derivative);
+      if (!(next > lo * (1 + 1e-12)) || sum(next) > budget) break;
+      lo = next;
+    }
+    return lo;
+  }
   double lo = 0, hi = max_delta;  // sum(lo) ≤ budget < sum(hi)
   while (hi - lo > 1e-12 * max_delta) {
     const double mid = 0.5 * (lo + hi);

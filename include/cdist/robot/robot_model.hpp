@@ -23,7 +23,7 @@ namespace cdist::robot {
 /// The kinds of joint of URDF.
 enum class JointType {
   Fixed,       ///< no motion
-  Revolute,    ///< rotation about the axis (limited range in URDF; limits are not enforced)
+  Revolute,    ///< rotation about the axis (limited range in URDF: FK and DISP ignore the limits, robot CCD checks them)
   Continuous,  ///< rotation about the axis, unlimited
   Prismatic,   ///< translation along the axis
   Floating,    ///< free rigid motion: 7 values x y z qw qx qy qz
