@@ -161,20 +161,29 @@ double JointSegmentBound::largestStep(int link_a, int link_b, double budget, Bou
     double lo = std::min(max_delta, budget / slope);
     while (lo > 0 && sum(lo) > budget) lo *= 1 - 1e-12;  // rounding: back off to a step that holds
     if (form == BoundForm::Trajectory) return lo;
-    for (int iteration = 0; iteration < 30; ++iteration) {
-      double value = 0, derivative = 0;
+    // The bound and its derivative at Δ (the chord terms' derivative is r η cos(Δr/2) before
+    // they saturate at Δr = π, 0 after).
+    const auto evaluate = [&](double d, double& value, double& derivative) {
+      value = 0, derivative = 0;
       for (int k : {link_a, link_b}) {
         if (k < 0) continue;
         for (const Term& term : terms_[k]) {
-          const double angle = lo * term.rotation_rate;
-          value += lo * term.translation_rate + chordOfAngle(angle) * term.eta;
+          const double angle = d * term.rotation_rate;
+          value += d * term.translation_rate + chordOfAngle(angle) * term.eta;
           derivative += term.translation_rate + (angle < kPi ? term.rotation_rate * term.eta * std::cos(0.5 * angle) : 0.0);
         }
       }
+    };
+    double value, derivative;
+    evaluate(lo, value, derivative);
+    for (int iteration = 0; iteration < 8; ++iteration) {
       if (!(derivative > 0) || !(budget > value)) break;
       const double next = std::min(max_delta, lo + (budget - value) / derivative);
-      if (!(next > lo * (1 + 1e-12)) || sum(next) > budget) break;
-      lo = next;
+      if (!(next > lo * (1 + 1e-9))) break;  // converged (to well within what a step needs)
+      double next_value, next_derivative;
+      evaluate(next, next_value, next_derivative);
+      if (next_value > budget) break;  // rounding at the root: keep the last step that holds
+      lo = next, value = next_value, derivative = next_derivative;
     }
     return lo;
   }
