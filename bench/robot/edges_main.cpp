@@ -131,7 +131,7 @@ class DiscreteChecker {
 struct Method {
   std::string name;
   std::vector<double> seconds;  // per edge
-  int collides = 0, missed = 0;
+  int collides = 0, missed = 0, unresolved = 0;
   long distance_calls = 0, iterations = 0, slab_checks = 0, ball_checks = 0;
 };
 
@@ -187,6 +187,7 @@ void measure(Row& row, const ccd::RobotCcd& ccd, const TruthScene& truth, const 
       options.check_limits = false;  // the short edges may leave the limits a little
       const auto r = ccd.query(q0.data(), q1.data(), ws, options);
       hit = r.collides;
+      method.unresolved += r.status == ccd::CcdStatus::Unresolved;
       method.distance_calls += r.distance_calls;
       method.iterations += r.iterations;
       method.slab_checks += r.slab_checks;
@@ -268,19 +269,20 @@ Row runGrazing(const ModelSpec& spec, const robot::RobotModel& model, int edges,
 
 void printTable(const std::string& title, const std::vector<Row>& rows, std::ostringstream& csv, const std::string& set) {
   std::cout << title << "\n\n"
-               "| model | method | median | p90 | edges reported colliding | missed (truth collides, method says free) | distance calls per edge | loop turns per edge | slab steps per edge | pairs settled by balls per edge |\n"
-               "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+               "| model | method | median | p90 | edges reported colliding | missed (truth collides, method says free) | of them unresolved | distance calls per edge | loop turns per edge | slab steps per edge | pairs settled by balls per edge |\n"
+               "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& r : rows) {
     for (const auto& m : r.methods) {
       const bool ours = m.name.rfind("ours", 0) == 0;
       auto per = [&](long v) { return ours ? fmt(double(v) / r.edges, 1) : std::string("—"); };
       std::cout << "| " << r.label << " | " << m.name << " | " << fmt(1e6 * percentile(m.seconds, 0.5)) << " | "
                 << fmt(1e6 * percentile(m.seconds, 0.9)) << " | " << m.collides << " | " << m.missed << " of "
-                << r.truth_contacts << " | " << per(m.distance_calls) << " | " << per(m.iterations) << " | "
+                << r.truth_contacts << " | " << (ours ? std::to_string(m.unresolved) : std::string("—")) << " | "
+                << per(m.distance_calls) << " | " << per(m.iterations) << " | "
                 << per(m.slab_checks) << " | " << per(m.ball_checks) << " |\n";
       csv << set << ",\"" << r.label << "\",\"" << m.name << "\"," << r.edges << ',' << r.truth_contacts << ','
           << 1e6 * percentile(m.seconds, 0.5) << ',' << 1e6 * percentile(m.seconds, 0.9) << ',' << m.collides << ','
-          << m.missed << ',' << (ours ? double(m.distance_calls) / r.edges : 0.0) << ','
+          << m.missed << ',' << m.unresolved << ',' << (ours ? double(m.distance_calls) / r.edges : 0.0) << ','
           << (ours ? double(m.iterations) / r.edges : 0.0) << ',' << (ours ? double(m.slab_checks) / r.edges : 0.0)
           << ',' << (ours ? double(m.ball_checks) / r.edges : 0.0) << '\n';
     }
@@ -324,7 +326,7 @@ int main(int argc, char** argv) {
     grazing_rows.push_back(runGrazing(spec, model, grazing, seed + 1));
   }
   std::ostringstream csv;
-  csv << "set,model,method,edges,truth_contacts,us_median,us_p90,reported_colliding,missed,distance_calls_per_edge,"
+  csv << "set,model,method,edges,truth_contacts,us_median,us_p90,reported_colliding,missed,unresolved,distance_calls_per_edge,"
          "loop_turns_per_edge,slab_steps_per_edge,ball_settled_per_edge\n";
   printTable("Random edges: " + std::to_string(edges) + " per model (seed " + std::to_string(seed) +
                  "), both ends free, among four boxes scaled to the reach; times per edge in µs",

@@ -4,6 +4,7 @@
 #include <cdist/ccd/robot_ccd.hpp>
 #include <cdist/error.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -127,6 +128,7 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
     // The slab's direction: the last closest points, moved with the bodies (their distance is
     // a real distance, an upper bound), or else the line between the balls' centres.
     bool exact = true;
+    double slab_lower = -kInf;
     Vec3 dir = cb - ca;
     double upper = kInf;
     if (have_witness) {
@@ -135,7 +137,6 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
     }
     // Up to three directions: each next one joins the supporting vertices of the last (a
     // step of a GJK-like descent); the best lower bound and the least upper bound count.
-    double slab_lower = -kInf;
     for (int refine = 0; refine < 3 && dir.norm() > 0; ++refine) {
       const Slab slab = slabGap(body_a, qa, body_b, qb, dir / dir.norm());
       upper = std::min(upper, slab.upper);
@@ -159,12 +160,20 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
         return out;
       }
       if (s.upper < closest.distance) closest = w;
-      lower = std::max(s.lower, ball);
+      // The exact path's own lower bound may be loose (GJK on primitives): keep the slab's too.
+      lower = std::max({s.lower, ball, slab_lower});
       witness_a = qa.inverse(Eigen::Isometry) * s.point_a;
       witness_b = qb.inverse(Eigen::Isometry) * s.point_b;
       have_witness = true;
     }
-    // Every point of the step keeps the pair at least δ/2 apart.
+    // Every point of the step keeps the pair at least δ/2 apart. A computed distance above δ
+    // with no certified lower bound above δ/2 allows no step at all: rather than spin, the
+    // pair is unresolved here (a possible collision, never a false "free").
+    if (!(lower > 0.5 * delta)) {
+      out.status = CcdStatus::Unresolved;
+      out.time = t;
+      return out;
+    }
     const double step = bound.largestStep(unit.link, unit.other, lower - 0.5 * delta, options.bound, remaining);
     if (step >= remaining) return out;  // safe up to `end`
     t += step;

@@ -149,6 +149,32 @@ TEST_P(RealRobot, GrazedCubeBetweenSamplesOfADiscreteChecker) {
   EXPECT_TRUE(found) << "no edge found that the 1 % discrete checker misses";
 }
 
+// Regression: the UR5's ee_link is a box; against a 1 mm cube the rigid layer's box–box
+// distance (GJK) gave a lower bound of 9e-6 for a computed 1e-4+, and the loop could not step
+// (10,000 turns at one time). The slab bound now keeps the step going.
+TEST(RealRobotRegression, Ur5BoxTipAgainstCubeDoesNotStall) {
+  const std::string path = cdist::testing::findRealMesh(kRobots[2]);
+  if (path.empty()) GTEST_SKIP() << cdist::testing::missingMeshMessage(kRobots[2]);
+  const robot::RobotModel model = robot::loadUrdf(path);
+  std::vector<double> q0 = {-1.25, -2.5815225905516157, -0.47546724641143201, -0.60674827015370081,
+                            0.38396684113417212, -2.7648458176030219};
+  std::vector<double> q1 = q0;
+  q1[0] = 1.25;
+  const std::vector<BoxObstacle> boxes = {
+      {Vec3::Constant(1e-3), at(-0.79836699192489335, 0.28002739091707435, 0.40999695424294097)}};
+  const RobotCcd ccd(model, ccdObstacles(boxes));
+  RobotCcdOptions options;
+  options.check_limits = false;
+  for (const auto form : {robot::BoundForm::Chord, robot::BoundForm::Trajectory}) {
+    options.bound = form;
+    const auto r = ccd.query(q0, q1, options);
+    EXPECT_EQ(r.status, CcdStatus::Contact);
+    EXPECT_LT(r.iterations, 500);
+    Tally tally;
+    expectAgrees(r, TruthScene(model, truthObstacles(boxes)), q0, q1, options.tolerance, {}, tally, "ur5 box tip");
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Arms, RealRobot, ::testing::ValuesIn(kRobots), [](const auto& info) {
   const std::string s = info.param;
   return s.substr(0, s.find('/'));

@@ -37,8 +37,9 @@
 /// - `Contact`: toc is never later than the true first contact, and at toc the reported link
 ///   is within δ of the reported obstacle (or other link);
 /// - `InitialContact`: within δ at τ = 0;
-/// - `Unresolved`: a loop spent its iteration budget; collides is true and toc is the last
-///   time proven safe for all links.
+/// - `Unresolved`: a loop spent its iteration budget, or could not certify the distance above
+///   δ/2 although the computed distance exceeds δ (the rigid layer's lower bound is loose,
+///   which only its GJK paths allow); collides is true and toc is the last time proven safe.
 ///
 /// Once a contact is found at time T, the remaining loops only have to reach T.
 ///
