@@ -5,8 +5,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <initializer_list>
+#include <set>
 #include <sstream>
 
 namespace cdist::ccd {
@@ -27,6 +31,30 @@ class Parser {
     const auto it = object.find(key);
     if (it == object.end()) fail(ErrorCode::InvalidArgument, join(prefix, key), "missing");
     return *it;
+  }
+
+  // A key that the format does not know is an error, not ignored: a misspelt "motion" would
+  // otherwise make a moving body static, and "free" would be reported for the wrong scene.
+  void allowOnly(const Json& object, const std::string& prefix, std::initializer_list<const char*> keys) const {
+    for (auto it = object.begin(); it != object.end(); ++it) {
+      bool known = false;
+      for (const char* k : keys) known = known || it.key() == k;
+      if (known) continue;
+      std::string list;
+      for (const char* k : keys) list += (list.empty() ? "" : ", ") + std::string(k);
+      fail(ErrorCode::InvalidArgument, join(prefix, it.key()), "unknown key (expected one of: " + list + ")");
+    }
+  }
+
+  // Divides a vector whose largest |component| is beyond 1e±100 by that component, so that
+  // its Euclidean norm neither overflows (a 1e200 quaternion would become the identity) nor
+  // underflows (a 1e-200 axis would be called zero). Others are left bit for bit unchanged.
+  template <std::size_t N>
+  static void rescaleExtreme(double (&v)[N]) {
+    double largest = 0.0;
+    for (double c : v) largest = std::max(largest, std::abs(c));
+    if (largest > 0.0 && std::isfinite(largest) && (largest > 1e100 || largest < 1e-100))
+      for (double& c : v) c /= largest;
   }
 
   static std::string join(const std::string& prefix, const std::string& key) {
@@ -55,8 +83,10 @@ class Parser {
 
   Pose pose(const Json& j, const std::string& key) const {
     const auto v = numbers(j, key, 7);
+    double q[4] = {v[3], v[4], v[5], v[6]};
+    rescaleExtreme(q);
     try {
-      return makePose(v.data());
+      return makePose(Vec3(v[0], v[1], v[2]), q[0], q[1], q[2], q[3]);
     } catch (const Error& e) {
       fail(e.code(), key, e.what());
     }
@@ -102,17 +132,28 @@ class Parser {
     const Json& type = required(j, key, "type");
     if (!type.is_string()) fail(ErrorCode::InvalidArgument, join(key, "type"), "expected a string");
     const std::string t = type.get<std::string>();
-    if (t == "static") return Motion::stationary(start);
+    if (t == "static") {
+      allowOnly(j, key, {"type"});
+      return Motion::stationary(start);
+    }
     if (t == "screw") {
+      allowOnly(j, key, {"type", "axis_point", "axis_direction", "angle", "translation"});
       const Vec3 point = vec3(required(j, key, "axis_point"), join(key, "axis_point"));
-      const Vec3 dir = vec3(required(j, key, "axis_direction"), join(key, "axis_direction"));
+      const Vec3 given = vec3(required(j, key, "axis_direction"), join(key, "axis_direction"));
       const double angle = number(required(j, key, "angle"), join(key, "angle"));
       const double d = number(required(j, key, "translation"), join(key, "translation"));
-      if (!(dir.norm() > 1e-300)) fail(ErrorCode::InvalidArgument, join(key, "axis_direction"), "the axis direction is zero");
-      return Motion::screw(start, point, dir, angle, d);
+      double dir[3] = {given.x(), given.y(), given.z()};
+      rescaleExtreme(dir);
+      if (!(Vec3(dir[0], dir[1], dir[2]).norm() > 1e-300))
+        fail(ErrorCode::InvalidArgument, join(key, "axis_direction"), "the axis direction is zero");
+      return Motion::screw(start, point, Vec3(dir[0], dir[1], dir[2]), angle, d);
     }
-    if (t == "screw_to") return Motion::screwTo(start, pose(required(j, key, "pose"), join(key, "pose")));
+    if (t == "screw_to") {
+      allowOnly(j, key, {"type", "pose"});
+      return Motion::screwTo(start, pose(required(j, key, "pose"), join(key, "pose")));
+    }
     if (t == "linear_angular") {
+      allowOnly(j, key, {"type", "center", "velocity", "angular_velocity"});
       const Vec3 c = vec3(required(j, key, "center"), join(key, "center"));
       const Vec3 v = vec3(required(j, key, "velocity"), join(key, "velocity"));
       const Vec3 w = vec3(required(j, key, "angular_velocity"), join(key, "angular_velocity"));
@@ -124,6 +165,7 @@ class Parser {
 
   SceneBody body(const Json& j, const std::string& key, bool may_move) const {
     if (!j.is_object()) fail(ErrorCode::InvalidArgument, key, "expected an object");
+    allowOnly(j, key, {"mesh", "box", "sphere", "capsule", "cylinder", "scale", "pose", "motion"});
     std::string mesh_path;
     Body shape_body = shape(j, key, mesh_path);
     const Pose start = pose(required(j, key, "pose"), join(key, "pose"));
@@ -137,6 +179,7 @@ class Parser {
 
   Scene scene(const Json& root) const {
     if (!root.is_object()) fail(ErrorCode::InvalidArgument, "(top level)", "expected a JSON object");
+    allowOnly(root, "", {"a", "b", "tolerance", "max_iterations", "obstacles"});
     Scene s{body(required(root, "", "a"), "a", true), body(required(root, "", "b"), "b", true), 1e-4, 10000, {}};
     if (root.contains("tolerance")) {
       s.tolerance = number(root.at("tolerance"), "tolerance");
@@ -169,14 +212,24 @@ class Parser {
 // too large for a double, "1e999") can name its key like every other error does.
 class KeyPathTracker {
  public:
+  explicit KeyPathTracker(std::string name) : name_(std::move(name)) {}
+
   bool operator()(int /*depth*/, Json::parse_event_t event, Json& parsed) {
     using E = Json::parse_event_t;
     switch (event) {
-      case E::object_start: countElement(), frames_.push_back({false, "", 0}); break;
-      case E::array_start: countElement(), frames_.push_back({true, "", 0}); break;
+      case E::object_start: countElement(), frames_.push_back({false, "", 0, {}}); break;
+      case E::array_start: countElement(), frames_.push_back({true, "", 0, {}}); break;
       case E::object_end:
       case E::array_end: if (!frames_.empty()) frames_.pop_back(); break;
-      case E::key: if (!frames_.empty()) frames_.back().key = parsed.get<std::string>(); break;
+      case E::key:
+        if (!frames_.empty()) {
+          Frame& f = frames_.back();
+          f.key = parsed.get<std::string>();
+          // nlohmann keeps the last of repeated keys silently; which one was meant is unknown.
+          if (!f.keys.insert(f.key).second)
+            throw Error(ErrorCode::InvalidArgument, name_ + ": key \"" + path() + "\": given twice");
+        }
+        break;
       case E::value: countElement(); break;
     }
     return true;
@@ -196,16 +249,18 @@ class KeyPathTracker {
     bool is_array;
     std::string key;
     int count;  // elements of an array started (nested) or completed (scalars) so far
+    std::set<std::string> keys;  // the keys of an object seen so far
   };
   void countElement() {
     if (!frames_.empty() && frames_.back().is_array) ++frames_.back().count;
   }
+  std::string name_;
   std::vector<Frame> frames_;
 };
 
 Scene parseScene(const std::string& text, const std::string& name, const std::string& base_dir) {
   Json root;
-  KeyPathTracker tracker;
+  KeyPathTracker tracker(name);
   try {
     root = Json::parse(text, [&tracker](int depth, Json::parse_event_t event, Json& parsed) {
       return tracker(depth, event, parsed);
@@ -221,6 +276,9 @@ Scene parseScene(const std::string& text, const std::string& name, const std::st
 }
 
 Scene loadScene(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw Error(ErrorCode::FileNotFound, path + ": is a directory, not a scene file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(ErrorCode::FileNotFound, path + ": cannot open the scene file");
   std::ostringstream text;

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -50,7 +51,14 @@ int runDisp(const DispOptions& options) {
   const double preprocess_s = monotonicSeconds() - t0;
 
   std::vector<DispResult> results(pairs.size());
-  for (std::size_t i = 0; i < pairs.size(); ++i) results[i] = model.disp(pairs[i].q0, pairs[i].q1, method);
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    results[i] = model.disp(pairs[i].q0, pairs[i].q1, method);
+    // Finite inputs can still overflow (translations of ±1e308): an "inf" row is no result.
+    if (!std::isfinite(results[i].disp))
+      throw Error(ErrorCode::NonFiniteValue,
+                  options.poses + ":" + std::to_string(pairs[i].line) +
+                      ": DISP overflows a double (the translations or the model's coordinates are too large)");
+  }
 
   nlohmann::ordered_json timing;
   if (options.timing) {

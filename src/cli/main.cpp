@@ -2,6 +2,7 @@
 #include <cdist/error.hpp>
 
 #include <iostream>
+#include <string>
 
 #include "command.hpp"
 
@@ -14,9 +15,20 @@ std::vector<Command>& commands() {
 
 int main(int argc, char** argv) {
   CLI::App app{"cdist: distance in configuration space (DISP) and certified continuous collision detection"};
-  app.require_subcommand(1);
+  // At most one subcommand; that there is one is checked after parsing, so that an unknown
+  // option or subcommand is reported as such (CLI11 would first say "A subcommand is required").
+  app.require_subcommand(0, 1);
+  // Every usage error is one line, like every other error (FORMATS.md).
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return std::string("cdist: error: ") + e.what() + " (see --help)\n";
+  });
   std::vector<cdist::cli::Subcommand> subcommands;
   for (auto& command : cdist::cli::commands()) subcommands.push_back(command.setup(app));
+  if (argc <= 1) {
+    // No arguments: the usage (on stderr, as for any bad usage) says what there is to run.
+    std::cerr << app.help() << "cdist: error: a subcommand is required\n";
+    return cdist::cli::kExitBadInput;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -33,5 +45,6 @@ int main(int argc, char** argv) {
     std::cerr << "cdist: error: " << e.what() << "\n";
     return 1;
   }
+  std::cerr << "cdist: error: a subcommand is required (see --help)\n";
   return cdist::cli::kExitBadInput;
 }

@@ -34,6 +34,36 @@ bool writeAll(int fd, const std::string& text) {
   return true;
 }
 
+// A device or FIFO (/dev/null, /dev/stdout, a named pipe) is written into directly: renaming
+// a temporary over it would replace it by a regular file (with root rights, even /dev/null).
+void writeIntoSpecialFile(const std::string& path, const std::string& target, const std::string& text) {
+  const int fd = ::open(target.c_str(), O_WRONLY | O_CLOEXEC);
+  if (fd < 0) throw Error(ErrorCode::FileNotFound, path + ": cannot open the output file: " + std::strerror(errno));
+  const bool ok = writeAll(fd, text);
+  int write_errno = errno;
+  const bool closed = ::close(fd) == 0;
+  if (ok && !closed) write_errno = errno;
+  if (!ok || !closed)
+    throw Error(ErrorCode::UnreadableFile, path + ": cannot write the output file: " + std::strerror(write_errno));
+}
+
+// The descriptor that /dev/stdout, /dev/stderr, /dev/fd/N or /proc/self/fd/N names, or -1.
+int descriptorOf(const std::string& path) {
+  if (path == "/dev/stdout") return 1;
+  if (path == "/dev/stderr") return 2;
+  for (const char* prefix : {"/dev/fd/", "/proc/self/fd/"}) {
+    const std::string p(prefix);
+    if (path.size() <= p.size() || path.compare(0, p.size(), p) != 0) continue;
+    int n = 0;
+    for (std::size_t i = p.size(); i < path.size(); ++i) {
+      if (path[i] < '0' || path[i] > '9' || n > 100000) return -1;
+      n = 10 * n + (path[i] - '0');
+    }
+    return n;
+  }
+  return -1;
+}
+
 }  // namespace
 
 void writeResult(const std::string& path, const std::string& text) {
@@ -47,7 +77,30 @@ void writeResult(const std::string& path, const std::string& text) {
   if (std::filesystem::is_directory(path, ec))
     throw Error(ErrorCode::InvalidArgument, path + ": is a directory; give a file name for --output");
 
-  const std::filesystem::path target(path);
+  // A symbolic link is followed: the file it names is replaced and the link stays a link.
+  // A path naming one of this process's descriptors (/dev/stdout, /proc/self/fd/1, ...) is
+  // written to that descriptor: its "file" may be a regular file that the shell opened, and
+  // must not be replaced.
+  std::filesystem::path target(path);
+  for (int hop = 0; hop < 40; ++hop) {
+    const int descriptor = descriptorOf(target.string());
+    if (descriptor >= 0) {
+      if (!writeAll(descriptor, text))
+        throw Error(ErrorCode::UnreadableFile, path + ": cannot write the output: " + std::strerror(errno));
+      return;
+    }
+    if (!std::filesystem::is_symlink(std::filesystem::symlink_status(target, ec))) break;
+    const std::filesystem::path link = std::filesystem::read_symlink(target, ec);
+    if (ec) break;
+    target = link.is_absolute() ? link : target.parent_path() / link;
+  }
+  struct stat existing {};
+  const bool exists = ::stat(target.c_str(), &existing) == 0;
+  if (exists && !S_ISREG(existing.st_mode)) {
+    writeIntoSpecialFile(path, target.string(), text);
+    return;
+  }
+
   const std::filesystem::path folder = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
   std::string pattern = (folder / ("." + target.filename().string() + ".tmp.XXXXXX")).string();
   std::vector<char> name(pattern.begin(), pattern.end());
@@ -56,10 +109,15 @@ void writeResult(const std::string& path, const std::string& text) {
   if (fd < 0)
     throw Error(ErrorCode::FileNotFound, path + ": cannot create the output file: " + std::strerror(errno));
   const std::string temp(name.data());
-  // mkstemp creates the file 0600; a result file gets the usual permissions (umask applies).
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  ::fchmod(fd, 0666 & ~mask);
+  // mkstemp creates the file 0600: a replaced file keeps its permissions, a new one gets the
+  // usual ones (umask applies).
+  if (exists) {
+    ::fchmod(fd, existing.st_mode & 07777);
+  } else {
+    const mode_t mask = ::umask(0);
+    ::umask(mask);
+    ::fchmod(fd, 0666 & ~mask);
+  }
 
   const bool ok = writeAll(fd, text) && ::fsync(fd) == 0;
   int write_errno = errno;
@@ -69,7 +127,7 @@ void writeResult(const std::string& path, const std::string& text) {
     ::unlink(temp.c_str());
     throw Error(ErrorCode::UnreadableFile, path + ": cannot write the output file: " + std::strerror(write_errno));
   }
-  if (::rename(temp.c_str(), path.c_str()) != 0) {
+  if (::rename(temp.c_str(), target.c_str()) != 0) {
     const int rename_errno = errno;
     ::unlink(temp.c_str());
     throw Error(ErrorCode::UnreadableFile, path + ": cannot write the output file: " + std::strerror(rename_errno));

@@ -9,7 +9,10 @@
 namespace cdist::cli {
 
 /// Writes `text` to the file `path` atomically (temporary file in the same folder, flushed,
-/// then renamed over `path`), or to stdout when `path` is empty.
+/// then renamed over `path`), or to stdout when `path` is empty. A replaced file keeps its
+/// permissions; a symbolic link is followed (the file it names is replaced); a device or FIFO
+/// (e.g. /dev/null) is written into directly, never replaced, and /dev/stdout, /dev/stderr,
+/// /dev/fd/N, /proc/self/fd/N write to that descriptor of this process.
 /// @throws Error FileNotFound (the folder does not exist or is not writable) or
 ///         UnreadableFile (a write error); no temporary file is left behind.
 void writeResult(const std::string& path, const std::string& text);

@@ -3,8 +3,11 @@
 
 #include <cdist/error.hpp>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -29,12 +32,47 @@ bool parseDouble(const std::string& field, double& value) {
   if (begin != end && *begin == '+') ++begin;  // from_chars does not accept a leading '+'
   if (begin == end) return false;
   const auto [ptr, ec] = std::from_chars(begin, end, value);
-  // ERANGE: a number too large for a double (e.g. 1e999) is reported as not finite below.
+  // ERANGE leaves `value` unset: strtod gives what IEEE rounding does, ±HUGE_VAL for a number
+  // too large (1e999, reported as not finite below) and 0 for one too small (1e-400).
   if (ec == std::errc::result_out_of_range) {
-    value = HUGE_VAL;
-    return ptr == end;
+    if (ptr != end) return false;
+    value = std::strtod(std::string(begin, end).c_str(), nullptr);
+    return true;
   }
   return ec == std::errc() && ptr == end;
+}
+
+// A field as quoted in a message: at most 40 characters, control bytes as \xNN.
+std::string quoted(const std::string& field) {
+  constexpr std::size_t kMax = 40;
+  std::string out = "'";
+  for (std::size_t i = 0; i < std::min(field.size(), kMax); ++i) {
+    const auto c = static_cast<unsigned char>(field[i]);
+    if (c < 0x20 || c == 0x7f) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      out += hex;
+    } else {
+      out += field[i];
+    }
+  }
+  if (field.size() > kMax) out += "...' (" + std::to_string(field.size()) + " characters)";
+  else out += "'";
+  return out;
+}
+
+// The pose of v[0..6]. makePose normalises the quaternion by its Euclidean norm, which
+// overflows for components of about 1e154 and more (the rotation would silently become the
+// identity) and is called zero below 1e-150 (a valid direction rejected); such a quaternion is
+// first divided by its largest |component|, which brings the norm into [1, 2]. Others are
+// passed unchanged, so that the CLI computes bit for bit what the library does.
+Pose poseOf(const double* v) {
+  double q[4] = {v[3], v[4], v[5], v[6]};
+  double largest = 0.0;
+  for (double c : q) largest = std::max(largest, std::abs(c));
+  if (largest > 0.0 && std::isfinite(largest) && (largest > 1e100 || largest < 1e-100))
+    for (double& c : q) c /= largest;
+  return makePose(Vec3(v[0], v[1], v[2]), q[0], q[1], q[2], q[3]);
 }
 
 }  // namespace
@@ -52,6 +90,10 @@ std::vector<CsvRow> readNumericCsv(const std::string& path, std::size_t fields, 
     if (line == 1 && raw.rfind("\xEF\xBB\xBF", 0) == 0) raw.erase(0, 3);  // UTF-8 byte-order mark
     const std::string text = trim(raw);
     if (text.empty() || text[0] == '#') continue;
+    if (text.find('\r') != std::string::npos)
+      throw Error(ErrorCode::UnreadableFile, location(path, line) +
+                                                 "a carriage return inside the line (lines must end with LF or CRLF, "
+                                                 "not with a lone CR)");
 
     CsvRow row;
     row.line = line;
@@ -62,11 +104,11 @@ std::vector<CsvRow> readNumericCsv(const std::string& path, std::size_t fields, 
       double value = 0.0;
       const std::size_t index = row.values.size() + 1;
       if (!parseDouble(field, value))
-        throw Error(ErrorCode::UnreadableFile, location(path, line) + "field " + std::to_string(index) + " ('" + field +
-                                                   "') is not a number");
+        throw Error(ErrorCode::UnreadableFile, location(path, line) + "field " + std::to_string(index) + " (" + quoted(field) +
+                                                   ") is not a number");
       if (!std::isfinite(value))
-        throw Error(ErrorCode::NonFiniteValue, location(path, line) + "field " + std::to_string(index) + " ('" +
-                                                   field + "') is NaN or infinite");
+        throw Error(ErrorCode::NonFiniteValue, location(path, line) + "field " + std::to_string(index) + " (" +
+                                                   quoted(field) + ") is NaN or infinite");
       row.values.push_back(value);
       if (comma == std::string::npos) break;
       start = comma + 1;
@@ -89,9 +131,10 @@ std::vector<PosePair> readPosePairs(const std::string& path) {
   pairs.reserve(rows.size());
   for (const CsvRow& row : rows) {
     PosePair pair;
+    pair.line = row.line;
     for (int k = 0; k < 2; ++k) {
       try {
-        (k == 0 ? pair.q0 : pair.q1) = makePose(row.values.data() + 7 * k);
+        (k == 0 ? pair.q0 : pair.q1) = poseOf(row.values.data() + 7 * k);
       } catch (const Error& e) {
         throw Error(e.code(), location(path, row.line) + (k == 0 ? "q0: " : "q1: ") + e.what());
       }

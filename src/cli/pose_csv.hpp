@@ -29,12 +29,15 @@ std::vector<CsvRow> readNumericCsv(const std::string& path, std::size_t fields, 
 
 /// A pair of configurations q0, q1 read from one line of a PAIRS.csv file.
 struct PosePair {
-  Pose q0;  ///< first configuration
-  Pose q1;  ///< second configuration
+  Pose q0;               ///< first configuration
+  Pose q1;               ///< second configuration
+  std::size_t line = 0;  ///< 1-based line number in the file, for messages
 };
 
 /// Reads a PAIRS.csv file (FORMATS.md): 14 numbers per line, the pose q0 `x,y,z,qw,qx,qy,qz`
-/// then the pose q1. Quaternions are normalised (cdist::makePose).
+/// then the pose q1. Quaternions are normalised (cdist::makePose), after scaling by their
+/// largest component so that no length between the smallest subnormal and the largest double
+/// overflows or underflows.
 /// @throws Error as readNumericCsv; InvalidArgument for a zero quaternion or a file without
 ///         any pose pair; every message names the file and (where there is one) the line.
 std::vector<PosePair> readPosePairs(const std::string& path);

@@ -134,7 +134,7 @@ TEST_F(SceneFiles, UnknownShapeOrMotionAndTwoShapes) {
   expectError(R"({"a": {"sphere": 1, "pose": [0,0,0,1,0,0,0], "motion": {"type": "wobble"}},
               "b": {"sphere": 1, "pose": [0,0,0,1,0,0,0]}})", ErrorCode::InvalidArgument, "a.motion.type");
   expectError(R"({"a": {"cone": 1, "pose": [0,0,0,1,0,0,0]}, "b": {"sphere": 1, "pose": [0,0,0,1,0,0,0]}})",
-              ErrorCode::InvalidArgument, "a");
+              ErrorCode::InvalidArgument, "a.cone");
   expectError(R"({"a": {"sphere": 1, "box": [1,1,1], "pose": [0,0,0,1,0,0,0]}, "b": {"sphere": 1, "pose": [0,0,0,1,0,0,0]}})",
               ErrorCode::InvalidArgument, "a.sphere");
   expectError(R"({"a": {"sphere": 1, "scale": 2, "pose": [0,0,0,1,0,0,0]}, "b": {"sphere": 1, "pose": [0,0,0,1,0,0,0]}})",
@@ -179,6 +179,97 @@ TEST_F(SceneFiles, BadFiles) {
     loadScene((dir_ / "no_such_scene.json").string());
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ErrorCode::FileNotFound);
+  }
+}
+
+// ---- the audit of FORMATS.md: what a lenient reader would silently get wrong ----
+
+namespace strict {
+
+const char* kB = R"("b": {"sphere": 1, "pose": [5,0,0,1,0,0,0]})";
+
+}  // namespace strict
+
+class StrictSceneFiles : public SceneFiles {};
+
+TEST_F(StrictSceneFiles, RepeatedKeysAreErrors) {
+  // nlohmann keeps the last of two equal keys; which value was meant is unknown.
+  expectError(std::string(R"({"a": {"sphere": 1, "pose": [0,0,0,1,0,0,0]}, )") + strict::kB +
+                  R"(, "tolerance": 1e-4, "tolerance": 5})",
+              ErrorCode::InvalidArgument, "tolerance");
+  expectError(std::string(R"({"a": {"sphere": 1, "pose": [0,0,0,1,0,0,0], "pose": [9,0,0,1,0,0,0]}, )") +
+                  strict::kB + "}",
+              ErrorCode::InvalidArgument, "a.pose");
+  const std::string path = write(std::string(R"({"a": {"sphere": 1, "pose": [0,0,0,1,0,0,0]}, )") + strict::kB +
+                                 R"(, "max_iterations": 5, "max_iterations": 6})");
+  try {
+    loadScene(path);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("given twice"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(StrictSceneFiles, UnknownKeysAreErrors) {
+  // A misspelt "motion" made the body static: "free" was reported for a body that moves.
+  expectError(std::string(R"({"a": {"sphere": 1, "pose": [0,0,0,1,0,0,0], "motoin": {"type": "screw",
+              "axis_point": [0,0,0], "axis_direction": [0,0,1], "angle": 1, "translation": 9}}, )") + strict::kB + "}",
+              ErrorCode::InvalidArgument, "a.motoin");
+  expectError(std::string(R"({"a": {"sphere": 1, "pose": [0,0,0,1,0,0,0]}, )") + strict::kB +
+                  R"(, "tolerence": 1e-3})",
+              ErrorCode::InvalidArgument, "tolerence");
+  expectError(std::string(R"({"a": {"sphere": 1, "pose": [0,0,0,1,0,0,0], "motion": {"type": "screw",
+              "axis_point": [0,0,0], "axis_direction": [0,0,1], "angle": 1, "translation": 0, "speed": 2}}, )") +
+                  strict::kB + "}",
+              ErrorCode::InvalidArgument, "a.motion.speed");
+  expectError(std::string(R"({"a": {"sphere": 1, "pose": [0,0,0,1,0,0,0], "motion": {"type": "screw_to",
+              "pose": [1,0,0,1,0,0,0], "angle": 3}}, )") + strict::kB + "}",
+              ErrorCode::InvalidArgument, "a.motion.angle");
+  expectError(std::string(R"({"a": {"sphere": 1, "pose": [0,0,0,1,0,0,0], "motion": {"type": "linear_angular",
+              "center": [0,0,0], "velocity": [1,0,0], "angular_velocity": [0,0,0], "axis_point": [0,0,0]}}, )") +
+                  strict::kB + "}",
+              ErrorCode::InvalidArgument, "a.motion.axis_point");
+  expectError(std::string(R"({"a": {"sphere": 1, "pose": [0,0,0,1,0,0,0], "motion": {"type": "static", "x": 1}}, )") +
+                  strict::kB + "}",
+              ErrorCode::InvalidArgument, "a.motion.x");
+  expectError(std::string(R"({"a": {"sphere": 1, "pose": [0,0,0,1,0,0,0]}, )") + strict::kB +
+                  R"(, "obstacles": [{"box": [1,1,1], "pose": [0,0,0,1,0,0,0], "colour": "red"}]})",
+              ErrorCode::InvalidArgument, "obstacles[0].colour");
+}
+
+TEST_F(StrictSceneFiles, ExtremeQuaternionsAndAxesAreNormalisedNotMangled) {
+  // (1e200, 1e200, 0, 0) is a quarter turn about x; its Euclidean norm overflows, and the
+  // rotation used to become the identity. (1e-200, 1e-200, 0, 0) used to be called zero.
+  const Mat3 quarter_x = Eigen::AngleAxisd(M_PI / 2, Vec3::UnitX()).toRotationMatrix();
+  for (const char* q : {"1e200, 1e200, 0, 0", "1e-200, 1e-200, 0, 0", "1, 1, 0, 0"}) {
+    SCOPED_TRACE(q);
+    const Scene s = loadScene(write(std::string(R"({"a": {"sphere": 1, "pose": [0,0,0,)") + q + "]}, " +
+                                    strict::kB + "}"));
+    EXPECT_TRUE(s.a.motion.start().linear().isApprox(quarter_x, 1e-15)) << s.a.motion.start().linear();
+  }
+  // An axis direction of any finite non-zero length is a direction.
+  const auto screwAbout = [&](const std::string& dir) {
+    return loadScene(write(std::string(R"({"a": {"sphere": 1, "pose": [0,0,0,1,0,0,0], "motion": {"type": "screw",
+              "axis_point": [0,0,0], "axis_direction": [)") + dir + R"(], "angle": 2, "translation": 1}}, )" +
+                           strict::kB + "}"))
+        .a.motion.poseAt(1.0);
+  };
+  const Pose reference = screwAbout("1, 1, 0");
+  for (const char* dir : {"1e200, 1e200, 0", "1e-310, 1e-310, 0"}) {
+    SCOPED_TRACE(dir);
+    const Pose p = screwAbout(dir);
+    EXPECT_TRUE(p.linear().isApprox(reference.linear(), 1e-14)) << p.linear();
+    EXPECT_TRUE(p.translation().isApprox(reference.translation(), 1e-14)) << p.translation().transpose();
+  }
+}
+
+TEST_F(StrictSceneFiles, DirectoryIsNotAScene) {
+  try {
+    loadScene(dir_.string());
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::FileNotFound);
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
   }
 }
 

@@ -216,7 +216,7 @@ TEST_F(DispCli, MissingRequiredOption) {
 
 TEST_F(DispCli, UnknownOptionOrSubcommand) {
   expectFailure({"disp", "--mesh", "model.obj", "--poses", "pairs.csv", "--bogus"}, {"--bogus"});
-  expectFailure({"nosuchcommand"}, {"subcommand"});  // CLI11 reports "A subcommand is required"
+  expectFailure({"nosuchcommand"}, {"cdist: error: ", "nosuchcommand"});
 }
 
 TEST_F(DispCli, BadMethod) {
