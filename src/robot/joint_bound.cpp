@@ -143,7 +143,6 @@ double JointSegmentBound::largestStep(int link, double budget, BoundForm form, d
 double JointSegmentBound::largestStep(int link_a, int link_b, double budget, BoundForm form, double max_delta) const {
   if (!(max_delta > 0) || !(budget >= 0)) return 0;
   const auto sum = [&](double d) { return bound(link_a, d, form) + (link_b >= 0 ? bound(link_b, d, form) : 0.0); };
-  if (sum(max_delta) <= budget) return max_delta;
   // Without floating joints every term is concave in Δ (linear, or a chord 2 sin(min(Δr, π)/2) η),
   // so Newton's method started below the root stays below it (the tangent lies above the
   // curve) and climbs to it: a few evaluations instead of bisection's forty. The start is the
@@ -157,12 +156,15 @@ double JointSegmentBound::largestStep(int link_a, int link_b, double budget, Bou
       slope += term.translation_rate + term.rotation_rate * term.eta;
     }
   }
-  if (concave && slope > 0) {
-    double lo = std::min(max_delta, budget / slope);
-    while (lo > 0 && sum(lo) > budget) lo *= 1 - 1e-12;  // rounding: back off to a step that holds
-    if (form == BoundForm::Trajectory) return lo;
-    // The bound and its derivative at Δ (the chord terms' derivative is r η cos(Δr/2) before
-    // they saturate at Δr = π, 0 after).
+  if (concave) {
+    if (!(slope * max_delta > budget)) return max_delta;  // even the trajectory form fits
+    double lo = budget / slope;
+    if (form == BoundForm::Trajectory) {
+      while (lo > 0 && sum(lo) > budget) lo *= 1 - 1e-12;  // rounding: back off to a step that holds
+      return lo;
+    }
+    // The chord bound and its derivative at Δ (a chord term's derivative is r η cos(Δr/2)
+    // before it saturates at Δr = π, 0 after).
     const auto evaluate = [&](double d, double& value, double& derivative) {
       value = 0, derivative = 0;
       for (int k : {link_a, link_b}) {
@@ -176,10 +178,11 @@ double JointSegmentBound::largestStep(int link_a, int link_b, double budget, Bou
     };
     double value, derivative;
     evaluate(lo, value, derivative);
+    while (lo > 0 && value > budget) lo *= 1 - 1e-12, evaluate(lo, value, derivative);  // rounding
     for (int iteration = 0; iteration < 8; ++iteration) {
       if (!(derivative > 0) || !(budget > value)) break;
       const double next = std::min(max_delta, lo + (budget - value) / derivative);
-      if (!(next > lo * (1 + 1e-9))) break;  // converged (to well within what a step needs)
+      if (!(next > lo * (1 + 1e-7))) break;  // converged (to well within what a step needs)
       double next_value, next_derivative;
       evaluate(next, next_value, next_derivative);
       if (next_value > budget) break;  // rounding at the root: keep the last step that holds
@@ -187,6 +190,7 @@ double JointSegmentBound::largestStep(int link_a, int link_b, double budget, Bou
     }
     return lo;
   }
+  if (sum(max_delta) <= budget) return max_delta;
   double lo = 0, hi = max_delta;  // sum(lo) ≤ budget < sum(hi)
   while (hi - lo > 1e-12 * max_delta) {
     const double mid = 0.5 * (lo + hi);

@@ -71,7 +71,7 @@ class JointSegmentBound {
   /// The largest Δ ∈ [0, max_delta] with bound(link, Δ, form) ≤ budget; the answer always
   /// satisfies the inequality as evaluated. Without floating joints the bound is concave in Δ:
   /// the trajectory form is linear (one division) and the chord form is solved by Newton's
-  /// method from below (to a relative 1e-9, at most 8 steps); with a floating joint, bisection
+  /// method from below (to a relative 1e-7, at most 8 steps); with a floating joint, bisection
   /// on the monotone bound to a relative 1e-12 of max_delta. 0 if budget < 0.
   double largestStep(int link, double budget, BoundForm form, double max_delta) const;
   /// The largest Δ ∈ [0, max_delta] with bound(link_a, Δ) + bound(link_b, Δ) ≤ budget: the step
