@@ -9,8 +9,8 @@
 // collision-free, half of them long (two independent samples) and half short (q0 + N(0, 0.5)
 // per joint), among four boxes scaled to the arm's reach (one a thin plate). Grazing edges: a
 // fast sweep of the first joint past a 1 mm cube that overlaps the tip link by 0.05–0.5 mm
-// mid-edge (a wire, a sharp edge). Every method runs once per edge, in an order that rotates
-// from edge to edge; times are per edge (median, p90). A missed collision is an edge on which the ground
+// mid-edge (a wire, a sharp edge). Every method runs once per edge, in a random order per
+// edge; times are per edge (median, p90). A missed collision is an edge on which the ground
 // truth (tests/robot_ccd/robot_truth.hpp: FCL distances, Lipschitz-certified bisection) finds
 // the robot within 1e-5 of an obstacle and the method answers "free".
 // Output: a human table on stdout and, with --csv, one CSV row per (model, method).
@@ -165,8 +165,9 @@ Row emptyRow(const std::string& label) {
   return row;
 }
 
-// Runs the four methods on one edge and adds their outcomes to the row. The order of the
-// methods rotates from edge to edge, so that none always runs first (on cold caches).
+// Runs the four methods on one edge and adds their outcomes to the row. The methods run in a
+// random order per edge (fixed seed), so that none always runs first or always right after
+// a given other one (caches warmed or flushed by the previous method).
 void measure(Row& row, const ccd::RobotCcd& ccd, const TruthScene& truth, const std::vector<double>& q0,
              const std::vector<double>& q1) {
   using Clock = std::chrono::steady_clock;
@@ -175,8 +176,10 @@ void measure(Row& row, const ccd::RobotCcd& ccd, const TruthScene& truth, const 
   ++row.edges;
   const bool touches = truth.firstTouch(q0, q1, kTolerance / 10).touches;
   row.truth_contacts += touches;
-  for (int turn = 0; turn < 4; ++turn) {
-    const int m = (turn + row.edges) % 4;
+  int order[4] = {0, 1, 2, 3};
+  std::mt19937 shuffle_rng(static_cast<unsigned>(row.edges));
+  std::shuffle(order, order + 4, shuffle_rng);
+  for (int m : order) {
     Method& method = row.methods[m];
     bool hit = false;
     const auto start = Clock::now();
