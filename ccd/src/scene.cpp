@@ -189,7 +189,7 @@ class Parser {
       const Json& j = root.at("max_iterations");
       const double v = number(j, "max_iterations");
       if (v != std::floor(v) || v < 1 || v > 2147483647.0)
-        fail(ErrorCode::InvalidArgument, "max_iterations", "expected an integer ≥ 1");
+        fail(ErrorCode::InvalidArgument, "max_iterations", "expected an integer from 1 to 2147483647");
       s.max_iterations = static_cast<int>(v);
     }
     if (root.contains("obstacles")) {

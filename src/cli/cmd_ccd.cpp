@@ -31,7 +31,7 @@ int runCcd(const CcdCliOptions& cli) {
   if (cli.tolerance && !(std::isfinite(*cli.tolerance) && *cli.tolerance > 0))
     throw Error(ErrorCode::InvalidArgument, "--tolerance must be a positive number");
   if (cli.max_iterations && (*cli.max_iterations < 1 || *cli.max_iterations > 2147483647LL))
-    throw Error(ErrorCode::InvalidArgument, "--max-iterations must be an integer >= 1");
+    throw Error(ErrorCode::InvalidArgument, "--max-iterations must be an integer from 1 to 2147483647");
   const ccd::Scene scene = ccd::loadScene(cli.scene);
   options.tolerance = cli.tolerance ? *cli.tolerance : scene.tolerance;
   options.max_iterations = cli.max_iterations ? static_cast<int>(*cli.max_iterations) : scene.max_iterations;

@@ -57,6 +57,8 @@ Mesh readOff(const std::string& path) {
     if (in.bad()) fail(path, "reading the file failed");
   }
   if (text.empty()) fail(path, "the file is empty");
+  // A UTF-8 byte-order mark (Windows editors write one) is not part of the "OFF" keyword.
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
   if (text.find('\0') != std::string::npos) fail(path, "binary data in a text OFF file (binary OFF is not supported)");
 
   Lines lines(text);

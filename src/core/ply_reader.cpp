@@ -303,7 +303,9 @@ Mesh readPly(const std::string& path) {
   Format format = Format::Ascii;
   bool have_format = false;
   std::vector<Element> elements;
-  std::size_t pos = 0, line_number = 0;
+  // A UTF-8 byte-order mark (Windows editors write one) is skipped; byte offsets in messages
+  // still count from the start of the file.
+  std::size_t pos = data.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0, line_number = 0;
   bool ended = false;
   while (pos < data.size() && !ended) {
     std::size_t end = data.find('\n', pos);

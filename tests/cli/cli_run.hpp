@@ -86,6 +86,9 @@ class CliTest : public ::testing::Test {
     return names;
   }
 
+  /// The path of the `cdist` executable under test.
+  const std::string& binary() const { return binary_; }
+
   std::filesystem::path dir;
 
  private:

@@ -354,6 +354,21 @@ TEST_F(MeshIoTest, NonFiniteCoordinates) {
               ErrorCode::NonFiniteValue, "vertex 2");
 }
 
+TEST_F(MeshIoTest, ByteOrderMarkIsSkipped) {
+  // A UTF-8 byte-order mark before the keyword (as Windows editors write it) used to make
+  // the file "not a PLY file" or an unsupported OFF variant.
+  const std::string bom = "\xEF\xBB\xBF";
+  const Mesh off = loadMesh(write("bom.off", bom + "OFF\r\n2 0 0\r\n1 2 3\r\n4 5 6\r\n"));
+  ASSERT_EQ(off.vertices.size(), 2u);
+  EXPECT_EQ(off.vertices[1], Vec3(4, 5, 6));
+  const Mesh ply = loadMesh(write("bom.ply", bom + "ply\nformat ascii 1.0\nelement vertex 1\nproperty double x\n"
+                                                   "property double y\nproperty double z\nend_header\n7 8 9\n"));
+  ASSERT_EQ(ply.vertices.size(), 1u);
+  EXPECT_EQ(ply.vertices[0], Vec3(7, 8, 9));
+  // Only at the start of the file.
+  expectError(write("late.off", "OFF\n" + bom + "1 0 0\n0 0 0\n"), ErrorCode::UnreadableFile, "line 2");
+}
+
 TEST_F(MeshIoTest, UppercaseExtensionUsesThePlyReader) {
   const Mesh mesh = loadMesh(write("UPPER.PLY", readBytes(projectMesh("point.ply"))));
   EXPECT_EQ(mesh.vertices.size(), 1u);

@@ -1,0 +1,80 @@
+// `cdist ccd` against inputs from the audit of FORMATS.md: a 20π spin finds the same first
+// contact with both bounds; a misspelt or repeated key is one error naming it (a misspelt
+// "motion" used to make the body static and prove "free"); a result that cannot be written
+// to stdout is exit 2, not 0.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+
+#include "cli_run.hpp"
+
+namespace cdist::testing {
+namespace {
+
+class CcdAuditCli : public CliTest {
+ protected:
+  CliRun ccd(const std::string& scene, std::vector<std::string> extra = {}) {
+    writeFile(dir / "scene.json", scene);
+    std::vector<std::string> args{"ccd", "--scene", "scene.json"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run(args);
+  }
+};
+
+// A 7 x 0.2 x 0.2 bar spinning ten turns about z, and a ball of radius 0.5 at (0, 3, 0).
+const char* kSpin = R"({"a": {"box": [7, 0.2, 0.2], "pose": [0,0,0,1,0,0,0], "motion": {"type": "screw",
+  "axis_point": [0,0,0], "axis_direction": [0,0,1], "angle": 62.83185307179586, "translation": 0}},
+  "b": {"sphere": 0.5, "pose": [0,3,0,1,0,0,0]}})";
+
+TEST_F(CcdAuditCli, TwentyPiSpinWithBothBounds) {
+  // The bar's side face (0.1 from its axis) first touches the ball when the bar is at the
+  // angle β below the ball's direction with 3 sin β - 0.1 = 0.5 (the foot, 3 cos β ≈ 2.94,
+  // lies on the bar): at the rotation angle φ = π/2 - asin(0.2), i.e. τ = φ / 20π.
+  const double toc_true = (M_PI / 2 - std::asin(0.2)) / (20 * M_PI);
+  for (const char* bound : {"displacement", "trajectory"}) {
+    SCOPED_TRACE(bound);
+    const CliRun r = ccd(kSpin, {"--bound", bound});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["status"], "contact");
+    EXPECT_EQ(j["collides"], true);
+    EXPECT_EQ(j["bound"], bound);
+    const double toc = j["toc"].get<double>();
+    EXPECT_LE(toc, toc_true + 1e-12) << "never later than the true first contact";
+    // Within the tolerance 1e-4 of contact: the face moves at most 3.5 per radian.
+    EXPECT_GT(toc, toc_true - 1e-4 / (3.0 * 20 * M_PI) - 1e-9);
+  }
+}
+
+TEST_F(CcdAuditCli, MisspeltOrRepeatedKeysAreOneError) {
+  const char* bodies = R"("b": {"sphere": 1, "pose": [5,0,0,1,0,0,0]})";
+  for (const auto& [scene, needle] : std::vector<std::pair<std::string, std::string>>{
+           {std::string(R"({"a": {"sphere": 1, "pose": [0,0,0,1,0,0,0], "motoin": {"type": "linear_angular",
+              "center": [0,0,0], "velocity": [9,0,0], "angular_velocity": [0,0,0]}}, )") + bodies + "}",
+            "\"a.motoin\": unknown key"},
+           {std::string(R"({"a": {"sphere": 1, "pose": [0,0,0,1,0,0,0]}, )") + bodies + R"(, "tolerance": 1,
+              "tolerance": 1e-4})",
+            "\"tolerance\": given twice"}}) {
+    const CliRun r = ccd(scene);
+    EXPECT_EQ(r.exit_code, 2) << scene;
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(r.err.rfind("cdist: error: scene.json: key ", 0), 0u) << r.err;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "one line: " << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+  }
+}
+
+TEST_F(CcdAuditCli, FailedStdoutWriteIsAnError) {
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  writeFile(dir / "scene.json", kSpin);
+  const auto err = dir / "err.txt";
+  const int status = std::system(("cd " + shellQuote(dir.string()) + " && " + shellQuote(binary()) +
+                                  " ccd --scene scene.json >/dev/full 2>err.txt")
+                                     .c_str());
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2);
+  EXPECT_NE(readFile(err).find("cannot write the result to stdout"), std::string::npos) << readFile(err);
+}
+
+}  // namespace
+}  // namespace cdist::testing
