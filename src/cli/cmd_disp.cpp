@@ -53,11 +53,12 @@ int runDisp(const DispOptions& options) {
   std::vector<DispResult> results(pairs.size());
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     results[i] = model.disp(pairs[i].q0, pairs[i].q1, method);
-    // Finite inputs can still overflow (translations of ±1e308): an "inf" row is no result.
+    // Finite inputs can still overflow: DISP is computed from squared lengths, which exceed
+    // the double range for lengths beyond about 1e154. An "inf" row is no result.
     if (!std::isfinite(results[i].disp))
       throw Error(ErrorCode::NonFiniteValue,
                   options.poses + ":" + std::to_string(pairs[i].line) +
-                      ": DISP overflows a double (the translations or the model's coordinates are too large)");
+                      ": DISP overflows in double precision (translations or model coordinates beyond about 1e154)");
   }
 
   nlohmann::ordered_json timing;
