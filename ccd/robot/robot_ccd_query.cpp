@@ -1,6 +1,6 @@
-// The robot CCD query: one conservative-advancement loop per link (against the environment)
-// and per self-collision pair, each stepping with the joint-space bound of fact 8, the
-// earliest contact of all of them being the answer (robot_ccd.hpp).
+// The robot CCD query: one conservative-advancement loop per (link element, obstacle) pair
+// and per element pair of the self-collision link pairs, each stepping with the joint-space
+// bound of fact 8; the earliest contact of all of them is the answer (robot_ccd.hpp).
 #include <cdist/ccd/robot_ccd.hpp>
 #include <cdist/error.hpp>
 

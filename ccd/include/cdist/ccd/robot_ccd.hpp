@@ -86,7 +86,8 @@ struct Environment {
 /// Reads an environment file:
 /// - `*.json`: a scene file (FORMATS.md) whose body "b" and the bodies of the optional array
 ///   "obstacles" are the obstacles, in the robot's base frame at their "pose". Body "a" is
-///   ignored and may be omitted (so may "b" when "obstacles" is given); "b" must not move.
+///   ignored (if present it is still read and must be valid) and may be omitted (so may "b"
+///   when "obstacles" is given); "b" must not move.
 /// - anything else: one mesh file (loadMesh), one obstacle at the identity pose.
 /// @throws Error FileNotFound, UnreadableFile, InvalidArgument (naming the file and key, e.g. a
 ///         scene without any obstacle, or a moving "b"), and the mesh loader's errors.
