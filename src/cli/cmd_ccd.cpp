@@ -33,6 +33,11 @@ int runCcd(const CcdCliOptions& cli) {
   if (cli.max_iterations && (*cli.max_iterations < 1 || *cli.max_iterations > 2147483647LL))
     throw Error(ErrorCode::InvalidArgument, "--max-iterations must be an integer from 1 to 2147483647");
   const ccd::Scene scene = ccd::loadScene(cli.scene);
+  // The scene reader accepts "obstacles" for `cdist ccd-robot`; ignoring them here would
+  // report "free" for a scene in which an obstacle is hit.
+  if (!scene.obstacles.empty())
+    throw Error(ErrorCode::InvalidArgument, cli.scene + ": key \"obstacles\": cdist ccd checks the bodies \"a\" and "
+                                            "\"b\" only (obstacles are read by cdist ccd-robot)");
   options.tolerance = cli.tolerance ? *cli.tolerance : scene.tolerance;
   options.max_iterations = cli.max_iterations ? static_cast<int>(*cli.max_iterations) : scene.max_iterations;
 

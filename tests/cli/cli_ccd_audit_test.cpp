@@ -55,7 +55,11 @@ TEST_F(CcdAuditCli, MisspeltOrRepeatedKeysAreOneError) {
             "\"a.motoin\": unknown key"},
            {std::string(R"({"a": {"sphere": 1, "pose": [0,0,0,1,0,0,0]}, )") + bodies + R"(, "tolerance": 1,
               "tolerance": 1e-4})",
-            "\"tolerance\": given twice"}}) {
+            "\"tolerance\": given twice"},
+           // "obstacles" (read by ccd-robot) used to be ignored: "free" although one is hit.
+           {std::string(R"({"a": {"sphere": 1, "pose": [0,0,0,1,0,0,0]}, )") + bodies +
+                R"(, "obstacles": [{"sphere": 1, "pose": [0.5,0,0,1,0,0,0]}]})",
+            "\"obstacles\": cdist ccd checks the bodies"}}) {
     const CliRun r = ccd(scene);
     EXPECT_EQ(r.exit_code, 2) << scene;
     EXPECT_EQ(r.out, "");
