@@ -149,6 +149,32 @@ TEST_P(RealRobot, GrazedCubeBetweenSamplesOfADiscreteChecker) {
   EXPECT_TRUE(found) << "no edge found that the 1 % discrete checker misses";
 }
 
+TEST_P(RealRobot, SelfCollisionAgreesWithGroundTruth) {
+  const robot::RobotModel& model = *model_;
+  ccd::SelfCollisionSetup setup;
+  setup.enabled = true;
+  if (std::string(GetParam()).rfind("irb2400", 0) == 0) setup.skip = {{"link_4", "link_6"}};  // touch by design
+  const RobotCcd ccd(model, {}, setup);
+  ASSERT_GT(ccd.selfPairs().size(), 10u);
+  const TruthScene truth(model, {});
+  std::mt19937_64 rng(13);
+  Tally tally;
+  for (int i = 0; i < 6; ++i) {
+    const auto q0 = randomWithinLimits(model, rng), q1 = randomWithinLimits(model, rng);
+    RobotCcdOptions options;
+    options.check_limits = false;
+    const auto r = ccd.query(q0, q1, options);
+    expectAgrees(r, truth, q0, q1, options.tolerance, ccd.selfPairs(), tally,
+                 std::string(GetParam()) + " self edge " + std::to_string(i));
+    if (r.collides) {
+      EXPECT_GE(r.other_link, 0);
+    }
+  }
+  std::printf("%s self-collision: %d contact, %d free, %d ambiguous edges\n", GetParam(), tally.contact, tally.free,
+              tally.ambiguous);
+  EXPECT_GE(tally.contact + tally.free, 4);
+}
+
 // Regression: the UR5's ee_link is a box; against a 1 mm cube the rigid layer's box–box
 // distance (GJK) gave a lower bound of 9e-6 for a computed 1e-4+, and the loop could not step
 // (10,000 turns at one time). The slab bound now keeps the step going.
