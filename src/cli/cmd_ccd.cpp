@@ -69,9 +69,10 @@ const RegisterCommand kRegister{Command{[](CLI::App& top) {
       "SCENE.json holds two bodies \"a\" and \"b\" (a \"mesh\" path relative to the scene file, or a\n"
       "\"box\", \"sphere\", \"capsule\" or \"cylinder\"), each with its \"pose\" at time 0 and an optional\n"
       "\"motion\" (screw, screw_to, linear_angular; omitted: static), and optional \"tolerance\" and\n"
-      "\"max_iterations\". stdout: one JSON object with collides, toc (null when free), status\n"
-      "(free|contact|unresolved|initial_contact), iterations, distance_calls, point_a, point_b, normal,\n"
-      "seconds. \"free\" is a proof; toc is never later than the true first contact.\n"
+      "\"max_iterations\"; an unknown or repeated key is an error. stdout: one JSON object with\n"
+      "collides, toc (null when free), status (free|contact|unresolved|initial_contact), iterations,\n"
+      "distance_calls, point_a, point_b, normal, seconds. \"free\" is a proof; toc is never later than\n"
+      "the true first contact.\n"
       "Exit status: 0 on success, 2 on bad usage or bad input.");
   app->add_option("--scene", options->scene, "SCENE.json")->required();
   app->add_option("--bound", options->bound, "displacement|trajectory: the motion bound the loop uses")
