@@ -124,7 +124,15 @@ Mesh loadMesh(const std::string& path) {
     if (ext == ".obj") requireText(path);
     mesh = loadWithAssimp(path);
   }
-  validateMesh(mesh, path);
+  try {
+    validateMesh(mesh, path);
+  } catch (const Error& e) {
+    // assimp reads in single precision: a finite coordinate above 3.4e38 arrives as infinite.
+    if (e.code() == ErrorCode::NonFiniteValue && ext != ".ply" && ext != ".off")
+      throw Error(e.code(), std::string(e.what()) + " (this format is read in single precision: coordinates beyond "
+                                                    "±3.4e38 are infinite)");
+    throw;
+  }
   return mesh;
 }
 

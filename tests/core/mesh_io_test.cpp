@@ -369,6 +369,14 @@ TEST_F(MeshIoTest, ByteOrderMarkIsSkipped) {
   expectError(write("late.off", "OFF\n" + bom + "1 0 0\n0 0 0\n"), ErrorCode::UnreadableFile, "line 2");
 }
 
+TEST_F(MeshIoTest, SinglePrecisionOverflowIsExplained) {
+  // 1e39 is a finite number in the file, but assimp reads OBJ in float: say so.
+  expectError(write("big.obj", "v 0 0 0\nv 1e39 0 0\nv 0 1 0\nf 1 2 3\n"), ErrorCode::NonFiniteValue,
+              "single precision");
+  // The double-precision readers keep it.
+  EXPECT_EQ(loadMesh(write("big.off", "OFF\n1 0 0\n1e39 0 0\n")).vertices[0].x(), 1e39);
+}
+
 TEST_F(MeshIoTest, UppercaseExtensionUsesThePlyReader) {
   const Mesh mesh = loadMesh(write("UPPER.PLY", readBytes(projectMesh("point.ply"))));
   EXPECT_EQ(mesh.vertices.size(), 1u);
