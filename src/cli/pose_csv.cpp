@@ -30,7 +30,7 @@ bool parseDouble(const std::string& field, double& value) {
   const char* begin = field.data();
   const char* end = begin + field.size();
   if (begin != end && *begin == '+') ++begin;  // from_chars does not accept a leading '+'
-  if (begin == end) return false;
+  if (begin == end || *begin == '+' || (*begin == '-' && field[0] == '+')) return false;  // "+-1", "++1"
   const auto [ptr, ec] = std::from_chars(begin, end, value);
   // ERANGE leaves `value` unset: strtod gives what IEEE rounding does, ±HUGE_VAL for a number
   // too large (1e999, reported as not finite below) and 0 for one too small (1e-400).

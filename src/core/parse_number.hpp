@@ -41,7 +41,10 @@ inline bool nextLine(std::string_view text, std::size_t& pos, std::size_t& line_
 inline bool parseNumber(std::string_view word, double& value) {
   const char* first = word.data();
   const char* last = first + word.size();
-  if (first != last && *first == '+') ++first;
+  if (first != last && *first == '+') {
+    ++first;
+    if (first != last && (*first == '+' || *first == '-')) return false;  // "+-1" is not a number
+  }
   value = 0;
   const auto result = std::from_chars(first, last, value);
   if (result.ptr != last) return false;

@@ -51,6 +51,9 @@ TEST_F(CsvTest, ErrorsNameFileLineAndField) {
   expectError("0;0;0;1;0;0;0;0;0;0;1;0;0;0\n", ErrorCode::UnreadableFile, {"p.csv:1:", "field 1"});
   expectError(ok + ok + "1,2,3\n", ErrorCode::UnreadableFile, {"p.csv:3:", "expected 14", "found 3"});
   expectError("nan,0,0,1,0,0,0,0,0,0,1,0,0,0\n", ErrorCode::NonFiniteValue, {"p.csv:1:", "field 1"});
+  // A sign after the '+' that from_chars cannot take: "+-1" used to read as -1.
+  expectError("+-1,0,0,1,0,0,0,0,0,0,1,0,0,0\n", ErrorCode::UnreadableFile, {"p.csv:1:", "field 1", "'+-1'"});
+  expectError("0,++1,0,1,0,0,0,0,0,0,1,0,0,0\n", ErrorCode::UnreadableFile, {"p.csv:1:", "field 2", "'++1'"});
   expectError("0,0,0,1,0,0,0,0,0,0,-0,0,0,0\n", ErrorCode::InvalidArgument, {"p.csv:1:", "q1", "zero"});
   expectError("", ErrorCode::InvalidArgument, {"p.csv", "no pose pairs"});
 }

@@ -377,6 +377,15 @@ TEST_F(MeshIoTest, SinglePrecisionOverflowIsExplained) {
   EXPECT_EQ(loadMesh(write("big.off", "OFF\n1 0 0\n1e39 0 0\n")).vertices[0].x(), 1e39);
 }
 
+TEST_F(MeshIoTest, PlusThenSignIsNotANumber) {
+  // "+-1" used to read as -1 (the '+' skipped, then from_chars took "-1").
+  expectError(write("pm.off", "OFF\n1 0 0\n+-1 0 0\n"), ErrorCode::UnreadableFile, "line 3");
+  expectError(write("pm.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                              "property float z\nend_header\n0 ++1 0\n"),
+              ErrorCode::UnreadableFile, "'++1'");
+  EXPECT_EQ(loadMesh(write("plus.off", "OFF\n1 0 0\n+1 -2 +3e+0\n")).vertices[0], Vec3(1, -2, 3));
+}
+
 TEST_F(MeshIoTest, UppercaseExtensionUsesThePlyReader) {
   const Mesh mesh = loadMesh(write("UPPER.PLY", readBytes(projectMesh("point.ply"))));
   EXPECT_EQ(mesh.vertices.size(), 1u);
