@@ -69,10 +69,12 @@ struct RigidModelOptions {
 /// A preprocessed rigid model answering DISP queries.
 class RigidModel {
  public:
-  /// Preprocesses a point set (body coordinates).
-  /// @throws Error EmptyModel or NonFiniteValue.
+  /// Preprocesses a point set (body coordinates). Supported range (DISP is computed from
+  /// squared lengths): coordinates up to 1e150 in magnitude and, unless all points coincide,
+  /// a model size (largest coordinate extent) of at least 1e-150; any units within it.
+  /// @throws Error EmptyModel, NonFiniteValue, or InvalidArgument outside that range.
   explicit RigidModel(std::vector<Vec3> points, const RigidModelOptions& options = {});
-  /// Preprocesses a mesh's vertices (triangles are not needed: see Mesh).
+  /// Preprocesses a mesh's vertices (triangles are not needed: see Mesh); as above.
   explicit RigidModel(const Mesh& mesh, const RigidModelOptions& options = {});
 
   /// DISP between two configurations.

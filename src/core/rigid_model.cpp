@@ -23,6 +23,23 @@ using detail::PointArrays;
 
 namespace {
 
+// DISP works with squared lengths, which must stay within double range: coordinates up to
+// 1e150 and, for a model that is not a single point, a size of at least 1e-150.
+void checkRange(const std::vector<Vec3>& points) {
+  constexpr double kLargest = 1e150, kSmallest = 1e-150;
+  Vec3 lo = points[0], hi = points[0];
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (points[i].cwiseAbs().maxCoeff() > kLargest)
+      throw Error(ErrorCode::InvalidArgument, "rigid model: vertex " + std::to_string(i) +
+                                                  " has a coordinate beyond 1e150 in magnitude (squared distances would overflow)");
+    lo = lo.cwiseMin(points[i]), hi = hi.cwiseMax(points[i]);
+  }
+  const double size = (hi - lo).cwiseAbs().maxCoeff();  // no squares: they would underflow
+  if (size > 0 && size < kSmallest)
+    throw Error(ErrorCode::InvalidArgument, "rigid model: the model's size is below 1e-150 (squared distances would underflow); "
+                                            "express it in larger units");
+}
+
 double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -100,6 +117,7 @@ RigidModel::RigidModel(const Mesh& mesh, const RigidModelOptions& options) : Rig
 RigidModel::RigidModel(std::vector<Vec3> points, const RigidModelOptions& options) {
   auto impl = std::make_shared<Impl>();
   validateMesh(Mesh{points, {}}, "rigid model");
+  checkRange(points);
   impl->vertices = std::move(points);
   auto start = std::chrono::steady_clock::now();
   impl->hull = computeConvexHull(impl->vertices);

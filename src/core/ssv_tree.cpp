@@ -84,16 +84,22 @@ float roundUp(double x) {
 
 SsvTree::SsvTree(const std::vector<Vec3>& points) : points_(points) {
   if (points.empty()) return;
+  double extent = 0;
+  for (const auto& p : points) extent = std::max(extent, p.norm());
+  // The float copies are of the points divided by their extent, so that single precision
+  // neither overflows nor underflows whatever the model's units.
+  scale_ = extent > 0 ? extent : 1.0;
+  std::vector<Vec3> scaled(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) scaled[i] = points[i] / scale_;
   std::vector<std::uint32_t> ids(points.size());
   std::iota(ids.begin(), ids.end(), 0u);
   nodes_.reserve(points.size() / (kFanout * kLeafSize) * 2 + 4);
-  root_ = ids.size() <= std::size_t(kLeafSize) ? ~makeLeaf(ids, 0, ids.size(), points) : build(ids, 0, ids.size(), points);
-  for (const auto& p : points) extent_ = std::max(extent_, p.norm());
-  addSeeds();
+  root_ = ids.size() <= std::size_t(kLeafSize) ? ~makeLeaf(ids, 0, ids.size(), scaled) : build(ids, 0, ids.size(), scaled);
+  addSeeds(scaled);
 }
 
 // Seeds: the extreme points along the 13 directions of a 26-DOP (both ways), distinct.
-void SsvTree::addSeeds() {
+void SsvTree::addSeeds(const std::vector<Vec3>& scaled) {
   std::vector<std::uint32_t> seeds;
   for (int i = -1; i <= 1; ++i)
     for (int j = -1; j <= 1; ++j)
@@ -101,13 +107,13 @@ void SsvTree::addSeeds() {
         if (i == 0 && j == 0 && k == 0) continue;
         const Vec3 d(i, j, k);
         std::uint32_t best = 0;
-        for (std::uint32_t s = 1; s < points_.size(); ++s)
-          if (d.dot(points_[s]) > d.dot(points_[best])) best = s;
+        for (std::uint32_t s = 1; s < scaled.size(); ++s)
+          if (d.dot(scaled[s]) > d.dot(scaled[best])) best = s;
         if (std::find(seeds.begin(), seeds.end(), best) == seeds.end()) seeds.push_back(best);
       }
   while (seeds.size() % 4 != 0) seeds.push_back(seeds.back());
   for (auto s : seeds) {
-    const float x = float(points_[s].x()), y = float(points_[s].y()), z = float(points_[s].z());
+    const float x = float(scaled[s].x()), y = float(scaled[s].y()), z = float(scaled[s].z());
     sx_.push_back(x), sy_.push_back(y), sz_.push_back(z);
     sn_.push_back(float(double(x) * x + double(y) * y + double(z) * z));
   }
@@ -205,14 +211,14 @@ Candidate SsvTree::scanAll(const Vec3& a, const Vec3& w) const {
 
 // The seeds, the level-by-level sweep and the scan of the surviving leaves, all in float;
 // then the double-precision decision among the points that float cannot separate.
-CDIST_SIMD_CLONES Candidate SsvTree::sweep(const Vec3& a, const Vec3& w, double a2, std::int32_t* frontier,
+CDIST_SIMD_CLONES Candidate SsvTree::sweep(const Vec3& a, const Vec3& w, const Vec3& as, double a2, std::int32_t* frontier,
                                            std::int32_t* next, std::int32_t* leaves) const {
-  // Every float value of D below, and every culling threshold, is within E of its exact
-  // value: inputs rounded to float (relative 2^-24) and a few float operations on terms
-  // of size ≤ extent² + 2‖a‖·extent (the analysis gives about 30·2^-24 of that).
-  const double a_norm = std::sqrt(a2);
-  const double E = 64.0 * kFloatEpsilon * (extent_ * extent_ + a_norm * extent_) + 1e-300;
-  const float ax = float(a.x()), ay = float(a.y()), az = float(a.z());
+  // In the float search everything is in units of the model's extent: as = a / extent, and
+  // a2 = ‖as‖². Every float value of D below, and every culling threshold, is within E of
+  // its exact value: inputs rounded to float (relative 2^-24) and a few float operations on
+  // terms of size ≤ 1 + 2‖as‖ (the analysis gives about 30·2^-24 of that).
+  const double E = 64.0 * kFloatEpsilon * (1.0 + std::sqrt(a2));
+  const float ax = float(as.x()), ay = float(as.y()), az = float(as.z());
   const float wx = float(w.x()), wy = float(w.y()), wz = float(w.z());
   const Float8 ax8 = (Float8{} + ax), ay8 = (Float8{} + ay), az8 = (Float8{} + az);
   const Float8 wx8 = (Float8{} + wx), wy8 = (Float8{} + wy), wz8 = (Float8{} + wz);
@@ -322,12 +328,13 @@ Candidate SsvTree::search(const Vec3& a_in, const Vec3& w, bool is_line) const {
   if (points_.empty()) return Candidate{};
   // Use the point of the line closest to the origin: then dist² = ‖a‖² + D(y).
   const Vec3 a = is_line ? Vec3(a_in - w * w.dot(a_in)) : a_in;
-  const double a2 = a.squaredNorm();
-  if (!(a2 < kFarLine * kFarLine * std::max(extent_ * extent_, 1e-300))) return scanAll(a, w);
+  const Vec3 as = a / scale_;
+  const double a2 = as.squaredNorm();
+  if (!(a2 < kFarLine * kFarLine)) return scanAll(a, w);
   static thread_local std::vector<std::int32_t> frontier, next, leaves;
   if (leaves.size() < leaf_points_.size() + 4) leaves.resize(leaf_points_.size() + 4);
   if (frontier.size() < nodes_.size() + 4) frontier.resize(nodes_.size() + 4), next.resize(nodes_.size() + 4);
-  return sweep(a, w, a2, frontier.data(), next.data(), leaves.data());
+  return sweep(a, w, as, a2, frontier.data(), next.data(), leaves.data());
 }
 
 }  // namespace cdist::detail

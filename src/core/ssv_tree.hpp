@@ -66,24 +66,24 @@ class SsvTree {
                      const std::vector<Vec3>& pts);
   std::int32_t makeLeaf(const std::vector<std::uint32_t>& ids, std::size_t begin, std::size_t end,
                         const std::vector<Vec3>& pts);
-  void addSeeds();
+  void addSeeds(const std::vector<Vec3>& scaled);
   Candidate search(const Vec3& a, const Vec3& w, bool is_line) const;
   Candidate scanAll(const Vec3& a, const Vec3& w) const;
-  Candidate sweep(const Vec3& a, const Vec3& w, double a2, std::int32_t* frontier, std::int32_t* next,
-                  std::int32_t* leaves) const;
+  Candidate sweep(const Vec3& a, const Vec3& w, const Vec3& as, double a2, std::int32_t* frontier,
+                  std::int32_t* next, std::int32_t* leaves) const;
   double exactDistanceSq(std::uint32_t index, const Vec3& a, const Vec3& w) const {
     const Vec3 r = points_[index] - a;
     return (r - w * w.dot(r)).squaredNorm();
   }
 
   std::vector<Node> nodes_;
-  std::vector<Leaf> leaf_points_;         // float copies of the points, kLeafSize per leaf
+  std::vector<Leaf> leaf_points_;         // float copies of the scaled points, kLeafSize per leaf
   std::vector<std::uint32_t> original_;   // leaf slot → constructor index
   std::vector<float> sx_, sy_, sz_, sn_;  // seed points, a multiple of four
   std::vector<std::uint32_t> seed_ids_;   // seed → constructor index
   std::vector<Vec3> points_;              // constructor points (the double-precision values)
   std::int32_t root_ = -1;                // < 0: the root itself is the leaf ~root_
-  double extent_ = 0;                     // largest ‖point‖ (scales the rounding bound)
+  double scale_ = 1;                      // largest ‖point‖: the float data are points / scale_
 };
 
 }  // namespace cdist::detail

@@ -1,6 +1,7 @@
 // Every DISP method returns what brute force over all vertices returns (Theorem 1 and the
 // exactness of each acceleration), on random pose pairs and on edge poses.
 #include <cdist/disp.hpp>
+#include <cdist/error.hpp>
 #include <gtest/gtest.h>
 
 #include "support/mesh_paths.hpp"
@@ -268,4 +269,32 @@ TEST(DispMethods, TreeSizesAtCapacityBoundariesEqualBruteForce) {
       ASSERT_NEAR(model.disp(q0, q1, DispMethod::Ssv).disp, ref, 1e-12 * std::max(1.0, ref)) << n << " points, query " << i;
     }
   }
+}
+
+// Units: the single-precision search works on the model divided by its extent, so a model
+// in any units within the supported range (coordinates ≤ 1e150, size ≥ 1e-150) gives the
+// brute-force value; beyond it the model is refused with a clear error, not answered wrongly.
+TEST(DispMethods, ModelsInExtremeUnitsEqualBruteForceOrAreRefused) {
+  std::mt19937_64 rng(11);
+  const auto unit = randomCloud(300, rng);
+  for (double s : {1e-140, 1e-60, 1e-20, 1e20, 1e40, 1e100, 1e140}) {
+    std::vector<Vec3> pts(unit.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) pts[i] = unit[i] * s;
+    RigidModel model(pts);
+    for (int i = 0; i < 200; ++i) {
+      Pose q0 = randomPose(rng, 2), q1 = randomPose(rng, 2);
+      q0.translation() *= s, q1.translation() *= s;
+      const double ref = dispBruteForce(pts, q0, q1).disp;
+      for (auto m : {DispMethod::Hull, DispMethod::Axis, DispMethod::Walk, DispMethod::Ssv, DispMethod::Auto})
+        ASSERT_NEAR(model.disp(q0, q1, m).disp, ref, 1e-12 * ref) << toString(m) << " scale " << s << " query " << i;
+    }
+  }
+  auto scaled = [&](double s) {
+    std::vector<Vec3> pts(unit.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) pts[i] = unit[i] * s;
+    return pts;
+  };
+  EXPECT_THROW(RigidModel{scaled(1e200)}, Error);
+  EXPECT_THROW(RigidModel{scaled(1e-200)}, Error);
+  EXPECT_NO_THROW(RigidModel{std::vector<Vec3>(5, Vec3::Zero())});  // a single point: size 0 is fine
 }
