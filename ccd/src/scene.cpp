@@ -33,8 +33,10 @@ class Parser {
     return *it;
   }
 
-  // A key that the format does not know is an error, not ignored: a misspelt "motion" would
-  // otherwise make a moving body static, and "free" would be reported for the wrong scene.
+  // Inside a body or a motion, a key that the format does not know is an error, not ignored:
+  // a misspelt "motion" would otherwise make a moving body static, and "free" would be
+  // reported for the wrong scene. (Top-level keys are not checked: scene files may carry
+  // their own annotations there, as they always could.)
   void allowOnly(const Json& object, const std::string& prefix, std::initializer_list<const char*> keys) const {
     for (auto it = object.begin(); it != object.end(); ++it) {
       bool known = false;
@@ -179,7 +181,6 @@ class Parser {
 
   Scene scene(const Json& root) const {
     if (!root.is_object()) fail(ErrorCode::InvalidArgument, "(top level)", "expected a JSON object");
-    allowOnly(root, "", {"a", "b", "tolerance", "max_iterations", "obstacles"});
     Scene s{body(required(root, "", "a"), "a", true), body(required(root, "", "b"), "b", true), 1e-4, 10000, {}};
     if (root.contains("tolerance")) {
       s.tolerance = number(root.at("tolerance"), "tolerance");

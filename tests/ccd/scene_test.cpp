@@ -215,9 +215,6 @@ TEST_F(StrictSceneFiles, UnknownKeysAreErrors) {
   expectError(std::string(R"({"a": {"sphere": 1, "pose": [0,0,0,1,0,0,0], "motoin": {"type": "screw",
               "axis_point": [0,0,0], "axis_direction": [0,0,1], "angle": 1, "translation": 9}}, )") + strict::kB + "}",
               ErrorCode::InvalidArgument, "a.motoin");
-  expectError(std::string(R"({"a": {"sphere": 1, "pose": [0,0,0,1,0,0,0]}, )") + strict::kB +
-                  R"(, "tolerence": 1e-3})",
-              ErrorCode::InvalidArgument, "tolerence");
   expectError(std::string(R"({"a": {"sphere": 1, "pose": [0,0,0,1,0,0,0], "motion": {"type": "screw",
               "axis_point": [0,0,0], "axis_direction": [0,0,1], "angle": 1, "translation": 0, "speed": 2}}, )") +
                   strict::kB + "}",
@@ -235,6 +232,16 @@ TEST_F(StrictSceneFiles, UnknownKeysAreErrors) {
   expectError(std::string(R"({"a": {"sphere": 1, "pose": [0,0,0,1,0,0,0]}, )") + strict::kB +
                   R"(, "obstacles": [{"box": [1,1,1], "pose": [0,0,0,1,0,0,0], "colour": "red"}]})",
               ErrorCode::InvalidArgument, "obstacles[0].colour");
+}
+
+// Top-level keys the format does not define are the files' own annotations (a suite's
+// expected result, a comment): accepted and ignored, as they always were.
+TEST_F(StrictSceneFiles, TopLevelAnnotationsAreAccepted) {
+  const auto path = dir_ / "annotated.json";
+  std::ofstream(path) << std::string(R"({"comment": "two spheres", "expected": {"collides": false}, )") +
+                             R"("a": {"sphere": 1, "pose": [0,0,0,1,0,0,0]}, )" + strict::kB + "}";
+  const Scene scene = loadScene(path.string());
+  EXPECT_EQ(scene.tolerance, 1e-4);
 }
 
 TEST_F(StrictSceneFiles, ExtremeQuaternionsAndAxesAreNormalisedNotMangled) {
