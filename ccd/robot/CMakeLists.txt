@@ -8,7 +8,8 @@ file(GLOB CDIST_ROBOT_CCD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 add_library(cdist_robot_ccd ${CDIST_ROBOT_CCD_SOURCES})
 add_library(cdist::robot_ccd ALIAS cdist_robot_ccd)
 set_target_properties(cdist_robot_ccd PROPERTIES EXPORT_NAME robot_ccd OUTPUT_NAME cdist_robot_ccd)
-target_include_directories(cdist_robot_ccd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# ../src: the rigid layer's internals the loop uses each turn (PairDistance, hullGap, pointToBody).
+target_include_directories(cdist_robot_ccd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/../src)
 # CDIST_HAS_ROBOT_CCD lets the CLI's cmd_ccd_robot.cpp compile only when it links this target.
 target_compile_definitions(cdist_robot_ccd INTERFACE CDIST_HAS_ROBOT_CCD=1)
 target_link_libraries(cdist_robot_ccd PUBLIC cdist::robot cdist::ccd

@@ -3,7 +3,11 @@
 // obstacle) pair and per (element, element) pair of each self-collision pair.
 #include <cdist/ccd/robot_ccd.hpp>
 
+#include <utility>
+
 #include <vector>
+
+#include "distance.hpp"  // ccd/src: the rigid layer's PairDistance
 
 namespace cdist::ccd {
 
@@ -15,7 +19,15 @@ struct RobotCcd::Impl {
     int element = 0;    ///< index into linkShapes(link)
     int other = -1;     ///< self-collision: the other link; −1: an obstacle
     int target = 0;     ///< index into environment() (other = −1) or linkShapes(other)
-    CcdChecker checker; ///< the pair's distances
+    CcdChecker checker; ///< the pair's bodies and distance margin
+    /// The pair's exact distance, called without the containment test after τ = 0 (which
+    /// CcdChecker::separation always runs); it points into checker's bodies (shared, so they
+    /// stay where they are when a Unit moves).
+    detail::PairDistance distance;
+
+    Unit(int link_in, int element_in, int other_in, int target_in, CcdChecker checker_in)
+        : link(link_in), element(element_in), other(other_in), target(target_in), checker(std::move(checker_in)),
+          distance(checker.a(), checker.b()) {}
   };
   /// Environment units first (links from the tip towards the base: the tip moves most), then
   /// the self-collision pairs.

@@ -54,11 +54,11 @@ RobotCcd::RobotCcd(robot::RobotModel model, std::vector<Obstacle> environment, c
   for (int k = n - 1; k >= 0; --k)
     for (std::size_t e = 0; e < shapes_[k].size(); ++e)
       for (std::size_t o = 0; o < environment_.size(); ++o)
-        impl->units.push_back({k, int(e), -1, int(o), CcdChecker(shapes_[k][e].body, environment_[o].body)});
+        impl->units.emplace_back(k, int(e), -1, int(o), CcdChecker(shapes_[k][e].body, environment_[o].body));
   for (const auto& [a, b] : self_pairs_)  // the deeper link first: it usually moves more
     for (std::size_t e = 0; e < shapes_[b].size(); ++e)
       for (std::size_t f = 0; f < shapes_[a].size(); ++f)
-        impl->units.push_back({b, int(e), a, int(f), CcdChecker(shapes_[b][e].body, shapes_[a][f].body)});
+        impl->units.emplace_back(b, int(e), a, int(f), CcdChecker(shapes_[b][e].body, shapes_[a][f].body));
   impl_ = std::move(impl);
 }
 

@@ -7,9 +7,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 
+#include "body_impl.hpp"  // ccd/src: hull vertices of the bodies
+#include "distance.hpp"   // ccd/src: pointToBody
+#include "hull_gap.hpp"   // ccd/src: the hulls' certified slab bound (GJK-chosen direction)
 #include "impl.hpp"
 
 namespace cdist::ccd {
@@ -42,36 +46,6 @@ struct Counters {
   int iterations = 0, distance_calls = 0, ball_checks = 0, slab_checks = 0;
 };
 
-// The separation of two placed bodies along direction n (unit, from A towards B): the gap
-// between their convex hulls' supporting planes, minus their inflation radii — a lower bound
-// on their distance for every n (the hulls contain the bodies' point models). `upper` gets
-// the distance of the two supporting hull vertices (minus the radii), a real distance of two
-// body points — except for a cylinder, whose hull vertices are its circumscribed prism's
-// corners (then +∞).
-struct Slab {
-  double lower = -kInf;
-  double upper = kInf;
-  Vec3 between = Vec3::Zero();  // from A's supporting vertex to B's: a better direction to try next
-};
-Slab slabGap(const Body& a, const Pose& qa, const Body& b, const Pose& qb, const Vec3& n) {
-  const Vec3 na = qa.linear().transpose() * n, nb = qb.linear().transpose() * n;
-  const auto& va = a.dispModel().hull().vertices;
-  const auto& vb = b.dispModel().hull().vertices;
-  std::size_t ia = 0, ib = 0;
-  // A's hull vertex furthest towards B, and B's furthest towards A.
-  for (std::size_t i = 1; i < va.size(); ++i)
-    if (na.dot(va[i]) > na.dot(va[ia])) ia = i;
-  for (std::size_t i = 1; i < vb.size(); ++i)
-    if (nb.dot(vb[i]) < nb.dot(vb[ib])) ib = i;
-  const Vec3 pa = qa * va[ia], pb = qb * vb[ib];
-  const double radii = a.inflation() + b.inflation();
-  Slab out;
-  out.lower = n.dot(pb) - n.dot(pa) - radii;
-  out.between = pb - pa;
-  if (a.kind() != ShapeKind::Cylinder && b.kind() != ShapeKind::Cylinder) out.upper = (pb - pa).norm() - radii;
-  return out;
-}
-
 // Runs the conservative-advancement loop of one unit (one element of a link against one
 // obstacle or one element of another link) from t = 0 up to `end` (≤ 1, the earliest event
 // found so far: a pair safe until then can stop there). Each turn takes the cheapest lower
@@ -92,8 +66,13 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
   out.contact.link = unit.link;
   out.contact.other = unit.other;
   out.contact.obstacle = unit.other >= 0 ? -1 : unit.target;
+  const Body::Impl& impl_a = body_a.impl();
+  const Body::Impl& impl_b = body_b.impl();
+  std::uint32_t hint_a = 0, hint_b = 0;  // support vertices of the previous turn
+  detail::GjkSimplex simplex;            // GJK's simplex of the previous turn
   bool have_witness = false;
   Vec3 witness_a = Vec3::Zero(), witness_b = Vec3::Zero();  // last closest points, body coordinates
+  Vec3 gjk_start = Vec3::Zero();  // a point of A − B for GJK's first turn
   double t = 0.0;
   for (int turn = 0;; ++turn) {
     if (turn >= options.max_iterations) {
@@ -119,38 +98,40 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
     const double need = bound.bound(unit.link, remaining, options.bound) +
                         (unit.other >= 0 ? bound.bound(unit.other, remaining, options.bound) : 0.0);
     Witness w{ball, ca, cb, ca, cb, out.contact.link, out.contact.other, out.contact.obstacle};
+    if (turn == 0) gjk_start = ca - cb;
     double lower = ball;
     if (ball - 0.5 * delta > need) {
       ++count.ball_checks;
       if (ball < closest.distance) closest = w;
       return out;  // safe up to `end`
     }
-    // The slab's direction: the last closest points, moved with the bodies (their distance is
-    // a real distance, an upper bound), or else the line between the balls' centres.
+    // The hulls' separating slab: GJK on the hull vertices (warm-started from the previous
+    // turn's simplex) picks the direction, the bound itself is exact support values
+    // (hull_gap.hpp), minus the inflation radii and the rounding margin. It steps alone when
+    // it exceeds δ and is at least kSlabShare of a real distance of two body points: the last
+    // closest points moved with the bodies, or a support vertex's distance to the other body.
     bool exact = true;
-    double slab_lower = -kInf;
-    Vec3 dir = cb - ca;
-    double upper = kInf;
-    if (have_witness) {
-      dir = qb * witness_b - qa * witness_a;
-      upper = dir.norm();
-    }
-    // Up to three directions: each next one joins the supporting vertices of the last (a
-    // step of a GJK-like descent); the best lower bound and the least upper bound count.
-    for (int refine = 0; refine < 3 && dir.norm() > 0; ++refine) {
-      const Slab slab = slabGap(body_a, qa, body_b, qb, dir / dir.norm());
-      upper = std::min(upper, slab.upper);
-      slab_lower = std::max(slab_lower, slab.lower - margin);
-      if (slab_lower > delta && slab_lower >= kSlabShare * upper) {
+    const detail::HullGap hull =
+        detail::hullGap(impl_a.hull_points, qa, impl_b.hull_points, qb, gjk_start, hint_a, hint_b, &simplex);
+    if ((hull.hull_a - hull.hull_b).squaredNorm() > 0) gjk_start = hull.hull_a - hull.hull_b;
+    const double slab_lower = hull.lower - impl_a.inflation - impl_b.inflation - margin;
+    if (slab_lower > delta) {
+      double upper = have_witness ? (qb * witness_b - qa * witness_a).norm() : kInf;
+      // (A cylinder's support vertices are corners of its circumscribed prism, not its points.)
+      if (!(slab_lower >= kSlabShare * upper) && impl_a.kind != ShapeKind::Cylinder)
+        upper = std::min(upper, detail::pointToBody(impl_b, qb, hull.point_a) - impl_a.inflation);
+      if (!(slab_lower >= kSlabShare * upper) && impl_b.kind != ShapeKind::Cylinder)
+        upper = std::min(upper, detail::pointToBody(impl_a, qa, hull.point_b) - impl_b.inflation);
+      if (slab_lower >= kSlabShare * upper) {
         exact = false;
         lower = std::max(lower, slab_lower);
         ++count.slab_checks;
-        break;
       }
-      dir = slab.between;
     }
     if (exact) {
-      const Separation s = checker.separation(qa, qb);
+      // The containment test (a mesh inside a solid box) is needed at τ = 0 only: later the
+      // surfaces would have had to come within δ/2 first, which every step excludes.
+      const Separation s = unit.distance(qa, qb, t == 0.0);
       ++count.distance_calls;
       w.distance = s.upper, w.a = s.point_a, w.b = s.point_b;
       if (s.upper <= delta) {
