@@ -17,3 +17,7 @@ if(TARGET robot_ccd_cli_ccd_robot_test)
   target_include_directories(robot_ccd_cli_ccd_robot_test PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/tests/robot)
   target_compile_definitions(robot_ccd_cli_ccd_robot_test PRIVATE CDIST_BINARY_PATH="$<TARGET_FILE:cdist_cli>")
 endif()
+# The loop test drives ccd/robot's internal loop (advance.hpp) directly, which includes ccd/src.
+if(TARGET robot_ccd_loop_test)
+  target_include_directories(robot_ccd_loop_test PRIVATE ${PROJECT_SOURCE_DIR}/ccd/robot ${PROJECT_SOURCE_DIR}/ccd/src)
+endif()

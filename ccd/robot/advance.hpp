@@ -1,0 +1,162 @@
+#pragma once
+// Internal to cdist::robot_ccd: the conservative-advancement loop of one unit (robot_ccd.hpp,
+// "Method"), a template over the exact distance so that the tests can reach every branch.
+#include <cdist/ccd/robot_ccd.hpp>
+#include <cdist/error.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+
+#include "body_impl.hpp"  // ccd/src: hull vertices of the bodies
+#include "distance.hpp"   // ccd/src: pointToBody
+#include "hull_gap.hpp"   // ccd/src: the hulls' certified slab bound (GJK-chosen direction)
+#include "impl.hpp"
+
+namespace cdist::ccd::detail::robot_loop {
+
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+// A slab bound steps alone when it is at least this share of a real distance (tuned on
+// bench/robot: a turn on it costs a few µs, an exact distance tens).
+inline constexpr double kSlabShare = 0.2;
+
+/// The closest pair seen so far (for the result's witness points).
+struct Witness {
+  double distance = kInf;
+  Vec3 a = Vec3::Zero(), b = Vec3::Zero();
+  Vec3 centre_a = Vec3::Zero(), centre_b = Vec3::Zero();  // fallback direction of the normal
+  int link = -1, other = -1, obstacle = -1;
+};
+
+/// What one loop ends with.
+struct LoopEnd {
+  CcdStatus status = CcdStatus::Free;  // Free: no event before the loop's end time
+  double time = 1.0;                   // the event's time (contact, or last safe time)
+  Witness contact;                     // Contact / InitialContact: the pair within δ
+};
+
+/// The work counters of a query (RobotCcdResult's).
+struct Counters {
+  int iterations = 0, distance_calls = 0, ball_checks = 0, slab_checks = 0;
+};
+
+/// Runs the conservative-advancement loop of one unit (one element of a link against one
+/// obstacle or one element of another link) from t = 0 up to `end` (≤ 1, the earliest event
+/// found so far: a pair safe until then can stop there). Each turn takes the cheapest lower
+/// bound on the distance that serves: the bounding balls when they settle the pair for all
+/// the rest, the hulls' separating slab when it exceeds δ and is at least kSlabShare of a
+/// real distance, otherwise `exact(qa, qb, check_containment)` — the pair's distance with a
+/// certified lower bound (the query passes unit.distance; the tests also pass a distance
+/// whose lower bound is loose, to reach the "cannot step" path).
+template <class ExactDistance>
+LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const double* q0, const double* q1,
+                robot::JointSegmentBound& bound, const RobotCcdOptions& options, double end, Counters& count,
+                Witness& closest, const ExactDistance& exact_distance) {
+  const double delta = options.tolerance;
+  const CcdChecker& checker = unit.checker;
+  const Body& body_a = checker.a();
+  const Body& body_b = checker.b();
+  const Pose& origin_a = ccd.linkShapes(unit.link)[unit.element].origin;
+  const double radii = body_a.boundingRadius() + body_b.boundingRadius();
+  LoopEnd out;
+  out.contact.link = unit.link;
+  out.contact.other = unit.other;
+  out.contact.obstacle = unit.other >= 0 ? -1 : unit.target;
+  const Body::Impl& impl_a = body_a.impl();
+  const Body::Impl& impl_b = body_b.impl();
+  std::uint32_t hint_a = 0, hint_b = 0;  // support vertices of the previous turn
+  detail::GjkSimplex simplex;            // GJK's simplex of the previous turn
+  bool have_witness = false;
+  Vec3 witness_a = Vec3::Zero(), witness_b = Vec3::Zero();  // last closest points, body coordinates
+  Vec3 gjk_start = Vec3::Zero();  // a point of A − B for GJK's first turn
+  double t = 0.0;
+  for (int turn = 0;; ++turn) {
+    if (turn >= options.max_iterations) {
+      out.status = CcdStatus::Unresolved;
+      out.time = t;
+      return out;
+    }
+    ++count.iterations;
+    bound.prepareLinks(q0, q1, t, unit.link, unit.other);
+    const double remaining = end - t;
+    const Pose qa = bound.linkPose(unit.link) * origin_a;
+    const Pose qb = unit.other >= 0 ? Pose(bound.linkPose(unit.other) * ccd.linkShapes(unit.other)[unit.target].origin)
+                                    : ccd.environment()[unit.target].pose;
+    const double margin = checker.distanceMargin(qa, qb);
+    if (!(margin < 0.25 * delta))
+      throw Error(ErrorCode::InvalidArgument,
+                  "robot CCD tolerance " + std::to_string(delta) + " is too small for this scene: the distance "
+                  "margin at these coordinates is " + std::to_string(margin) +
+                  " (the tolerance must exceed 4 × the margin)");
+    const Vec3 ca = qa * body_a.boundingCenter(), cb = qb * body_b.boundingCenter();
+    const double ball = (cb - ca).norm() - radii - margin;
+    // How far the link (pair) can move over all the rest: balls further apart settle the pair.
+    const double need = bound.bound(unit.link, remaining, options.bound) +
+                        (unit.other >= 0 ? bound.bound(unit.other, remaining, options.bound) : 0.0);
+    Witness w{ball, ca, cb, ca, cb, out.contact.link, out.contact.other, out.contact.obstacle};
+    if (turn == 0) gjk_start = ca - cb;
+    double lower = ball;
+    if (ball - 0.5 * delta > need) {
+      ++count.ball_checks;
+      if (ball < closest.distance) closest = w;
+      return out;  // safe up to `end`
+    }
+    // The hulls' separating slab: GJK on the hull vertices (warm-started from the previous
+    // turn's simplex) picks the direction, the bound itself is exact support values
+    // (hull_gap.hpp), minus the inflation radii and the rounding margin. It steps alone when
+    // it exceeds δ and is at least kSlabShare of a real distance of two body points: the last
+    // closest points moved with the bodies, or a support vertex's distance to the other body.
+    bool exact = true;
+    const detail::HullGap hull =
+        detail::hullGap(impl_a.hull_points, qa, impl_b.hull_points, qb, gjk_start, hint_a, hint_b, &simplex);
+    if ((hull.hull_a - hull.hull_b).squaredNorm() > 0) gjk_start = hull.hull_a - hull.hull_b;
+    const double slab_lower = hull.lower - impl_a.inflation - impl_b.inflation - margin;
+    if (slab_lower > delta) {
+      double upper = have_witness ? (qb * witness_b - qa * witness_a).norm() : kInf;
+      // (A cylinder's support vertices are corners of its circumscribed prism, not its points.)
+      if (!(slab_lower >= kSlabShare * upper) && impl_a.kind != ShapeKind::Cylinder)
+        upper = std::min(upper, detail::pointToBody(impl_b, qb, hull.point_a) - impl_a.inflation);
+      if (!(slab_lower >= kSlabShare * upper) && impl_b.kind != ShapeKind::Cylinder)
+        upper = std::min(upper, detail::pointToBody(impl_a, qa, hull.point_b) - impl_b.inflation);
+      if (slab_lower >= kSlabShare * upper) {
+        exact = false;
+        lower = std::max(lower, slab_lower);
+        ++count.slab_checks;
+      }
+    }
+    if (exact) {
+      // The containment test (a mesh inside a solid box) is needed at τ = 0 only: later the
+      // surfaces would have had to come within δ/2 first, which every step excludes.
+      const Separation s = exact_distance(qa, qb, t == 0.0);
+      ++count.distance_calls;
+      w.distance = s.upper, w.a = s.point_a, w.b = s.point_b;
+      if (s.upper <= delta) {
+        out.status = t == 0.0 ? CcdStatus::InitialContact : CcdStatus::Contact;
+        out.time = t;
+        out.contact = w;
+        return out;
+      }
+      if (s.upper < closest.distance) closest = w;
+      // The exact path's own lower bound may be loose (GJK on primitives): keep the slab's too.
+      lower = std::max({s.lower, ball, slab_lower});
+      witness_a = qa.inverse(Eigen::Isometry) * s.point_a;
+      witness_b = qb.inverse(Eigen::Isometry) * s.point_b;
+      have_witness = true;
+    }
+    // Every point of the step keeps the pair at least δ/2 apart. A computed distance above δ
+    // with no certified lower bound above δ/2 allows no step at all: rather than spin, the
+    // pair is unresolved here (a possible collision, never a false "free").
+    if (!(lower > 0.5 * delta)) {
+      out.status = CcdStatus::Unresolved;
+      out.time = t;
+      return out;
+    }
+    const double step = bound.largestStep(unit.link, unit.other, lower - 0.5 * delta, options.bound, remaining);
+    if (step >= remaining) return out;  // safe up to `end`
+    t += step;
+  }
+}
+
+}  // namespace cdist::ccd::detail::robot_loop

@@ -1,0 +1,92 @@
+// The per-pair conservative-advancement loop of cdist::robot_ccd (ccd/robot/advance.hpp)
+// driven directly, with an exact-distance stand-in, to reach the branch that the real
+// distances of these scenes never take: the computed distance exceeds δ but no certified
+// lower bound exceeds δ/2, so the pair cannot step and must be reported unresolved at once
+// (a possible collision), never free.
+#include <cdist/ccd/robot_ccd.hpp>
+#include <gtest/gtest.h>
+
+#include "advance.hpp"
+#include "robot_ccd_test_util.hpp"
+
+using namespace cdist;
+using namespace cdist::robot_ccd_test;
+using ccd::CcdChecker;
+using ccd::CcdStatus;
+using ccd::RobotCcd;
+using ccd::RobotCcdOptions;
+using ccd::Separation;
+namespace loop = ccd::detail::robot_loop;
+
+namespace {
+
+// The planar chain with its tip link (link3, reaching x = 1.3 at q = 0) `gap` short of a
+// 0.1 m cube on the x axis; the segment turns the first joint by 0.5 rad.
+struct TipScene {
+  explicit TipScene(double gap)
+      : model(planarChain()), ccd(model, ccdObstacles({{Vec3::Constant(0.1), at(1.3 + 0.05 + gap, 0, 0.1)}})),
+        unit(3, 0, -1, 0, CcdChecker(ccd.linkShapes(3)[0].body, ccd.environment()[0].body)),
+        ws(ccd.makeWorkspace()) {}
+  robot::RobotModel model;
+  RobotCcd ccd;
+  RobotCcd::Impl::Unit unit;
+  RobotCcd::Workspace ws;
+  const double q0[3] = {0, 0, 0};
+  const double q1[3] = {0.5, 0, 0};
+};
+
+TEST(RobotCcdLoop, LooseLowerBoundCannotStepAndIsUnresolvedAtOnce) {
+  const RobotCcdOptions options;  // δ = 1e-4
+  const double delta = options.tolerance;
+  TipScene scene(0.3 * delta);
+  // A distance whose value says "more than δ" but whose certified lower bound is 0.2 δ (as a
+  // GJK path with a loose certificate can): with the hulls' slab at 0.3 δ and the balls
+  // looser still, nothing certifies δ/2, so no step is allowed.
+  int calls = 0;
+  auto loose = [&](const Pose&, const Pose&, bool) {
+    ++calls;
+    Separation s;
+    s.upper = 1.5 * delta;
+    s.lower = 0.2 * delta;
+    return s;
+  };
+  loop::Counters count;
+  loop::Witness closest;
+  const loop::LoopEnd end = loop::advance(scene.ccd, scene.unit, scene.q0, scene.q1, scene.ws.bound, options, 1.0,
+                                          count, closest, loose);
+  EXPECT_EQ(end.status, CcdStatus::Unresolved);
+  EXPECT_EQ(end.time, 0.0);  // the last time proven safe
+  EXPECT_EQ(calls, 1);       // reported at once, no spinning
+  EXPECT_EQ(count.distance_calls, 1);
+  EXPECT_EQ(count.iterations, 1);
+  EXPECT_EQ(count.slab_checks, 0);
+  EXPECT_EQ(end.contact.link, 3);
+  EXPECT_EQ(end.contact.obstacle, 0);
+
+  // The same scene with the real distance (0.3 δ ≤ δ): initial contact.
+  const auto r = scene.ccd.query(std::vector<double>{0, 0, 0}, std::vector<double>{0.5, 0, 0}, options);
+  EXPECT_EQ(r.status, CcdStatus::InitialContact);
+}
+
+TEST(RobotCcdLoop, HonestDistanceStepsOnTheHullsFarFromContact) {
+  // The tip's arc (radius ≤ 1.3003 m about joint 1) stays 5 cm inside the cube's near face
+  // (x = 1.35 at y = 0): the hulls' slab (exact for two boxes) or the balls carry every
+  // turn, and no exact distance is computed at all.
+  const RobotCcdOptions options;
+  TipScene scene(0.05);
+  int calls = 0;
+  auto counted = [&](const Pose& qa, const Pose& qb, bool containment) {
+    ++calls;
+    return scene.unit.distance(qa, qb, containment);
+  };
+  loop::Counters count;
+  loop::Witness closest;
+  const loop::LoopEnd end = loop::advance(scene.ccd, scene.unit, scene.q0, scene.q1, scene.ws.bound, options, 1.0,
+                                          count, closest, counted);
+  EXPECT_EQ(end.status, CcdStatus::Free);
+  EXPECT_EQ(calls, count.distance_calls);
+  EXPECT_GT(count.slab_checks + count.ball_checks, 0);
+  EXPECT_EQ(count.distance_calls, 0);
+}
+
+}  // namespace
