@@ -142,7 +142,23 @@ TEST_P(RealRobot, GrazedCubeBetweenSamplesOfADiscreteChecker) {
         EXPECT_LE(r.toc, t.first + 1e-12);
         Tally tally;
         expectAgrees(r, truth, q0, q1, options.tolerance, {}, tally, std::string(GetParam()) + " grazed cube");
+        // The hulls' slab carries the approach: a handful of exact distances, not one per turn.
+        EXPECT_GT(r.slab_checks, 0) << GetParam();
+        EXPECT_LE(r.distance_calls, 12) << GetParam() << ": " << r.iterations << " turns";
       }
+      // The same cube moved out to 30 δ beyond the link's extreme vertex at that time: a near
+      // miss for that vertex (other parts of the link may still pass nearer, or touch: on the
+      // UR5 they do). Ours must agree with the truth either way.
+      Pose apart = cube;
+      apart.translation() = extreme + n * (0.5 * side + 3e-3);
+      const std::vector<BoxObstacle> miss = {{Vec3::Constant(side), apart}};
+      const TruthScene miss_truth(model, truthObstacles(miss));
+      const RobotCcd miss_ccd(model, ccdObstacles(miss));
+      RobotCcdOptions options;
+      options.check_limits = false;
+      Tally tally;
+      expectAgrees(miss_ccd.query(q0, q1, options), miss_truth, q0, q1, options.tolerance, {}, tally,
+                   std::string(GetParam()) + " near miss");
       break;
     }
   }
