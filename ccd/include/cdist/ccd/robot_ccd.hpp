@@ -24,13 +24,18 @@
 /// 1. the bounding balls, when they stay apart over the whole rest of the segment (B_k over
 ///    the rest ≤ their gap − δ/2): the pair is settled — links far from the environment cost
 ///    no distance call at all;
-/// 2. the separating slab of the convex hulls along the direction of the last closest points
-///    (moved with the bodies) or of the balls' centres, refined twice towards the supporting
-///    vertices, when it exceeds δ and is at least a fifth of a real distance of two body points
-///    (the moved closest points, or two supporting vertices): a turn on it costs a few µs, an
-///    exact distance tens, so several shorter steps are cheaper than one exact one;
-/// 3. the exact distance of the rigid layer (CcdChecker::separation) and its certified lower
-///    bound; its closest points seed the next turn's slab.
+/// 2. the separating slab of the convex hulls: GJK on the hull vertices (warm-started from the
+///    pair's previous turn) chooses the direction, and the bound is the exact support values
+///    along it minus the inflation radii and the rounding margin, so it holds however GJK
+///    converges. It serves when it exceeds δ and is at least a fifth of a real distance of two
+///    body points (the last closest points moved with the bodies, or a support vertex's
+///    distance to the other body): a turn on it costs a few µs, an exact distance tens, so
+///    several shorter steps are cheaper than one exact one — near a grazing contact the link's
+///    extreme part lies on its hull and this bound carries the approach;
+/// 3. the exact distance of the rigid layer (the FCL path of CcdChecker::separation, its test
+///    for a mesh inside a solid box at τ = 0 only: later the surfaces would have had to come
+///    within δ/2 first) and its certified lower bound; its closest points feed the next turn's
+///    share test.
 ///
 /// Guarantees (the same as the rigid CcdChecker, ccd.hpp):
 /// - `Free` proves that no checked link touches any obstacle (or checked link) on [0, 1];
@@ -39,7 +44,8 @@
 /// - `InitialContact`: within δ at τ = 0;
 /// - `Unresolved`: a loop spent its iteration budget, or could not certify the distance above
 ///   δ/2 although the computed distance exceeds δ (the rigid layer's lower bound is loose,
-///   which only its GJK paths allow); collides is true and toc is the last time proven safe.
+///   which only its GJK paths allow): that pair is unresolved at once, without spinning;
+///   collides is true and toc is the last time proven safe.
 ///
 /// Once a contact is found at time T, the remaining loops only have to reach T.
 ///
@@ -120,9 +126,9 @@ struct RobotCcdResult {
   double toc = 0.0;                    ///< first contact / last safe time; NaN when Free
   CcdStatus status = CcdStatus::Free;  ///< see the file comment
   int iterations = 0;                  ///< loop turns, summed over all pairs
-  int distance_calls = 0;              ///< exact distance evaluations (CcdChecker::separation)
+  int distance_calls = 0;              ///< exact distance evaluations (the rigid layer's, as CcdChecker::separation)
   int ball_checks = 0;                 ///< bounding-ball tests that settled a pair for the rest of the segment
-  int slab_checks = 0;                 ///< loop turns that stepped on a separating-slab bound instead of a distance call
+  int slab_checks = 0;                 ///< loop turns that stepped on the hulls' slab bound instead of a distance call
   /// The link in contact (index into the model's links()); −1 when Free.
   int link = -1;
   int other_link = -1;  ///< self-collision: the other link; −1 otherwise
