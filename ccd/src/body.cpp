@@ -26,6 +26,15 @@ void requirePositive(double value, const char* what) {
   if (!(value > 0)) throw Error(ErrorCode::InvalidArgument, std::string(what) + " must be positive");
 }
 
+// Sizes of primitives may be zero: a sphere of radius 0 is a point, a box with a zero side
+// is a rectangle, a segment or a point, a cylinder of length 0 a disc (FCL's GJK and the
+// convex paths take them as they are; tests/ccd/convex_test.cpp checks them against the
+// ground truth).
+void requireNonNegative(double value, const char* what) {
+  if (!std::isfinite(value)) throw Error(ErrorCode::NonFiniteValue, std::string(what) + " is not finite");
+  if (!(value >= 0)) throw Error(ErrorCode::InvalidArgument, std::string(what) + " must not be negative");
+}
+
 std::shared_ptr<BvhModel> buildBvh(const std::vector<Vec3>& vertices,
                                    const std::vector<std::array<std::uint32_t, 3>>& triangles) {
   auto bvh = std::make_shared<BvhModel>();
@@ -84,9 +93,9 @@ Body Body::mesh(const Mesh& mesh, double scale) {
 }
 
 Body Body::box(const Vec3& sides) {
-  requirePositive(sides.x(), "box side x");
-  requirePositive(sides.y(), "box side y");
-  requirePositive(sides.z(), "box side z");
+  requireNonNegative(sides.x(), "box side x");
+  requireNonNegative(sides.y(), "box side y");
+  requireNonNegative(sides.z(), "box side z");
   auto impl = std::make_shared<Impl>();
   impl->kind = ShapeKind::Box;
   impl->convex = true;
@@ -110,7 +119,7 @@ Body Body::box(const Vec3& sides) {
 }
 
 Body Body::sphere(double radius) {
-  requirePositive(radius, "sphere radius");
+  requireNonNegative(radius, "sphere radius");
   auto impl = std::make_shared<Impl>();
   impl->kind = ShapeKind::Sphere;
   impl->convex = true;
@@ -125,9 +134,8 @@ Body Body::sphere(double radius) {
 }
 
 Body Body::capsule(double radius, double length) {
-  requirePositive(radius, "capsule radius");
-  if (!std::isfinite(length)) throw Error(ErrorCode::NonFiniteValue, "capsule length is not finite");
-  if (length < 0) throw Error(ErrorCode::InvalidArgument, "capsule length must not be negative");
+  requireNonNegative(radius, "capsule radius");
+  requireNonNegative(length, "capsule length");
   auto impl = std::make_shared<Impl>();
   impl->kind = ShapeKind::Capsule;
   impl->convex = true;
@@ -143,8 +151,8 @@ Body Body::capsule(double radius, double length) {
 }
 
 Body Body::cylinder(double radius, double length) {
-  requirePositive(radius, "cylinder radius");
-  requirePositive(length, "cylinder length");
+  requireNonNegative(radius, "cylinder radius");
+  requireNonNegative(length, "cylinder length");
   auto impl = std::make_shared<Impl>();
   impl->kind = ShapeKind::Cylinder;
   impl->parameters = Vec3(radius, length, 0);

@@ -274,8 +274,10 @@ void checkAgainstTruth(const CcdChecker& checker, const ConvexCase& a, const Con
     }
   }
   if (r.collides) {
-    const double d = fclReferenceDistance(checker.a(), Motion::linearAngular(qa, c, v, w).poseAt(r.toc), checker.b(),
-                                          mb.poseAt(r.toc));
+    // The distance at toc by the ground truth's own measure (boxes as triangles, both GJK
+    // solvers for round shapes): FCL's GJK alone overestimates thin capsules near a box
+    // (0.017 for a true 5e-5 was seen).
+    const double d = truth::separationAt(ts, r.toc, nullptr);
     EXPECT_LE(d, o.tolerance + 1e-9) << what;
   } else {
     EXPECT_FALSE(tr.collides) << what;
@@ -388,6 +390,49 @@ TEST(ConvexLoop, SinglePointAndFlatHulls) {
         checkAgainstTruth(checker, m, ground, qa, c0, v, w, Motion::stationary(Pose::Identity()), truth::staticMotion(),
                           Pose::Identity(), BoundKind::Displacement, "angle " + std::to_string(angle));
       }
+  }
+}
+
+// Primitives with zero sizes — a point, a segment (as a capsule, a box and a cylinder), a
+// rectangle, a disc — moving onto a box and past a hull, and as the static body under a
+// falling hull, against the ground truth.
+TEST(ConvexLoop, ZeroSizedPrimitivesAgreeWithTheGroundTruth) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const std::vector<ConvexCase> degenerate = {
+      {Body::sphere(0), truth::sphereBody(0)},
+      {Body::capsule(0, 0.6), truth::capsuleBody(0, 0.6)},
+      {Body::capsule(0.2, 0), truth::capsuleBody(0.2, 0)},
+      boxCase(Vec3(0.8, 0.5, 0)),
+      boxCase(Vec3(0, 0, 0.6)),
+      boxCase(Vec3(0, 0, 0)),
+      {Body::cylinder(0.3, 0), truth::cylinderBody(0.3, 0)},
+      {Body::cylinder(0, 0.5), truth::cylinderBody(0, 0.5)}};
+  const ConvexCase ground = boxCase(Vec3(3, 3, 0.4));
+  const ConvexCase hull = hullCase(rng);
+  int n = 0;
+  for (const ConvexCase& d : degenerate) {
+    // (mover, obstacle): the degenerate body falling onto the slab and past the hull, and
+    // the hull falling onto it.
+    const std::vector<std::pair<const ConvexCase*, const ConvexCase*>> pairs = {{&d, &ground}, {&d, &hull}, {&hull, &d}};
+    for (std::size_t p = 0; p < pairs.size(); ++p) {
+      const auto [a, b] = pairs[p];
+      const CcdChecker checker(a->body, b->body);
+      for (double angle : {0.0, kPi / 2, 6 * kPi})
+        for (int k = 0; k < 3; ++k) {
+          const Vec3 c0(0.8 * (u(rng) - 0.5), 0.8 * (u(rng) - 0.5), 0.6 + u(rng));
+          const Vec3 v(u(rng) - 0.5, u(rng) - 0.5, -(0.4 + 1.5 * u(rng)));
+          const Vec3 w = angle > 0 ? Vec3(randomVec(rng).normalized() * angle) : Vec3::Zero();
+          Pose qa = testing::randomPose(rng);
+          qa.translation() = c0;
+          for (BoundKind kind : {BoundKind::Displacement, BoundKind::Trajectory})
+            checkAgainstTruth(checker, *a, *b, qa, c0, v, w, Motion::stationary(Pose::Identity()), truth::staticMotion(),
+                              Pose::Identity(), kind,
+                              "degenerate " + std::to_string(n) + " pair " + std::to_string(p) + " angle " +
+                                  std::to_string(angle) + " k " + std::to_string(k) + " bound " + std::to_string(int(kind)));
+        }
+    }
+    ++n;
   }
 }
 

@@ -244,6 +244,20 @@ TEST_F(StrictSceneFiles, TopLevelAnnotationsAreAccepted) {
   EXPECT_EQ(scene.tolerance, 1e-4);
 }
 
+// Zero sizes are degenerate bodies (a point, a segment, a flat box), not errors; negative
+// sizes are errors naming the key.
+TEST_F(StrictSceneFiles, ZeroSizesAreBodiesNegativeSizesAreErrors) {
+  const auto path = dir_ / "zero.json";
+  std::ofstream(path) << R"({"a": {"sphere": 0, "pose": [0,0,0,1,0,0,0]}, "b": {"box": [3, 3, 0], "pose": [0,0,-1,1,0,0,0]}})";
+  const Scene scene = loadScene(path.string());
+  EXPECT_EQ(scene.a.body.parameters().x(), 0.0);
+  EXPECT_EQ(scene.b.body.parameters().z(), 0.0);
+  expectError(std::string(R"({"a": {"sphere": -1, "pose": [0,0,0,1,0,0,0]}, )") + strict::kB + "}",
+              ErrorCode::InvalidArgument, "a.sphere");
+  expectError(std::string(R"({"a": {"cylinder": [0.5, -2], "pose": [0,0,0,1,0,0,0]}, )") + strict::kB + "}",
+              ErrorCode::InvalidArgument, "a.cylinder");
+}
+
 TEST_F(StrictSceneFiles, ExtremeQuaternionsAndAxesAreNormalisedNotMangled) {
   // (1e200, 1e200, 0, 0) is a quarter turn about x; its Euclidean norm overflows, and the
   // rotation used to become the identity. (1e-200, 1e-200, 0, 0) used to be called zero.

@@ -117,12 +117,13 @@ TruthBody meshBody(const Mesh& mesh, double scale) {
   return b;
 }
 
-static void positive(double v, const char* what) {
-  if (!(v > 0.0) || !std::isfinite(v)) throw Error(ErrorCode::InvalidArgument, std::string("truth body: ") + what + " must be positive");
+// Sizes may be zero (a point, a segment, a flat box), as for cdist's own bodies.
+static void nonNegative(double v, const char* what) {
+  if (!(v >= 0.0) || !std::isfinite(v)) throw Error(ErrorCode::InvalidArgument, std::string("truth body: ") + what + " must not be negative");
 }
 
 TruthBody boxBody(const Vec3& s) {
-  positive(s.minCoeff(), "box side");
+  nonNegative(s.minCoeff(), "box side");
   // The box as its 12 surface triangles: FCL then measures its distance to meshes, boxes and
   // spheres with exact triangle-pair / sphere-triangle formulas instead of GJK (libccd's GJK
   // distance can stop at a wrong witness pair on boxes, overestimating the distance). For a
@@ -146,7 +147,7 @@ TruthBody boxBody(const Vec3& s) {
   return b;
 }
 TruthBody sphereBody(double r) {
-  positive(r, "sphere radius");
+  nonNegative(r, "sphere radius");
   TruthBody b;
   b.geometry = std::make_shared<fcl::Sphered>(r);
   b.radius = r;
@@ -154,8 +155,8 @@ TruthBody sphereBody(double r) {
   return b;
 }
 TruthBody capsuleBody(double r, double l) {
-  positive(r, "capsule radius");
-  positive(l, "capsule length");
+  nonNegative(r, "capsule radius");
+  nonNegative(l, "capsule length");
   TruthBody b;
   b.geometry = std::make_shared<fcl::Capsuled>(r, l);
   b.radius = r + 0.5 * l;
@@ -163,8 +164,8 @@ TruthBody capsuleBody(double r, double l) {
   return b;
 }
 TruthBody cylinderBody(double r, double l) {
-  positive(r, "cylinder radius");
-  positive(l, "cylinder length");
+  nonNegative(r, "cylinder radius");
+  nonNegative(l, "cylinder length");
   TruthBody b;
   b.geometry = std::make_shared<fcl::Cylinderd>(r, l);
   b.radius = std::hypot(r, 0.5 * l);

@@ -47,14 +47,16 @@ class Body {
   /// @throws Error EmptyModel, NonFiniteValue, InvalidArgument (bad index, scale ≤ 0,
   ///         a mesh without triangles: FCL needs triangles to measure distance).
   static Body mesh(const Mesh& mesh, double scale = 1.0);
-  /// An axis-aligned box centred at the origin. @param[in] sides full side lengths, all > 0.
+  /// An axis-aligned box centred at the origin. @param[in] sides full side lengths, all ≥ 0
+  /// (zero sides give a rectangle, a segment or a point).
   static Body box(const Vec3& sides);
-  /// A sphere centred at the origin. @param[in] radius > 0.
+  /// A sphere centred at the origin. @param[in] radius ≥ 0 (0: a point).
   static Body sphere(double radius);
   /// A capsule along z centred at the origin: the segment from (0, 0, −length/2) to
-  /// (0, 0, length/2) inflated by `radius` (FCL's convention). radius > 0, length ≥ 0.
+  /// (0, 0, length/2) inflated by `radius` (FCL's convention). radius ≥ 0 (0: the segment), length ≥ 0.
   static Body capsule(double radius, double length);
-  /// A solid cylinder along z centred at the origin, height `length`. radius > 0, length > 0.
+  /// A solid cylinder along z centred at the origin, height `length`. radius ≥ 0, length ≥ 0
+  /// (0: a segment, resp. a disc).
   static Body cylinder(double radius, double length);
 
   /// The kind of geometry.
