@@ -10,6 +10,8 @@
 // Scenes with a real model (the alpha puzzle) skip when the model is absent.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <fstream>
 #include <string>
@@ -66,7 +68,10 @@ std::string resolveScene(const json& e) {
     scene[body]["mesh"] = found;
   }
   if (!ok) return "";
-  const std::string copy = ::testing::TempDir() + "ccd_suite_" + std::to_string(std::hash<std::string>{}(path)) + ".json";
+  // One copy per process: ctest runs the displacement and trajectory cases of a scene in
+  // parallel processes, and a shared name let one truncate the file while the other read it.
+  const std::string copy = ::testing::TempDir() + "ccd_suite_" + std::to_string(std::hash<std::string>{}(path)) + "_" +
+                           std::to_string(::getpid()) + ".json";
   std::ofstream(copy) << scene.dump();
   return copy;
 }

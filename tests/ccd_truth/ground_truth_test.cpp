@@ -4,6 +4,8 @@
 // the motion code against its definition (endpoints of screw_to, a screw's angle and pitch).
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -135,7 +137,7 @@ TEST(GroundTruth, BoxDistanceIsExactAtRotatedPoses) {
 }
 
 TEST(GroundTruth, MeshCubeMatchesBox) {
-  const std::string path = ::testing::TempDir() + "truth_cube.obj";
+  const std::string path = ::testing::TempDir() + "truth_cube_" + std::to_string(::getpid()) + ".obj";
   {
     std::ofstream f(path);
     f << "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
