@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 
+#include "ccd_json.hpp"
 #include "command.hpp"
 
 namespace cdist::cli {
@@ -22,8 +23,6 @@ struct CcdCliOptions {
   std::optional<double> tolerance;
   std::optional<long long> max_iterations;
 };
-
-nlohmann::json vec(const Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
 
 int runCcd(const CcdCliOptions& cli) {
   ccd::CcdOptions options;
@@ -44,16 +43,7 @@ int runCcd(const CcdCliOptions& cli) {
   const ccd::CcdChecker checker(scene.a.body, scene.b.body);
   const ccd::CcdResult r = checker.query(scene.a.motion, scene.b.motion, options);
 
-  nlohmann::ordered_json out;
-  out["collides"] = r.collides;
-  out["toc"] = r.status == ccd::CcdStatus::Free ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(r.toc);
-  out["status"] = ccd::toString(r.status);
-  out["iterations"] = r.iterations;
-  out["distance_calls"] = r.distance_calls;
-  out["point_a"] = vec(r.point_a);
-  out["point_b"] = vec(r.point_b);
-  out["normal"] = vec(r.normal);
-  out["seconds"] = r.seconds;
+  nlohmann::ordered_json out = ccdResultJson(r);
   // Extensions (FORMATS.md allows new keys): which bound ran, cheap hull-bound evaluations.
   out["bound"] = ccd::toString(options.bound);
   out["hull_calls"] = r.hull_calls;

@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "ccd_json.hpp"
 #include "command.hpp"
 #include "output_file.hpp"
 
@@ -83,8 +84,6 @@ robot::UrdfOptions urdfOptions(const CcdRobotOptions& options) {
   return u;
 }
 
-nlohmann::ordered_json vec(const Vec3& v) { return nlohmann::ordered_json::array({v.x(), v.y(), v.z()}); }
-
 int runCcdRobot(const CcdRobotOptions& cli) {
   // Everything that needs no file first, so that bad usage fails before any work.
   ccd::RobotCcdOptions options;
@@ -123,16 +122,7 @@ int runCcdRobot(const CcdRobotOptions& cli) {
   auto linkName = [&](int k) {
     return k >= 0 ? nlohmann::ordered_json(ccd.model().links()[k].name) : nlohmann::ordered_json(nullptr);
   };
-  nlohmann::ordered_json out;
-  out["collides"] = r.collides;
-  out["toc"] = r.status == ccd::CcdStatus::Free ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(r.toc);
-  out["status"] = ccd::toString(r.status);
-  out["iterations"] = r.iterations;
-  out["distance_calls"] = r.distance_calls;
-  out["point_a"] = vec(r.point_a);
-  out["point_b"] = vec(r.point_b);
-  out["normal"] = vec(r.normal);
-  out["seconds"] = r.seconds;
+  nlohmann::ordered_json out = ccdResultJson(r);
   out["link"] = linkName(r.link);
   // Extensions: what the link touches, the bound, the settling by bounding balls.
   out["other_link"] = linkName(r.other_link);
