@@ -21,6 +21,7 @@
 
 #include "ccd_json.hpp"
 #include "command.hpp"
+#include "package_options.hpp"
 #include "output_file.hpp"
 
 namespace cdist::cli {
@@ -73,17 +74,6 @@ std::vector<std::pair<std::string, std::string>> parsePairs(const std::vector<st
   return out;
 }
 
-robot::UrdfOptions urdfOptions(const CcdRobotOptions& options) {
-  robot::UrdfOptions u;
-  for (const auto& p : options.packages) {
-    const auto eq = p.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == p.size())
-      throw Error(ErrorCode::InvalidArgument, "--package '" + p + "': expected NAME=DIR");
-    u.packages[p.substr(0, eq)] = p.substr(eq + 1);
-  }
-  return u;
-}
-
 int runCcdRobot(const CcdRobotOptions& cli) {
   // Everything that needs no file first, so that bad usage fails before any work.
   ccd::RobotCcdOptions options;
@@ -107,7 +97,7 @@ int runCcdRobot(const CcdRobotOptions& cli) {
     throw Error(ErrorCode::InvalidArgument, "--skip-pair and --check-pair need --self-collision");
   options.check_limits = !cli.ignore_limits;
 
-  robot::RobotModel model = robot::loadUrdf(cli.urdf, urdfOptions(cli));
+  robot::RobotModel model = robot::loadUrdf(cli.urdf, urdfPackageOptions(cli.packages));
   ccd::Environment env = ccd::loadEnvironment(cli.env);
   options.tolerance = cli.tolerance ? *cli.tolerance : env.tolerance.value_or(options.tolerance);
   options.max_iterations = cli.max_iterations ? static_cast<int>(*cli.max_iterations)

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "package_options.hpp"
 #include "output_file.hpp"
 #include "pose_csv.hpp"
 #include "timing.hpp"
@@ -39,17 +40,6 @@ struct RobotOptions {
   bool timing = false;
 };
 
-robot::UrdfOptions urdfOptions(const RobotOptions& options) {
-  robot::UrdfOptions u;
-  for (const auto& p : options.packages) {
-    const auto eq = p.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == p.size())
-      throw Error(ErrorCode::InvalidArgument, "--package '" + p + "': expected NAME=DIR");
-    u.packages[p.substr(0, eq)] = p.substr(eq + 1);
-  }
-  return u;
-}
-
 robot::CullOptions cullOptions(const RobotOptions& options) {
   robot::CullOptions c;
   for (auto o : {CullOrder::ByBound, CullOrder::FarFirst, CullOrder::BaseFirst})
@@ -67,7 +57,7 @@ robot::CullOptions cullOptions(const RobotOptions& options) {
 }
 
 int runJoints(const RobotOptions& options) {
-  const robot::RobotModel model = robot::loadUrdf(options.urdf, urdfOptions(options));
+  const robot::RobotModel model = robot::loadUrdf(options.urdf, urdfPackageOptions(options.packages));
   std::ostringstream out;
   for (int j : model.actuatedJoints()) out << model.joints()[j].name << '\n';
   std::cout << out.str();
@@ -78,7 +68,7 @@ int runDispRobot(const RobotOptions& options) {
   const RobotDispMethod method = robot::parseRobotDispMethod(options.method);  // fail before any work
   const robot::CullOptions cull = cullOptions(options);
   const double t0 = monotonicSeconds();
-  const RobotDisp robot(robot::loadUrdf(options.urdf, urdfOptions(options)));
+  const RobotDisp robot(robot::loadUrdf(options.urdf, urdfPackageOptions(options.packages)));
   const double preprocess_s = monotonicSeconds() - t0;
   const std::size_t n = robot.model().jointVectorSize();
   const std::vector<CsvRow> rows =

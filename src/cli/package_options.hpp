@@ -1,0 +1,25 @@
+#pragma once
+// The `--package NAME=DIR` options of the robot subcommands, as URDF reader options.
+
+#include <cdist/error.hpp>
+#include <cdist/robot/urdf.hpp>
+
+#include <string>
+#include <vector>
+
+namespace cdist::cli {
+
+/// UrdfOptions whose package map holds every NAME=DIR.
+/// @throws Error InvalidArgument naming the option when one is not of that form.
+inline robot::UrdfOptions urdfPackageOptions(const std::vector<std::string>& packages) {
+  robot::UrdfOptions u;
+  for (const auto& p : packages) {
+    const auto eq = p.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == p.size())
+      throw Error(ErrorCode::InvalidArgument, "--package '" + p + "': expected NAME=DIR");
+    u.packages[p.substr(0, eq)] = p.substr(eq + 1);
+  }
+  return u;
+}
+
+}  // namespace cdist::cli
