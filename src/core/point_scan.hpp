@@ -17,6 +17,7 @@ class PointArrays {
  public:
   explicit PointArrays(const std::vector<Vec3>& points = {});
   std::size_t size() const { return count_; }  ///< the points given, without the padding
+  Vec3 point(std::size_t i) const { return Vec3(x_[i], y_[i], z_[i]); }  ///< point i (< size())
 
   /// max ‖M p + b‖² over the points and where it is reached (ARCHITECTURE fact 3:
   /// with M = R1 − R0 and b = t1 − t0, the squared displacement of p).

@@ -71,8 +71,7 @@ struct RigidModel::Impl {
   Vec3 centre = Vec3::Zero();   // subtracted from every point below
   PointArrays all;              // centred model vertices
   ConvexHull hull;              // as given (uncentred)
-  std::vector<Vec3> centred_hull;  // centred hull vertices
-  PointArrays hull_points;      // the same, for the scans
+  PointArrays hull_points;      // centred hull vertices
   detail::SsvTree tree;         // over centred hull vertices
   detail::GaussMapWalk walk;    // over centred hull
   DispMethod auto_method = DispMethod::Hull;
@@ -104,7 +103,7 @@ Candidate RigidModel::Impl::run(const Pose& q0, const Pose& q1, DispMethod metho
                                              : tree.farthestFromLine(a, w);
   if (method == DispMethod::Ssv) {
     // Report the value in the displacement-vector form, exactly as Hull computes it.
-    c.value = (M * centred_hull[c.index] + screw.tb).squaredNorm();
+    c.value = (M * hull_points.point(c.index) + screw.tb).squaredNorm();
   } else {
     const double r = std::sqrt(std::max(0.0, c.value)) * screw.two_sin_half;  // Eq. 3
     c.value = r * r + screw.translation * screw.translation;
@@ -128,7 +127,6 @@ RigidModel::RigidModel(std::vector<Vec3> points, const RigidModelOptions& option
   impl->centre = 0.5 * (lo + hi);
   std::vector<Vec3> centred(impl->hull.vertices.size());
   for (std::size_t i = 0; i < centred.size(); ++i) centred[i] = impl->hull.vertices[i] - impl->centre;
-  impl->centred_hull = centred;
   impl->hull_points = PointArrays(centred);
   std::vector<Vec3> all(impl->vertices.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = impl->vertices[i] - impl->centre;
