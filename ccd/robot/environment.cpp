@@ -5,8 +5,6 @@
 #include <cdist/error.hpp>
 #include <cdist/mesh.hpp>
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
@@ -24,37 +22,20 @@ bool endsWithJson(const std::string& path) {
 }
 
 Environment sceneEnvironment(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw Error(ErrorCode::FileNotFound, path + ": is a directory, not an environment file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(ErrorCode::FileNotFound, path + ": cannot open the environment file (does it exist?)");
   std::ostringstream text;
   text << in.rdbuf();
   const std::string dir = std::filesystem::path(path).parent_path().string();
-  nlohmann::json root = nlohmann::json::parse(text.str(), nullptr, false);
-  // Not JSON or not an object: the scene parser gives its usual message (with the line).
-  if (root.is_discarded() || !root.is_object()) parseScene(text.str(), path, dir.empty() ? "." : dir);
-  const bool has_b = root.contains("b");
-  const bool has_list = root.contains("obstacles") && root["obstacles"].is_array() && !root["obstacles"].empty();
-  if (!has_b && !has_list)
-    throw Error(ErrorCode::InvalidArgument,
-                path + ": no obstacles: expected a body \"b\" and/or a non-empty array \"obstacles\"");
-  // The scene parser wants bodies "a" and "b"; stand-ins are dropped again below.
-  const nlohmann::json stand_in = {{"sphere", 1.0}, {"pose", {0, 0, 0, 1, 0, 0, 0}}};
-  if (!root.contains("a")) root["a"] = stand_in;
-  if (!has_b) root["b"] = stand_in;
-  const Scene scene = parseScene(root.dump(), path, dir.empty() ? "." : dir);
-
+  SceneObstacles parsed = parseSceneObstacles(text.str(), path, dir.empty() ? "." : dir);
   Environment env;
-  if (has_b) {
-    if (!scene.b.motion.isStatic())
-      throw Error(ErrorCode::InvalidArgument,
-                  path + ": key \"b.motion\": the environment is static (only the robot moves); remove the motion");
-    env.obstacles.push_back(Obstacle{scene.b.body, scene.b.motion.start(), "b"});
-  }
-  for (std::size_t i = 0; i < scene.obstacles.size(); ++i)
-    env.obstacles.push_back(
-        Obstacle{scene.obstacles[i].body, scene.obstacles[i].motion.start(), "obstacles[" + std::to_string(i) + "]"});
-  if (root.contains("tolerance")) env.tolerance = scene.tolerance;
-  if (root.contains("max_iterations")) env.max_iterations = scene.max_iterations;
+  for (std::size_t i = 0; i < parsed.bodies.size(); ++i)
+    env.obstacles.push_back(Obstacle{parsed.bodies[i].body, parsed.bodies[i].motion.start(), parsed.names[i]});
+  if (parsed.tolerance) env.tolerance = *parsed.tolerance;
+  if (parsed.max_iterations) env.max_iterations = *parsed.max_iterations;
   return env;
 }
 

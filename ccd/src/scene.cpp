@@ -179,20 +179,24 @@ class Parser {
     return SceneBody{std::move(shape_body), m, mesh_path};
   }
 
+  // "tolerance" and "max_iterations", each optional: out-parameters keep their defaults.
+  void limits(const Json& root, double& tolerance, int& max_iterations) const {
+    if (root.contains("tolerance")) {
+      tolerance = number(root.at("tolerance"), "tolerance");
+      if (!(tolerance > 0)) fail(ErrorCode::InvalidArgument, "tolerance", "must be positive");
+    }
+    if (root.contains("max_iterations")) {
+      const double v = number(root.at("max_iterations"), "max_iterations");
+      if (v != std::floor(v) || v < 1 || v > 2147483647.0)
+        fail(ErrorCode::InvalidArgument, "max_iterations", "expected an integer from 1 to 2147483647");
+      max_iterations = static_cast<int>(v);
+    }
+  }
+
   Scene scene(const Json& root) const {
     if (!root.is_object()) fail(ErrorCode::InvalidArgument, "(top level)", "expected a JSON object");
     Scene s{body(required(root, "", "a"), "a", true), body(required(root, "", "b"), "b", true), 1e-4, 10000, {}};
-    if (root.contains("tolerance")) {
-      s.tolerance = number(root.at("tolerance"), "tolerance");
-      if (!(s.tolerance > 0)) fail(ErrorCode::InvalidArgument, "tolerance", "must be positive");
-    }
-    if (root.contains("max_iterations")) {
-      const Json& j = root.at("max_iterations");
-      const double v = number(j, "max_iterations");
-      if (v != std::floor(v) || v < 1 || v > 2147483647.0)
-        fail(ErrorCode::InvalidArgument, "max_iterations", "expected an integer from 1 to 2147483647");
-      s.max_iterations = static_cast<int>(v);
-    }
+    limits(root, s.tolerance, s.max_iterations);
     if (root.contains("obstacles")) {
       const Json& list = root.at("obstacles");
       if (!list.is_array()) fail(ErrorCode::InvalidArgument, "obstacles", "expected an array of bodies");
@@ -200,6 +204,39 @@ class Parser {
         s.obstacles.push_back(body(list[i], "obstacles[" + std::to_string(i) + "]", false));
     }
     return s;
+  }
+
+  // The environment reading (parseSceneObstacles): "b" and "obstacles" are static bodies,
+  // "a" (the robot's place in a two-body scene) is checked like any body and not returned.
+  SceneObstacles obstacles(const Json& root) const {
+    if (!root.is_object()) fail(ErrorCode::InvalidArgument, "(top level)", "expected a JSON object");
+    SceneObstacles out;
+    if (root.contains("a")) body(root.at("a"), "a", true);
+    if (root.contains("b")) {
+      SceneBody b = body(root.at("b"), "b", true);
+      if (!b.motion.isStatic())
+        fail(ErrorCode::InvalidArgument, "b.motion", "the environment is static (only the robot moves); remove the motion");
+      out.bodies.push_back(std::move(b));
+      out.names.push_back("b");
+    }
+    if (root.contains("obstacles")) {
+      const Json& list = root.at("obstacles");
+      if (!list.is_array()) fail(ErrorCode::InvalidArgument, "obstacles", "expected an array of bodies");
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string key = "obstacles[" + std::to_string(i) + "]";
+        out.bodies.push_back(body(list[i], key, false));
+        out.names.push_back(key);
+      }
+    }
+    if (out.bodies.empty())
+      throw Error(ErrorCode::InvalidArgument,
+                  name_ + ": no obstacles: expected a body \"b\" and/or a non-empty array \"obstacles\"");
+    double tolerance = 0.0;
+    int max_iterations = 0;
+    limits(root, tolerance, max_iterations);
+    if (root.contains("tolerance")) out.tolerance = tolerance;
+    if (root.contains("max_iterations")) out.max_iterations = max_iterations;
+    return out;
   }
 
  private:
@@ -238,8 +275,12 @@ class KeyPathTracker {
   // The key of the value being parsed now.
   std::string path() const {
     std::string out;
-    for (const Frame& f : frames_) {
-      if (f.is_array) out += "[" + std::to_string(f.count) + "]";
+    for (std::size_t i = 0; i < frames_.size(); ++i) {
+      const Frame& f = frames_[i];
+      // An array holding an open object or array has counted that element already; the
+      // innermost one has not counted the scalar being parsed.
+      const bool holds_open_element = i + 1 < frames_.size();
+      if (f.is_array) out += "[" + std::to_string(holds_open_element ? f.count - 1 : f.count) + "]";
       else out += (out.empty() ? "" : ".") + f.key;
     }
     return out.empty() ? "(top level)" : out;
@@ -259,7 +300,10 @@ class KeyPathTracker {
   std::vector<Frame> frames_;
 };
 
-Scene parseScene(const std::string& text, const std::string& name, const std::string& base_dir) {
+namespace {
+
+// The JSON of a scene file, with its parse errors (and repeated keys) named by key.
+Json parseJsonText(const std::string& text, const std::string& name) {
   Json root;
   KeyPathTracker tracker(name);
   try {
@@ -273,7 +317,17 @@ Scene parseScene(const std::string& text, const std::string& name, const std::st
   } catch (const Json::exception& e) {
     throw Error(ErrorCode::UnreadableFile, name + ": not valid JSON: " + e.what());
   }
-  return Parser(name, base_dir.empty() ? "." : base_dir).scene(root);
+  return root;
+}
+
+}  // namespace
+
+Scene parseScene(const std::string& text, const std::string& name, const std::string& base_dir) {
+  return Parser(name, base_dir.empty() ? "." : base_dir).scene(parseJsonText(text, name));
+}
+
+SceneObstacles parseSceneObstacles(const std::string& text, const std::string& name, const std::string& base_dir) {
+  return Parser(name, base_dir.empty() ? "." : base_dir).obstacles(parseJsonText(text, name));
 }
 
 Scene loadScene(const std::string& path) {

@@ -200,6 +200,15 @@ TEST_F(StrictSceneFiles, RepeatedKeysAreErrors) {
   expectError(std::string(R"({"a": {"sphere": 1, "pose": [0,0,0,1,0,0,0], "pose": [9,0,0,1,0,0,0]}, )") +
                   strict::kB + "}",
               ErrorCode::InvalidArgument, "a.pose");
+  // Inside an element of an array, the key names that element (it once named the next one).
+  expectError(std::string(R"({"a": {"sphere": 1, "pose": [0,0,0,1,0,0,0]}, )") + strict::kB +
+                  R"(, "obstacles": [{"sphere": 1, "pose": [0,0,0,1,0,0,0]},
+                  {"box": [1,1,1], "pose": [0,0,0,1,0,0,0], "box": [2,2,2]}]})",
+              ErrorCode::InvalidArgument, "obstacles[1].box");
+  expectError(std::string(R"({"a": {"sphere": 1, "pose": [0,0,0,1,0,0,0]}, )") + strict::kB +
+                  R"(, "obstacles": [{"sphere": 1, "pose": [0,0,0,1,0,0,0]},
+                  {"box": [1,1,1], "pose": [0,0,0,1e999,0,0,0]}]})",
+              ErrorCode::NonFiniteValue, "obstacles[1].pose[3]");
   const std::string path = write(std::string(R"({"a": {"sphere": 1, "pose": [0,0,0,1,0,0,0]}, )") + strict::kB +
                                  R"(, "max_iterations": 5, "max_iterations": 6})");
   try {

@@ -115,6 +115,14 @@ TEST_F(CcdRobotCli, BadInputExitsTwoWithOneMessageAndNoOutput) {
   writeFile(dir / "moving.json", R"({"b": {"sphere": 0.1, "pose": [1, 1, 0, 1, 0, 0, 0],
     "motion": {"type": "screw", "axis_point": [0, 0, 0], "axis_direction": [0, 0, 1], "angle": 1, "translation": 0}}})");
   writeFile(dir / "broken.json", "{\"b\": ");
+  // Read as written, not re-serialised: a repeated key (nlohmann would keep the last one) and
+  // an unknown key inside an obstacle are errors naming the key, as in `cdist ccd`.
+  writeFile(dir / "twice.json", R"({"b": {"sphere": 0.1, "pose": [1, 1, 0, 1, 0, 0, 0]},
+    "obstacles": [{"box": [1, 1, 1], "pose": [0, 0, 0, 1, 0, 0, 0], "pose": [5, 0, 0, 1, 0, 0, 0]}]})");
+  writeFile(dir / "typo.json", R"({"obstacles": [{"sphere": 0.1, "pose": [1, 1, 0, 1, 0, 0, 0], "scael": 2}]})");
+  writeFile(dir / "bad_a.json", R"({"a": {"sphere": -1, "pose": [0, 0, 0, 1, 0, 0, 0]},
+    "b": {"sphere": 0.1, "pose": [1, 1, 0, 1, 0, 0, 0]}})");
+  std::filesystem::create_directories(dir / "folder.json");
   const std::vector<std::string> ok = {"--urdf", "arm.urdf", "--env", "env.json", "--from", "0,0", "--to", "1,0"};
   auto with = [&](int index, const std::string& value) {
     std::vector<std::string> a = {"ccd-robot"};
@@ -135,6 +143,10 @@ TEST_F(CcdRobotCli, BadInputExitsTwoWithOneMessageAndNoOutput) {
       {with(3, "empty.json"), "empty.json: no obstacles"},
       {with(3, "moving.json"), "b.motion"},
       {with(3, "broken.json"), "broken.json"},
+      {with(3, "twice.json"), "twice.json: key \"obstacles[0].pose\": given twice"},
+      {with(3, "typo.json"), "typo.json: key \"obstacles[0].scael\": unknown key"},
+      {with(3, "bad_a.json"), "bad_a.json: key \"a."},
+      {with(3, "folder.json"), "folder.json: is a directory"},
       {with(1, "nosuch.urdf"), "nosuch.urdf"},
       {with(1, "ball.urdf"), "unknown type 'ball'"},
   };

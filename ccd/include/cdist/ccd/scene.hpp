@@ -9,6 +9,7 @@
 #include <cdist/ccd/body.hpp>
 #include <cdist/ccd/motion.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,5 +41,18 @@ Scene loadScene(const std::string& path);
 /// Parses scene text. @param[in] name the file name used in messages; @param[in] base_dir
 /// the folder that relative mesh paths start from.
 Scene parseScene(const std::string& text, const std::string& name, const std::string& base_dir);
+
+/// A scene file read as a static environment (`cdist ccd-robot --env`).
+struct SceneObstacles {
+  std::vector<SceneBody> bodies;  ///< "b" (if given), then "obstacles" in order; all static
+  std::vector<std::string> names;  ///< their keys: "b", "obstacles[0]", …
+  std::optional<double> tolerance;  ///< "tolerance" when the file gives one
+  std::optional<int> max_iterations;  ///< "max_iterations" when the file gives one
+};
+
+/// Parses scene text as an environment: the bodies "b" and "obstacles" (at least one body);
+/// "a", when present, is checked like any body and left out. Same rules and errors as
+/// parseScene (repeated keys, unknown keys inside bodies, …), and "b" must not move.
+SceneObstacles parseSceneObstacles(const std::string& text, const std::string& name, const std::string& base_dir);
 
 }  // namespace cdist::ccd
