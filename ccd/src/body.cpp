@@ -177,6 +177,7 @@ Body Body::cylinder(double radius, double length) {
 ShapeKind Body::kind() const { return impl_->kind; }
 const Vec3& Body::parameters() const { return impl_->parameters; }
 const Mesh& Body::triangleMesh() const { return impl_->mesh; }
+bool Body::isClosedConvexMesh() const { return impl_->kind == ShapeKind::Mesh && impl_->convex_surface; }
 const RigidModel& Body::dispModel() const { return *impl_->model; }
 double Body::inflation() const { return impl_->inflation; }
 double Body::maxDistanceToLine(const Vec3& point, const Vec3& direction) const {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -11,31 +12,83 @@
 namespace cdist::ccd::detail {
 
 namespace {
+
 constexpr double kRelativeTolerance = 1e-9;
+// Finding the facets of a vertex that is not a hull vertex scans every facet; past this many
+// (vertex, facet) tests the mesh is called general (correct, only slower) rather than wait.
+constexpr std::size_t kFacetScanBudget = std::size_t(1) << 25;
+
+// Index of the first vertex with exactly the same coordinates, for every vertex: welds the
+// copies a triangle soup (STL, or an exporter's per-face vertices) gives every corner.
+std::vector<std::uint32_t> weldExactDuplicates(const std::vector<Vec3>& vertices) {
+  struct Hash {
+    std::size_t operator()(const Vec3& p) const {
+      std::size_t h = 0;
+      for (int k = 0; k < 3; ++k) {
+        const double c = p[k] == 0.0 ? 0.0 : p[k];  // −0 and +0 are the same point
+        std::uint64_t bits;
+        std::memcpy(&bits, &c, sizeof bits);
+        h = h * 0x9E3779B97F4A7C15ull + (bits ^ (bits >> 29));
+      }
+      return h;
+    }
+  };
+  struct Equal {
+    bool operator()(const Vec3& p, const Vec3& q) const { return p[0] == q[0] && p[1] == q[1] && p[2] == q[2]; }
+  };
+  std::unordered_map<Vec3, std::uint32_t, Hash, Equal> first;
+  first.reserve(vertices.size());
+  std::vector<std::uint32_t> weld(vertices.size());
+  for (std::size_t i = 0; i < vertices.size(); ++i)
+    weld[i] = first.emplace(vertices[i], static_cast<std::uint32_t>(i)).first->second;
+  return weld;
 }
+
+}  // namespace
 
 bool coversHullBoundary(const Mesh& mesh, const ConvexHull& hull) {
   if (hull.dimension != 3 || mesh.triangles.empty() || hull.facets.size() != hull.facet_normals.size()) return false;
   const std::size_t nv = mesh.vertices.size();
-  // 1. Every used vertex is a hull vertex: map mesh vertex → hull vertex.
-  std::vector<std::int64_t> to_hull(nv, -1);
-  for (std::size_t h = 0; h < hull.source_index.size(); ++h)
-    if (hull.source_index[h] < nv) to_hull[hull.source_index[h]] = static_cast<std::int64_t>(h);
-  for (const auto& t : mesh.triangles)
-    for (std::uint32_t i : t)
-      if (to_hull[i] < 0) return false;
-  // Size of the hull, for the tolerances.
-  double size = 0;
+  double size = 0;  // of the hull, for the tolerances
   for (const Vec3& p : hull.vertices) size = std::max(size, (p - hull.vertices[0]).norm());
   if (!(size > 0)) return false;
   const double plane_tol = kRelativeTolerance * size;
-  // 2. Closed and oriented: each directed edge once, and its reverse once.
+  auto inPlane = [&](std::size_t f, const Vec3& x) {
+    return std::abs(hull.facet_normals[f].dot(x - hull.vertices[hull.facets[f][0]])) <= plane_tol;
+  };
+
+  // 1. Copies of a point are one vertex.
+  const std::vector<std::uint32_t> weld = weldExactDuplicates(mesh.vertices);
+  // 2. Every used vertex is on the hull's boundary: a hull vertex (its facets from Qhull's
+  //    adjacency), or a point in the plane of some facet (a vertex inside a face or on an
+  //    edge; being in the hull, it is then on that facet).
+  std::vector<std::vector<std::uint32_t>> facets_at(nv);  // by welded index
+  std::vector<char> known(nv, 0);
+  for (std::size_t f = 0; f < hull.facets.size(); ++f)
+    for (std::uint32_t h : hull.facets[f]) {
+      if (hull.source_index[h] >= nv) return false;
+      const std::uint32_t v = weld[hull.source_index[h]];
+      facets_at[v].push_back(static_cast<std::uint32_t>(f));
+      known[v] = 1;
+    }
+  std::size_t scans = 0;
+  for (const auto& t : mesh.triangles)
+    for (std::uint32_t i : t) {
+      const std::uint32_t v = weld[i];
+      if (known[v]) continue;
+      known[v] = 1;
+      if ((scans += hull.facets.size()) > kFacetScanBudget) return false;
+      for (std::size_t f = 0; f < hull.facets.size(); ++f)
+        if (inPlane(f, mesh.vertices[v])) facets_at[v].push_back(static_cast<std::uint32_t>(f));
+      if (facets_at[v].empty()) return false;  // strictly inside the hull
+    }
+  // 3. Closed and oriented: each directed edge once, and its reverse once.
   std::unordered_map<std::uint64_t, int> edges;
   edges.reserve(3 * mesh.triangles.size());
   auto key = [](std::uint32_t i, std::uint32_t j) { return (std::uint64_t(i) << 32) | j; };
   for (const auto& t : mesh.triangles)
     for (int k = 0; k < 3; ++k) {
-      const std::uint32_t i = t[k], j = t[(k + 1) % 3];
+      const std::uint32_t i = weld[t[k]], j = weld[t[(k + 1) % 3]];
       if (i == j) return false;
       if (++edges[key(i, j)] > 1) return false;
     }
@@ -43,11 +96,7 @@ bool coversHullBoundary(const Mesh& mesh, const ConvexHull& hull) {
     const std::uint64_t e = entry.first;
     if (edges.find((e << 32) | (e >> 32)) == edges.end()) return false;  // (j, i) of (i, j)
   }
-  // Hull facets around each hull vertex.
-  std::vector<std::vector<std::uint32_t>> facets_at(hull.vertices.size());
-  for (std::size_t f = 0; f < hull.facets.size(); ++f)
-    for (std::uint32_t v : hull.facets[f]) facets_at[v].push_back(static_cast<std::uint32_t>(f));
-  // 3. Each triangle in a facet plane, facing outwards; 4. total area.
+  // 4. Each triangle in a facet plane, facing outwards; 5. total area.
   double mesh_area = 0;
   int side = 0;  // +1: every triangle faces outwards, −1: every one inwards (either is a cover)
   for (const auto& t : mesh.triangles) {
@@ -57,12 +106,9 @@ bool coversHullBoundary(const Mesh& mesh, const ConvexHull& hull) {
     const Vec3 n = (b - a).cross(c - a);
     mesh_area += 0.5 * n.norm();
     bool found = false;
-    for (std::uint32_t f : facets_at[static_cast<std::size_t>(to_hull[t[0]])]) {
-      const Vec3& u = hull.facet_normals[f];
-      const Vec3& p = hull.vertices[hull.facets[f][0]];
-      if (std::abs(u.dot(a - p)) <= plane_tol && std::abs(u.dot(b - p)) <= plane_tol &&
-          std::abs(u.dot(c - p)) <= plane_tol) {
-        const double facing = u.dot(n);
+    for (std::uint32_t f : facets_at[weld[t[0]]]) {
+      if (inPlane(f, a) && inPlane(f, b) && inPlane(f, c)) {
+        const double facing = hull.facet_normals[f].dot(n);
         if (facing == 0) found = true;  // a zero-area triangle covers nothing and no orientation
         else if (side == 0 || (facing > 0) == (side > 0)) side = facing > 0 ? 1 : -1, found = true;
         break;

@@ -11,17 +11,20 @@ namespace cdist::ccd::detail {
 
 /// True if `mesh` provably covers the boundary of `hull` (the hull of its vertices). The test
 /// (all conditions, each checked in floating point with a relative tolerance of 1e-9):
-///  1. the hull is three-dimensional and every vertex a triangle uses is a hull vertex;
-///  2. the triangles form a closed oriented surface: every directed edge (i, j) occurs exactly
+///  1. vertices with exactly equal coordinates are one vertex (a triangle soup's copies);
+///  2. every vertex a triangle uses is on the hull's boundary: a hull vertex, or a point in
+///     the plane of a hull facet (a vertex inside a face or on an edge of the hull);
+///  3. the triangles form a closed oriented surface: every directed edge (i, j) occurs exactly
 ///     once and so does (j, i);
-///  3. every triangle lies in the plane of a hull facet, and all face outwards or all inwards
+///  4. every triangle lies in the plane of a hull facet, and all face outwards or all inwards
 ///     (FCL does not care about the winding; a mesh wound inwards covers the boundary too);
-///  4. the triangles' total area equals the hull's surface area.
-/// Why that suffices: 2 and 3 make the triangles an oriented 2-cycle mapped into the hull's
+///  5. the triangles' total area equals the hull's surface area.
+/// Why that suffices: 3 and 4 make the triangles an oriented 2-cycle mapped into the hull's
 /// boundary sphere, all preserving (or all reversing) orientation, so its degree is
-/// ±(total area) / (boundary area), which 4 makes ±1; a map of non-zero degree is onto. A mesh with extra vertices inside faces or
-/// edges, duplicated vertices, or flat hulls fails the test: it is then measured as a
-/// general mesh (always correct, only slower).
+/// ±(total area) / (boundary area), which 5 makes ±1; a map of non-zero degree is onto.
+/// Meshes that fail (T-junctions, nearly equal but unequal copies, flat hulls, or more
+/// than 2^25 facet tests for off-hull vertices) are measured as general meshes: always
+/// correct, only slower.
 bool coversHullBoundary(const Mesh& mesh, const ConvexHull& hull);
 
 }  // namespace cdist::ccd::detail

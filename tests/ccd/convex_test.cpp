@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <utility>
 #include <random>
 #include <vector>
 
@@ -44,7 +46,7 @@ Pose at(const Vec3& p) {
   return q;
 }
 
-bool isConvexSurface(const Mesh& m) { return Body::mesh(m).impl().convex_surface; }
+bool isConvexSurface(const Mesh& m) { return Body::mesh(m).isClosedConvexMesh(); }
 
 TEST(ConvexSurface, ClosedConvexMeshesAreRecognised) {
   std::mt19937_64 rng(1);
@@ -55,6 +57,70 @@ TEST(ConvexSurface, ClosedConvexMeshesAreRecognised) {
   Mesh extra = boxMesh(Vec3(1, 1, 1));
   extra.vertices.push_back(Vec3(0.1, 0, 0));
   EXPECT_TRUE(isConvexSurface(extra));
+}
+
+// Every triangle with its own three vertices, as STL files and many exporters store a mesh.
+Mesh soupOf(const Mesh& m) {
+  Mesh soup;
+  for (const auto& t : m.triangles) {
+    const std::uint32_t base = static_cast<std::uint32_t>(soup.vertices.size());
+    for (std::uint32_t i : t) soup.vertices.push_back(m.vertices[i]);
+    soup.triangles.push_back({base, base + 1, base + 2});
+  }
+  return soup;
+}
+
+// Subdivides every triangle into four (edge midpoints shared by both neighbours): a convex
+// mesh whose new vertices lie inside faces and on edges of the hull, not at its corners.
+Mesh subdivided(const Mesh& m) {
+  Mesh out = m;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> midpoint;
+  auto mid = [&](std::uint32_t i, std::uint32_t j) {
+    const auto key = std::minmax(i, j);
+    const auto it = midpoint.find(key);
+    if (it != midpoint.end()) return it->second;
+    out.vertices.push_back(0.5 * (m.vertices[i] + m.vertices[j]));
+    return midpoint[key] = static_cast<std::uint32_t>(out.vertices.size() - 1);
+  };
+  out.triangles.clear();
+  for (const auto& t : m.triangles) {
+    const std::uint32_t ab = mid(t[0], t[1]), bc = mid(t[1], t[2]), ca = mid(t[2], t[0]);
+    out.triangles.push_back({t[0], ab, ca});
+    out.triangles.push_back({ab, t[1], bc});
+    out.triangles.push_back({ca, bc, t[2]});
+    out.triangles.push_back({ab, bc, ca});
+  }
+  return out;
+}
+
+TEST(ConvexSurface, PrimitivesAreNotConvexMeshes) {
+  EXPECT_FALSE(Body::box(Vec3(1, 1, 1)).isClosedConvexMesh());
+  EXPECT_FALSE(Body::sphere(1).isClosedConvexMesh());
+}
+
+TEST(ConvexSurface, SoupsAndVerticesOnFacesAndEdgesAreRecognised) {
+  std::mt19937_64 rng(4);
+  const Mesh box = boxMesh(Vec3(1, 2, 3));
+  EXPECT_TRUE(isConvexSurface(soupOf(box)));
+  EXPECT_TRUE(isConvexSurface(subdivided(box)));
+  EXPECT_TRUE(isConvexSurface(soupOf(subdivided(subdivided(box)))));
+  for (int k = 0; k < 4; ++k) {
+    const Mesh h = hullMesh(rng, 20 + 30 * k, Vec3(1, 0.5, 2));
+    EXPECT_TRUE(isConvexSurface(soupOf(h)));
+    EXPECT_TRUE(isConvexSurface(subdivided(h)));
+  }
+  // −0 and +0 are one coordinate.
+  Mesh signed_zero = soupOf(boxMesh(Vec3(1, 1, 1), Vec3(0.5, 0.5, 0.5)));  // corners at 0 and 1
+  for (std::size_t i = 0; i < 12; ++i)  // the copies in the first four triangles
+    if (signed_zero.vertices[i].x() == 0.0) signed_zero.vertices[i].x() = -0.0;
+  EXPECT_TRUE(isConvexSurface(signed_zero));
+  // Soups that are not a cover stay general.
+  Mesh open = soupOf(box);
+  open.triangles.pop_back();
+  EXPECT_FALSE(isConvexSurface(open));
+  Mesh dented = soupOf(box);
+  dented.vertices[0] *= 0.5;  // one copy of a corner moved inside
+  EXPECT_FALSE(isConvexSurface(dented));
 }
 
 TEST(ConvexSurface, EverythingElseIsAGeneralMesh) {
@@ -82,7 +148,19 @@ TEST(ConvexSurface, EverythingElseIsAGeneralMesh) {
   const std::uint32_t c = 8;
   split.triangles.push_back({4, 6, c}), split.triangles.push_back({6, 7, c});
   split.triangles.push_back({7, 5, c}), split.triangles.push_back({5, 4, c});
-  EXPECT_FALSE(isConvexSurface(split));  // conservative: measured as a general mesh
+  EXPECT_TRUE(isConvexSurface(split));  // the extra vertex is on the boundary
+  Mesh sunk = split;  // the same fan with its centre a little inside: not on the boundary
+  sunk.vertices[c] = Vec3(0, 0, 0.5 - 1e-6);
+  EXPECT_FALSE(isConvexSurface(sunk));
+  Mesh t_junction = box;  // a vertex in the middle of an edge that only one face uses
+  t_junction.vertices.push_back(0.5 * (box.vertices[4] + box.vertices[7]));
+  t_junction.triangles.pop_back(), t_junction.triangles.pop_back();
+  t_junction.triangles.push_back({4, 6, c}), t_junction.triangles.push_back({6, 7, c});
+  t_junction.triangles.push_back({7, 5, 4});
+  EXPECT_FALSE(isConvexSurface(t_junction));
+  Mesh near_copies = soupOf(box);  // copies 1e-7 apart are not welded: not a closed surface
+  near_copies.vertices[0] += Vec3(1e-7, 0, 0);
+  EXPECT_FALSE(isConvexSurface(near_copies));
   // A non-convex closed mesh (two boxes' union with a notch): the knot-like jagged shapes of
   // the other tests are covered by the loop tests; here a simple L of two boxes' vertices.
   Mesh l = boxMesh(Vec3(2, 1, 1), Vec3(0.5, 0, 0));
@@ -293,6 +371,10 @@ TEST(ConvexLoop, AgreesWithTheGroundTruth) {
   pairs.push_back({{Body::capsule(0.2, 0.6), truth::capsuleBody(0.2, 0.6)}, boxCase(Vec3(3, 3, 0.4))});
   pairs.push_back({{Body::sphere(0.3), truth::sphereBody(0.3)}, hullCase(rng)});
   pairs.push_back({hullCase(rng), hullCase(rng)});
+  // Convex meshes recognised after welding (a soup) or with vertices on faces and edges.
+  const Mesh soup = soupOf(subdivided(hullMesh(rng, 40, Vec3(0.5, 0.35, 0.25))));
+  ASSERT_TRUE(isConvexSurface(soup));
+  pairs.push_back({{Body::mesh(soup), truth::meshBody(soup)}, boxCase(Vec3(3, 3, 0.4))});
   const double angles[] = {0.0, kPi / 4, kPi, 4 * kPi};
   int n = 0;
   for (const auto& [a, b] : pairs) {

@@ -67,6 +67,12 @@ class Body {
   /// The (scaled) mesh of a Mesh body; empty for primitives.
   const Mesh& triangleMesh() const;
 
+  /// True for a Mesh body recognised as a closed convex surface (its triangles cover its
+  /// hull's boundary, after welding exact copies of vertices; vertices inside faces or on
+  /// edges allowed): the CCD loop measures it by its hull alone, ~10× faster than a general
+  /// mesh. False for every other mesh (measured with FCL's BVH distance) and for primitives.
+  bool isClosedConvexMesh() const;
+
   /// The DISP model of the point set P (body coordinates).
   const RigidModel& dispModel() const;
   /// The inflation radius r: the body lies inside P ⊕ ball(r).
