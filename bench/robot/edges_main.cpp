@@ -292,9 +292,13 @@ void printTable(const std::string& title, const std::vector<Row>& rows, std::ost
   }
   std::cout << "\nRatios (same run): trajectory / displacement bound for distance calls and for loop turns; "
                "median time per edge 0.1 % discrete / ours (displacement)\n";
+  // A ratio of two counts, "— (0 / 0)" when neither bound needed any.
+  auto countRatio = [&](long trajectory, long displacement) {
+    if (trajectory == 0 && displacement == 0) return std::string("— (0 / 0)");
+    return fmt(double(trajectory) / std::max(1L, displacement), 3);
+  };
   for (const auto& r : rows)
-    std::cout << "  " << r.label << ": "
-              << fmt(double(r.methods[1].distance_calls) / std::max(1L, r.methods[0].distance_calls), 3) << ", "
+    std::cout << "  " << r.label << ": " << countRatio(r.methods[1].distance_calls, r.methods[0].distance_calls) << ", "
               << fmt(double(r.methods[1].iterations) / std::max(1L, r.methods[0].iterations), 3) << ", "
               << fmt(percentile(r.methods[3].seconds, 0.5) / percentile(r.methods[0].seconds, 0.5), 2) << "\n";
   std::cout << "\n";

@@ -71,6 +71,13 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
   bool have_witness = false;
   Vec3 witness_a = Vec3::Zero(), witness_b = Vec3::Zero();  // last closest points, body coordinates
   Vec3 gjk_start = Vec3::Zero();  // a point of A − B for GJK's first turn
+  // Both bodies convex (box, sphere, capsule, or a closed convex mesh): the hulls' distance is
+  // the pair's distance — always for two solids, and for a closed convex mesh once the hulls
+  // were apart at one turn (the reasoning of the rigid loop, ccd.cpp) —, so GJK's slab and
+  // iterate decide alone and the exact distance is not needed.
+  const bool hull_exact = (impl_a.convex || impl_a.convex_surface) && (impl_b.convex || impl_b.convex_surface);
+  const bool solid = impl_a.convex && impl_b.convex;
+  bool hulls_apart = false;
   double t = 0.0;
   for (int turn = 0;; ++turn) {
     if (turn >= options.max_iterations) {
@@ -112,8 +119,33 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
     const detail::HullGap hull =
         detail::hullGap(impl_a.hull_points, qa, impl_b.hull_points, qb, gjk_start, hint_a, hint_b, &simplex);
     if ((hull.hull_a - hull.hull_b).squaredNorm() > 0) gjk_start = hull.hull_a - hull.hull_b;
-    const double slab_lower = hull.lower - impl_a.inflation - impl_b.inflation - margin;
-    if (slab_lower > delta) {
+    const double inflation = impl_a.inflation + impl_b.inflation;
+    const double slab_lower = hull.lower - inflation - margin;
+    if (slab_lower > 0) hulls_apart = true;
+    const bool hull_is_distance = hull_exact && (solid || hulls_apart);
+    // GJK's closest points of the cores' hulls, moved out by the inflation radii: a pair of
+    // points of the bodies at GJK's iterate distance.
+    auto hullWitness = [&] {
+      Witness h = w;
+      const Vec3 d = hull.hull_b - hull.hull_a;
+      const Vec3 u = d.norm() > 0 ? Vec3(d / d.norm()) : Vec3::Zero();
+      h.distance = std::max(0.0, hull.upper - inflation);
+      h.a = hull.hull_a + impl_a.inflation * u, h.b = hull.hull_b - impl_b.inflation * u;
+      return h;
+    };
+    if (hull_is_distance && hull.upper - inflation <= delta) {
+      ++count.slab_checks;
+      out.status = t == 0.0 ? CcdStatus::InitialContact : CcdStatus::Contact;
+      out.time = t;
+      out.contact = hullWitness();
+      return out;
+    }
+    if (slab_lower > delta && hull_is_distance) {
+      exact = false;
+      lower = std::max(lower, slab_lower);
+      ++count.slab_checks;
+      if (hull.upper - inflation < closest.distance) closest = hullWitness();
+    } else if (slab_lower > delta) {
       double upper = have_witness ? (qb * witness_b - qa * witness_a).norm() : kInf;
       // (A cylinder's support vertices are corners of its circumscribed prism, not its points.)
       if (!(slab_lower >= kSlabShare * upper) && impl_a.kind != ShapeKind::Cylinder)

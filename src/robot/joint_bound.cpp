@@ -149,17 +149,24 @@ double JointSegmentBound::largestStep(int link_a, int link_b, double budget, Bou
   // root of the linear trajectory form, which is never above the chord form's root.
   bool concave = true;
   double slope = 0;  // d bound / dΔ at Δ = 0 (the trajectory form's constant slope)
+  double cubic = 0;  // Σ η r³ / 24: chord(rΔ) ≥ rΔ − (rΔ)³/24 for every Δ ≥ 0
   for (int k : {link_a, link_b}) {
     if (k < 0) continue;
     for (const Term& term : terms_[k]) {
       concave = concave && !term.floating;
       slope += term.translation_rate + term.rotation_rate * term.eta;
+      cubic += term.eta * term.rotation_rate * term.rotation_rate * term.rotation_rate / 24;
     }
   }
   if (concave) {
     if (!(slope * max_delta > budget)) return max_delta;  // even the trajectory form fits
     double lo = budget / slope;
-    if (form == BoundForm::Trajectory) {
+    // Near an obstacle the steps are small and chord ≈ arc: when the cubic lower bound of the
+    // chord form already exceeds the budget at lo (1 + 10⁻³), the chord root is below that,
+    // and the trajectory root lo (feasible for both forms) is within 0.1 % of it: no
+    // trigonometry is needed.
+    const double reach = lo * (1 + 1e-3);
+    if (form == BoundForm::Trajectory || slope * reach - cubic * reach * reach * reach > budget) {
       while (lo > 0 && sum(lo) > budget) lo *= 1 - 1e-12;  // rounding: back off to a step that holds
       return lo;
     }

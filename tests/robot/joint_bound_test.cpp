@@ -9,6 +9,8 @@
 #include <cdist/robot/urdf.hpp>
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "robot_test_util.hpp"
 #include "support/mesh_paths.hpp"
 
@@ -36,22 +38,30 @@ std::vector<double> sampledDisplacement(const RobotModel& m, const std::vector<d
   return best;
 }
 
+// A random segment q0 → q0 + step (step scaled by `scale`); false when q1 is not a valid
+// joint vector (a floating quaternion's 4-vector too close to zero for FK).
+bool randomSegment(const RobotModel& m, std::mt19937_64& rng, double scale, std::vector<double>& q0,
+                   std::vector<double>& q1) {
+  q0 = test_util::randomJoints(m, rng);
+  q1 = q0;
+  const auto step = test_util::randomJoints(m, rng, scale);
+  for (std::size_t c = 0; c < q1.size(); ++c) q1[c] += step[c];
+  try {
+    m.checkJointVector(q1.data(), q1.size());
+  } catch (const Error&) {
+    return false;
+  }
+  return true;
+}
+
 void checkBounds(const RobotDisp& robot, int segments, double scale, std::uint64_t seed, int samples = 40) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> U(0, 1);
   const RobotModel& m = robot.model();
   JointSegmentBound bound(robot);
   for (int i = 0; i < segments; ++i) {
-    const auto q0 = test_util::randomJoints(m, rng);
-    auto q1 = q0;
-    const auto step = test_util::randomJoints(m, rng, scale);
-    for (std::size_t c = 0; c < q1.size(); ++c) q1[c] += step[c];
-    // Floating quaternions: keep the segment's 4-vectors away from zero for FK (checked input).
-    try {
-      m.checkJointVector(q1.data(), q1.size());
-    } catch (const Error&) {
-      continue;
-    }
+    std::vector<double> q0, q1;
+    if (!randomSegment(m, rng, scale, q0, q1)) continue;
     const double t = i % 3 == 0 ? 0.0 : U(rng) * 0.8;
     const double delta = (1 - t) * (i % 4 == 0 ? 1.0 : U(rng));
     bound.prepare(q0.data(), q1.data(), t);
@@ -66,6 +76,43 @@ void checkBounds(const RobotDisp& robot, int segments, double scale, std::uint64
       ASSERT_LE(bound.chord(int(k), 0.5 * delta), chord * (1 + 1e-12) + 1e-15);
     }
   }
+}
+
+// largestStep(link, budget, form, max) against bisection on the bound itself: the step it
+// returns is feasible (bound ≤ budget) and within 0.1 % of the largest feasible step, for
+// budgets from 1e-6 of the whole-segment bound (tiny steps, where chord ≈ arc) to above it.
+void checkStepInversion(const RobotDisp& robot, int segments, double scale, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> U(0, 1);
+  const RobotModel& m = robot.model();
+  JointSegmentBound bound(robot);
+  int checked = 0;
+  for (int i = 0; i < segments; ++i) {
+    std::vector<double> q0, q1;
+    if (!randomSegment(m, rng, scale, q0, q1)) continue;
+    bound.prepare(q0.data(), q1.data(), 0.0);
+    for (std::size_t k = 0; k < m.links().size(); ++k) {
+      if (!robot.hasGeometry(int(k)) || bound.terms(int(k)).empty()) continue;
+      for (BoundForm form : {BoundForm::Chord, BoundForm::Trajectory}) {
+        const double whole = form == BoundForm::Chord ? bound.chord(int(k), 1.0) : bound.trajectory(int(k), 1.0);
+        if (!(whole > 0)) continue;
+        const double budget = whole * std::pow(10.0, -6.0 + 6.5 * U(rng));
+        const double got = bound.largestStep(int(k), budget, form, 1.0);
+        auto value = [&](double d) { return form == BoundForm::Chord ? bound.chord(int(k), d) : bound.trajectory(int(k), d); };
+        ASSERT_LE(value(got), budget) << "infeasible step, link " << m.links()[k].name;
+        double lo = 0, hi = 1;  // the largest feasible step by bisection
+        if (value(1.0) <= budget) lo = hi;
+        while (hi - lo > 1e-12) {
+          const double mid = 0.5 * (lo + hi);
+          (value(mid) <= budget ? lo : hi) = mid;
+        }
+        EXPECT_GE(got, lo * (1 - 1.001e-3) - 1e-12) << "step " << got << " vs largest " << lo << ", link "
+                                                     << m.links()[k].name << ", budget / whole " << budget / whole;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, segments);
 }
 
 RobotModel puma9(const std::string& path) {
@@ -99,6 +146,16 @@ TEST(JointBound, ValidOnRealArms) {
       checkBounds(with_base, 40, 1.0, 6, 25);
     }
   }
+}
+
+TEST(JointBound, StepInversionIsFeasibleAndNearlyMaximal) {
+  const RobotDisp robot(loadUrdfString(test_util::kAllJointsUrdf, "/nonexistent/all.urdf"));
+  checkStepInversion(robot, 100, 1.0, 11);
+  checkStepInversion(robot, 100, 3.0, 12);
+  const char* name = "ur5/urdf/ur5_robot.urdf";
+  const std::string path = cdist::testing::findRealMesh(name);
+  if (path.empty()) GTEST_SKIP() << cdist::testing::missingMeshMessage(name);
+  checkStepInversion(RobotDisp(loadUrdf(path)), 60, 1.0, 13);
 }
 
 TEST(JointBound, SingleRevoluteJointIsTight) {

@@ -6,6 +6,10 @@
 #include <cdist/ccd/robot_ccd.hpp>
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cstdint>
+#include <vector>
+
 #include "advance.hpp"
 #include "robot_ccd_test_util.hpp"
 
@@ -20,11 +24,25 @@ namespace loop = ccd::detail::robot_loop;
 
 namespace {
 
+// The 0.1 m cube as a mesh without its far (+x) face: not a closed convex surface, so the
+// loop cannot decide contact on the hulls alone and must ask the exact distance.
+std::vector<ccd::Obstacle> openCube(const Pose& pose) {
+  Mesh m = boxMesh(Vec3::Constant(0.1));
+  std::vector<std::array<std::uint32_t, 3>> kept;
+  for (const auto& t : m.triangles)
+    if (!(m.vertices[t[0]].x() > 0 && m.vertices[t[1]].x() > 0 && m.vertices[t[2]].x() > 0)) kept.push_back(t);
+  m.triangles = kept;
+  return {{ccd::Body::mesh(m), pose, "open cube"}};
+}
+
 // The planar chain with its tip link (link3, reaching x = 1.3 at q = 0) `gap` short of a
-// 0.1 m cube on the x axis; the segment turns the first joint by 0.5 rad.
+// 0.1 m cube on the x axis; the segment turns the first joint by 0.5 rad. `closed`: the
+// cube is a box primitive (both bodies convex: the hulls decide), else an open mesh.
 struct TipScene {
-  explicit TipScene(double gap)
-      : model(planarChain()), ccd(model, ccdObstacles({{Vec3::Constant(0.1), at(1.3 + 0.05 + gap, 0, 0.1)}})),
+  explicit TipScene(double gap, bool closed = true)
+      : model(planarChain()),
+        ccd(model, closed ? ccdObstacles({{Vec3::Constant(0.1), at(1.3 + 0.05 + gap, 0, 0.1)}})
+                          : openCube(at(1.3 + 0.05 + gap, 0, 0.1))),
         unit(3, 0, -1, 0, CcdChecker(ccd.linkShapes(3)[0].body, ccd.environment()[0].body)),
         ws(ccd.makeWorkspace()) {}
   robot::RobotModel model;
@@ -38,7 +56,7 @@ struct TipScene {
 TEST(RobotCcdLoop, LooseLowerBoundCannotStepAndIsUnresolvedAtOnce) {
   const RobotCcdOptions options;  // δ = 1e-4
   const double delta = options.tolerance;
-  TipScene scene(0.3 * delta);
+  TipScene scene(0.3 * delta, /*closed=*/false);
   // A distance whose value says "more than δ" but whose certified lower bound is 0.2 δ (as a
   // GJK path with a loose certificate can): with the hulls' slab at 0.3 δ and the balls
   // looser still, nothing certifies δ/2, so no step is allowed.
@@ -87,6 +105,32 @@ TEST(RobotCcdLoop, HonestDistanceStepsOnTheHullsFarFromContact) {
   EXPECT_EQ(calls, count.distance_calls);
   EXPECT_GT(count.slab_checks + count.ball_checks, 0);
   EXPECT_EQ(count.distance_calls, 0);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(RobotCcdLoop, TwoConvexBodiesAreDecidedOnTheHullsAlone) {
+  // Box link against box obstacle 0.3 δ apart: GJK's iterate is the boxes' distance, so the
+  // loop reports the contact without an exact distance (the stand-in would say "far").
+  const RobotCcdOptions options;
+  TipScene scene(0.3 * options.tolerance);
+  int calls = 0;
+  auto far = [&](const Pose&, const Pose&, bool) {
+    ++calls;
+    Separation s;
+    s.upper = s.lower = 1.0;
+    return s;
+  };
+  loop::Counters count;
+  loop::Witness closest;
+  const loop::LoopEnd end = loop::advance(scene.ccd, scene.unit, scene.q0, scene.q1, scene.ws.bound, options, 1.0,
+                                          count, closest, far);
+  EXPECT_EQ(end.status, CcdStatus::InitialContact);
+  EXPECT_EQ(calls, 0);
+  EXPECT_NEAR(end.contact.distance, 0.3 * options.tolerance, 1e-3 * options.tolerance);
+  EXPECT_NEAR((end.contact.b - end.contact.a).norm(), end.contact.distance, 1e-3 * options.tolerance);
 }
 
 }  // namespace

@@ -88,9 +88,10 @@ TEST_P(RealRobot, RandomEdgesAgreeWithGroundTruth) {
   EXPECT_GE(tally.contact, 2) << "free " << tally.free << ", ambiguous " << tally.ambiguous;
   EXPECT_GE(tally.free, 2) << "contact " << tally.contact << ", ambiguous " << tally.ambiguous;
   // The chord bound is never looser, so it takes longer steps: fewer loop turns. (Exact
-  // distance calls are nearly equal: most are spent close to contact, where the two agree.)
+  // distance calls are nearly equal: most are spent close to contact, where the two agree;
+  // the two loops visit different times, so either may need a call or two more on 14 edges.)
   EXPECT_LT(turns[0], turns[1]) << "the chord bound should need fewer loop turns";
-  EXPECT_LE(calls[0], 1.02 * calls[1]);
+  EXPECT_LE(calls[0], calls[1] + std::max(2.0, 0.05 * calls[1]));
 }
 
 TEST_P(RealRobot, GrazedCubeBetweenSamplesOfADiscreteChecker) {
