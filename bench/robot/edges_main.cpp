@@ -31,10 +31,12 @@
 #include <string>
 #include <vector>
 
+#include "random_joints.hpp"
 #include "robot_truth.hpp"
 #include "support/mesh_paths.hpp"
 
 using namespace cdist;
+using cdist::robot_ccd_test::randomWithinLimits;
 using cdist::robot_ccd_test::TruthObstacle;
 using cdist::robot_ccd_test::TruthScene;
 
@@ -68,19 +70,6 @@ Pose at(const Vec3& c) {
   Pose p = Pose::Identity();
   p.translation() = c;
   return p;
-}
-
-std::vector<double> randomWithinLimits(const robot::RobotModel& m, std::mt19937_64& rng, double range) {
-  std::uniform_real_distribution<double> U(0, 1);
-  std::vector<double> q(m.jointVectorSize(), 0.0);
-  for (int j : m.actuatedJoints()) {
-    const robot::Joint& joint = m.joints()[j];
-    const double lo = std::isfinite(joint.lower) ? joint.lower : -kPi;
-    const double hi = std::isfinite(joint.upper) ? joint.upper : kPi;
-    const double mid = 0.5 * (lo + hi), half = 0.5 * (hi - lo) * range;
-    q[joint.value_index] = mid - half + 2 * half * U(rng);
-  }
-  return q;
 }
 
 double reach(const robot::RobotModel& m) {

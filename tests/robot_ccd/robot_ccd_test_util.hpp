@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "random_joints.hpp"
 #include "robot_truth.hpp"
 
 namespace cdist::robot_ccd_test {
@@ -67,21 +68,6 @@ inline std::vector<TruthObstacle> truthObstacles(const std::vector<BoxObstacle>&
   std::vector<TruthObstacle> out;
   for (const auto& b : boxes) out.push_back({boxMesh(b.size), b.pose});
   return out;
-}
-
-/// A uniformly random joint vector within the limits (scaled about their middle by `range`);
-/// joints without finite limits in [−π, π].
-inline std::vector<double> randomWithinLimits(const robot::RobotModel& m, std::mt19937_64& rng, double range = 1.0) {
-  std::uniform_real_distribution<double> U(0, 1);
-  std::vector<double> q(m.jointVectorSize(), 0.0);
-  for (int j : m.actuatedJoints()) {
-    const robot::Joint& joint = m.joints()[j];
-    const double lo = std::isfinite(joint.lower) ? joint.lower : -kPi;
-    const double hi = std::isfinite(joint.upper) ? joint.upper : kPi;
-    const double mid = 0.5 * (lo + hi), half = 0.5 * (hi - lo) * range;
-    q[joint.value_index] = mid - half + 2 * half * U(rng);
-  }
-  return q;
 }
 
 /// Tally of a suite's outcomes.
