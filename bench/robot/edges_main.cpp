@@ -42,7 +42,6 @@ using cdist::robot_ccd_test::TruthScene;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kTolerance = 1e-4;  // the CCD tolerance δ; the truth's contact distance is δ / 10
 
 struct ModelSpec {
