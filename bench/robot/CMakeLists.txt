@@ -16,4 +16,10 @@ if(TARGET cdist::robot_ccd)
   target_include_directories(cdist_bench_edges PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/tests/robot_ccd)
   target_compile_definitions(cdist_bench_edges PRIVATE CDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(cdist_bench_edges PRIVATE cdist::robot_ccd fcl cdist_warnings)
+
+  # cdist_bench_self: self-collision edges (both bounds) against the same ground truth.
+  add_executable(cdist_bench_self self_collision_main.cpp ${PROJECT_SOURCE_DIR}/tests/robot_ccd/robot_truth.cpp)
+  target_include_directories(cdist_bench_self PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/tests/robot_ccd)
+  target_compile_definitions(cdist_bench_self PRIVATE CDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(cdist_bench_self PRIVATE cdist::robot_ccd fcl cdist_warnings)
 endif()

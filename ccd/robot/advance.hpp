@@ -100,8 +100,8 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
     const Vec3 ca = qa * body_a.boundingCenter(), cb = qb * body_b.boundingCenter();
     const double ball = (cb - ca).norm() - radii - margin;
     // How far the link (pair) can move over all the rest: balls further apart settle the pair.
-    const double need = bound.bound(unit.link, remaining, options.bound) +
-                        (unit.other >= 0 ? bound.bound(unit.other, remaining, options.bound) : 0.0);
+    // (Of a link pair, without the joints both share: they do not change the pair's distance.)
+    const double need = bound.pairBound(unit.link, unit.other, remaining, options.bound);
     Witness w{ball, ca, cb, ca, cb, out.contact.link, out.contact.other, out.contact.obstacle};
     if (turn == 0) gjk_start = ca - cb;
     double lower = ball;

@@ -120,10 +120,29 @@ void JointSegmentBound::prepareTerms(int k, const double* q0, const double* q1) 
   }
 }
 
-double JointSegmentBound::bound(int link, double delta, BoundForm form) const {
+int JointSegmentBound::sharedJoints(int link_a, int link_b) const {
+  if (link_a < 0 || link_b < 0) return 0;
+  const std::vector<int>& a = path_[link_a];
+  const std::vector<int>& b = path_[link_b];
+  std::size_t n = 0;
+  while (n < a.size() && n < b.size() && a[n] == b[n]) ++n;
+  return static_cast<int>(n);
+}
+
+double JointSegmentBound::bound(int link, double delta, BoundForm form) const { return sumTerms(link, 0, delta, form); }
+
+double JointSegmentBound::pairBound(int link_a, int link_b, double delta, BoundForm form) const {
+  if (link_b < 0) return bound(link_a, delta, form);
+  const int shared = sharedJoints(link_a, link_b);
+  return sumTerms(link_a, shared, delta, form) + sumTerms(link_b, shared, delta, form);
+}
+
+double JointSegmentBound::sumTerms(int link, int first, double delta, BoundForm form) const {
   double sum = 0;
   delta = std::max(0.0, delta);
-  for (const Term& term : terms_[link]) {
+  const std::vector<Term>& terms = terms_[link];
+  for (std::size_t i = static_cast<std::size_t>(first); i < terms.size(); ++i) {
+    const Term& term = terms[i];
     sum += delta * term.translation_rate;
     double angle = delta * term.rotation_rate;
     if (term.floating) {
@@ -142,7 +161,16 @@ double JointSegmentBound::largestStep(int link, double budget, BoundForm form, d
 
 double JointSegmentBound::largestStep(int link_a, int link_b, double budget, BoundForm form, double max_delta) const {
   if (!(max_delta > 0) || !(budget >= 0)) return 0;
-  const auto sum = [&](double d) { return bound(link_a, d, form) + (link_b >= 0 ? bound(link_b, d, form) : 0.0); };
+  const auto sum = [&](double d) { return pairBound(link_a, link_b, d, form); };
+  // The terms that count: all of a single link's; of a pair, those after the joints they share.
+  const int first = sharedJoints(link_a, link_b);
+  const auto each_term = [&](auto&& visit) {
+    for (int k : {link_a, link_b}) {
+      if (k < 0) continue;
+      const std::vector<Term>& terms = terms_[k];
+      for (std::size_t i = static_cast<std::size_t>(first); i < terms.size(); ++i) visit(terms[i]);
+    }
+  };
   // Without floating joints every term is concave in Δ (linear, or a chord 2 sin(min(Δr, π)/2) η),
   // so Newton's method started below the root stays below it (the tangent lies above the
   // curve) and climbs to it: a few evaluations instead of bisection's forty. The start is the
@@ -150,14 +178,11 @@ double JointSegmentBound::largestStep(int link_a, int link_b, double budget, Bou
   bool concave = true;
   double slope = 0;  // d bound / dΔ at Δ = 0 (the trajectory form's constant slope)
   double cubic = 0;  // Σ η r³ / 24: chord(rΔ) ≥ rΔ − (rΔ)³/24 for every Δ ≥ 0
-  for (int k : {link_a, link_b}) {
-    if (k < 0) continue;
-    for (const Term& term : terms_[k]) {
-      concave = concave && !term.floating;
-      slope += term.translation_rate + term.rotation_rate * term.eta;
-      cubic += term.eta * term.rotation_rate * term.rotation_rate * term.rotation_rate / 24;
-    }
-  }
+  each_term([&](const Term& term) {
+    concave = concave && !term.floating;
+    slope += term.translation_rate + term.rotation_rate * term.eta;
+    cubic += term.eta * term.rotation_rate * term.rotation_rate * term.rotation_rate / 24;
+  });
   if (concave) {
     if (!(slope * max_delta > budget)) return max_delta;  // even the trajectory form fits
     double lo = budget / slope;
@@ -174,14 +199,11 @@ double JointSegmentBound::largestStep(int link_a, int link_b, double budget, Bou
     // before it saturates at Δr = π, 0 after).
     const auto evaluate = [&](double d, double& value, double& derivative) {
       value = 0, derivative = 0;
-      for (int k : {link_a, link_b}) {
-        if (k < 0) continue;
-        for (const Term& term : terms_[k]) {
-          const double angle = d * term.rotation_rate;
-          value += d * term.translation_rate + chordOfAngle(angle) * term.eta;
-          derivative += term.translation_rate + (angle < kPi ? term.rotation_rate * term.eta * std::cos(0.5 * angle) : 0.0);
-        }
-      }
+      each_term([&](const Term& term) {
+        const double angle = d * term.rotation_rate;
+        value += d * term.translation_rate + chordOfAngle(angle) * term.eta;
+        derivative += term.translation_rate + (angle < kPi ? term.rotation_rate * term.eta * std::cos(0.5 * angle) : 0.0);
+      });
     };
     double value, derivative;
     evaluate(lo, value, derivative);

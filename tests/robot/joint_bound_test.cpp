@@ -38,6 +38,8 @@ std::vector<double> sampledDisplacement(const RobotModel& m, const std::vector<d
   return best;
 }
 
+constexpr const char* kUr5 = "ur5/urdf/ur5_robot.urdf";
+
 // A random segment q0 → q0 + step (step scaled by `scale`); false when q1 is not a valid
 // joint vector (a floating quaternion's 4-vector too close to zero for FK).
 bool randomSegment(const RobotModel& m, std::mt19937_64& rng, double scale, std::vector<double>& q0,
@@ -54,16 +56,22 @@ bool randomSegment(const RobotModel& m, std::mt19937_64& rng, double scale, std:
   return true;
 }
 
+// Sub-interval [t, t + delta] of the i-th segment: every third starts at 0, every fourth
+// runs to the end.
+std::pair<double, double> randomSubInterval(int i, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> U(0, 1);
+  const double t = i % 3 == 0 ? 0.0 : U(rng) * 0.8;
+  return {t, (1 - t) * (i % 4 == 0 ? 1.0 : U(rng))};
+}
+
 void checkBounds(const RobotDisp& robot, int segments, double scale, std::uint64_t seed, int samples = 40) {
   std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> U(0, 1);
   const RobotModel& m = robot.model();
   JointSegmentBound bound(robot);
   for (int i = 0; i < segments; ++i) {
     std::vector<double> q0, q1;
     if (!randomSegment(m, rng, scale, q0, q1)) continue;
-    const double t = i % 3 == 0 ? 0.0 : U(rng) * 0.8;
-    const double delta = (1 - t) * (i % 4 == 0 ? 1.0 : U(rng));
+    const auto [t, delta] = randomSubInterval(i, rng);
     bound.prepare(q0.data(), q1.data(), t);
     const auto moved = sampledDisplacement(m, q0, q1, t, delta, samples);
     for (std::size_t k = 0; k < m.links().size(); ++k) {
@@ -115,6 +123,57 @@ void checkStepInversion(const RobotDisp& robot, int segments, double scale, std:
   EXPECT_GT(checked, segments);
 }
 
+// pairBound(a, b) bounds how far the two links move relative to each other: in the frame F
+// carried by the joints they share (the child link of the last shared joint, the base if none),
+// no point of a or b moves further over [t, t + Δ] than the pair bound says in sum — so their
+// distance, the same in any frame, changes by at most that much.
+void checkPairBounds(const RobotDisp& robot, int segments, double scale, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const RobotModel& m = robot.model();
+  JointSegmentBound bound(robot);
+  std::vector<int> links;
+  for (std::size_t k = 0; k < m.links().size(); ++k)
+    if (robot.hasGeometry(int(k))) links.push_back(int(k));
+  int with_shared = 0, tighter = 0;
+  for (int i = 0; i < segments; ++i) {
+    std::vector<double> q0, q1;
+    if (!randomSegment(m, rng, scale, q0, q1)) continue;
+    const auto [t, delta] = randomSubInterval(i, rng);
+    bound.prepare(q0.data(), q1.data(), t);
+    const auto at_t = m.forwardKinematics(lerp(q0, q1, t));
+    for (int a : links)
+      for (int b : links) {
+        if (a >= b) continue;
+        const int shared = bound.sharedJoints(a, b);
+        with_shared += shared > 0;
+        const int carrier = shared > 0 ? m.joints()[bound.terms(a)[shared - 1].joint].child_link : -1;
+        auto inFrame = [&](const std::vector<Pose>& poses, int k, const Vec3& p) {
+          return carrier < 0 ? Vec3(poses[k] * p) : Vec3(poses[carrier].inverse(Eigen::Isometry) * (poses[k] * p));
+        };
+        double moved_a = 0, moved_b = 0;
+        for (int sample = 1; sample <= 12; ++sample) {
+          const auto at_s = m.forwardKinematics(lerp(q0, q1, t + delta * sample / 12));
+          for (const Vec3& p : m.links()[a].points)
+            moved_a = std::max(moved_a, (inFrame(at_s, a, p) - inFrame(at_t, a, p)).norm());
+          for (const Vec3& p : m.links()[b].points)
+            moved_b = std::max(moved_b, (inFrame(at_s, b, p) - inFrame(at_t, b, p)).norm());
+        }
+        for (BoundForm form : {BoundForm::Chord, BoundForm::Trajectory}) {
+          const double pair = bound.pairBound(a, b, delta, form);
+          ASSERT_LE(moved_a + moved_b, pair * (1 + 1e-12) + 1e-12)
+              << m.links()[a].name << " and " << m.links()[b].name << ", segment " << i;
+          const double both = bound.bound(a, delta, form) + bound.bound(b, delta, form);
+          ASSERT_LE(pair, both + 1e-15);
+          tighter += shared > 0 && pair < 0.999 * both;
+          const double step = bound.largestStep(a, b, 0.3 * pair, form, delta);
+          ASSERT_LE(bound.pairBound(a, b, step, form), 0.3 * pair);
+        }
+      }
+  }
+  EXPECT_GT(with_shared, segments);  // most pairs of a serial arm share the first joints
+  EXPECT_GT(tighter, with_shared / 2);  // and leaving those out makes the bound tighter
+}
+
 RobotModel puma9(const std::string& path) {
   std::ifstream in(path);
   std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -148,14 +207,32 @@ TEST(JointBound, ValidOnRealArms) {
   }
 }
 
-TEST(JointBound, StepInversionIsFeasibleAndNearlyMaximal) {
-  const RobotDisp robot(loadUrdfString(test_util::kAllJointsUrdf, "/nonexistent/all.urdf"));
-  checkStepInversion(robot, 100, 1.0, 11);
-  checkStepInversion(robot, 100, 3.0, 12);
-  const char* name = "ur5/urdf/ur5_robot.urdf";
-  const std::string path = cdist::testing::findRealMesh(name);
-  if (path.empty()) GTEST_SKIP() << cdist::testing::missingMeshMessage(name);
-  checkStepInversion(RobotDisp(loadUrdf(path)), 60, 1.0, 13);
+// Runs check(robot, is_real) on the chain with every joint type, then on the UR5 when its
+// files are present; false when they are not (the caller skips with a message).
+template <class Check>
+bool onChainAndUr5(const Check& check) {
+  check(RobotDisp(loadUrdfString(test_util::kAllJointsUrdf, "/nonexistent/all.urdf")), false);
+  const std::string path = cdist::testing::findRealMesh(kUr5);
+  if (path.empty()) return false;
+  check(RobotDisp(loadUrdf(path)), true);
+  return true;
+}
+
+// largestStep is feasible and within 0.1 % of maximal; pairBound leaves out the shared joints
+// and still holds (checkStepInversion, checkPairBounds).
+TEST(JointBound, StepInversionAndPairBoundsHold) {
+  const bool ur5 = onChainAndUr5([](const RobotDisp& robot, bool real) {
+    if (real) {
+      checkStepInversion(robot, 60, 1.0, 13);
+      checkPairBounds(robot, 15, 1.0, 23);
+      return;
+    }
+    checkStepInversion(robot, 100, 1.0, 11);
+    checkStepInversion(robot, 100, 3.0, 12);
+    checkPairBounds(robot, 60, 1.0, 21);
+    checkPairBounds(robot, 30, 3.0, 22);
+  });
+  if (!ur5) GTEST_SKIP() << cdist::testing::missingMeshMessage(kUr5);
 }
 
 TEST(JointBound, SingleRevoluteJointIsTight) {

@@ -176,15 +176,21 @@ TEST_P(RealRobot, SelfCollisionAgreesWithGroundTruth) {
   const TruthScene truth(model, {});
   std::mt19937_64 rng(13);
   Tally tally;
+  // Both bound forms: most link pairs of an arm share their first joints, which the pair
+  // bound leaves out (JointSegmentBound::pairBound).
   for (int i = 0; i < 6; ++i) {
     const auto q0 = randomWithinLimits(model, rng), q1 = randomWithinLimits(model, rng);
-    RobotCcdOptions options;
-    options.check_limits = false;
-    const auto r = ccd.query(q0, q1, options);
-    expectAgrees(r, truth, q0, q1, options.tolerance, ccd.selfPairs(), tally,
-                 std::string(GetParam()) + " self edge " + std::to_string(i));
-    if (r.collides) {
-      EXPECT_GE(r.other_link, 0);
+    for (auto form : {robot::BoundForm::Chord, robot::BoundForm::Trajectory}) {
+      RobotCcdOptions options;
+      options.bound = form;
+      options.check_limits = false;
+      const auto r = ccd.query(q0, q1, options);
+      Tally per_form;
+      expectAgrees(r, truth, q0, q1, options.tolerance, ccd.selfPairs(), form == robot::BoundForm::Chord ? tally : per_form,
+                   std::string(GetParam()) + " self edge " + std::to_string(i));
+      if (r.collides) {
+        EXPECT_GE(r.other_link, 0);
+      }
     }
   }
   std::printf("%s self-collision: %d contact, %d free, %d ambiguous edges\n", GetParam(), tally.contact, tally.free,

@@ -74,8 +74,16 @@ class JointSegmentBound {
   /// method from below (to a relative 1e-7, at most 8 steps); with a floating joint, bisection
   /// on the monotone bound to a relative 1e-12 of max_delta. 0 if budget < 0.
   double largestStep(int link, double budget, BoundForm form, double max_delta) const;
-  /// The largest Δ ∈ [0, max_delta] with bound(link_a, Δ) + bound(link_b, Δ) ≤ budget: the step
-  /// of two moving links that must stay apart (the same bisection; link_b = −1: one link).
+  /// The number of moving joints at the start of both links' paths from the base: they move
+  /// the two links as one rigid body, so they cannot change the links' distance.
+  int sharedJoints(int link_a, int link_b) const;
+  /// Bound on how much the distance of links a and b can change over [t, t + delta]: the sum
+  /// of both links' bounds without the joints they share (measured in the frame the shared
+  /// joints carry, where only the other joints move them; a distance is the same in any
+  /// frame). link_b = −1: bound(link_a, delta, form).
+  double pairBound(int link_a, int link_b, double delta, BoundForm form) const;
+  /// The largest Δ ∈ [0, max_delta] with pairBound(link_a, link_b, Δ) ≤ budget: the step of
+  /// two links that must stay apart (solved as above; link_b = −1: one link).
   double largestStep(int link_a, int link_b, double budget, BoundForm form, double max_delta) const;
 
   /// η_jk of the last prepare(): for link k, one entry per moving joint on its path from the
@@ -93,6 +101,8 @@ class JointSegmentBound {
   const std::vector<Term>& terms(int link) const { return terms_[link]; }
 
  private:
+  double sumTerms(int link, int first, double delta, BoundForm form) const;  // terms first.. of a link
+
   const RobotDisp& robot_;
   std::vector<std::vector<int>> path_;     // per link: moving joints root → link
   std::vector<std::vector<Term>> terms_;   // per link

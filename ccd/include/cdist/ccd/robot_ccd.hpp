@@ -10,14 +10,17 @@
 ///
 ///     s ← a certified lower bound on the pair's distance at q(t)
 ///     if the computed distance is ≤ δ: contact at t
-///     Δ ← the largest step with  B_k(t, Δ) ≤ s − δ/2       (two links: B_a + B_b ≤ s − δ/2)
+///     Δ ← the largest step with  B_k(t, Δ) ≤ s − δ/2       (two links: B_a + B_b ≤ s − δ/2,
+///                                                            without the joints both share)
 ///     t ← t + Δ, until t reaches the end (1, or the earliest contact found so far)
 ///
 /// where B_k is the joint-space bound of cdist/robot/joint_bound.hpp: the chord form of
 /// ARCHITECTURE fact 8, Σ_j 2 sin(min(|Δq_j|, π)/2) η_jk (+ |Δq_j| for prismatic joints), or
 /// as an option the trajectory-length form Σ_j |Δq_j| η_jk, with η_jk recomputed at q(t) each
 /// turn. Both bound the displacement of every point of link k over the whole sub-interval, so
-/// every interval a loop steps over keeps the pair at least δ/2 apart. A pair near one
+/// every interval a loop steps over keeps the pair at least δ/2 apart. For two links the
+/// joints on both paths from the base are left out of B_a + B_b: they move the pair as one
+/// rigid body, which does not change its distance. A pair near one
 /// obstacle does not hold back the pairs of other obstacles or links.
 ///
 /// The lower bound s of a turn is the cheapest that serves, in this order (as in ccd.hpp):
