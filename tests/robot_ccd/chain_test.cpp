@@ -4,11 +4,13 @@
 // self-collision of non-adjacent links, and the degenerate and bad inputs.
 #include <cdist/ccd/robot_ccd.hpp>
 #include <cdist/error.hpp>
+#include <cdist/robot/urdf.hpp>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <functional>
 
+#include "robot/robot_test_util.hpp"
 #include "robot_ccd_test_util.hpp"
 
 using namespace cdist;
@@ -57,6 +59,44 @@ TEST(RobotCcdChain, RandomEdgesAgreeWithGroundTruthBothBounds) {
   EXPECT_GE(tally.contact, 8);
   EXPECT_GE(tally.free, 8);
   EXPECT_LT(calls_chord, calls_trajectory);
+}
+
+// Every joint type (planar base, floating joint, revolute, prismatic, continuous, mimic,
+// fixed) and primitives (box, sphere, cylinder), with self-collision: random edges against the
+// ground truth, whose speed bound covers planar and floating joints too (robot_truth.cpp).
+TEST(RobotCcdChain, EveryJointTypeAgreesWithGroundTruth) {
+  const robot::RobotModel model = robot::loadUrdfString(robot::test_util::kAllJointsUrdf, "/nonexistent/all.urdf");
+  const std::vector<BoxObstacle> boxes = {{Vec3(0.3, 0.3, 1.5), at(1.2, 0.4, 0.3)},
+                                          {Vec3(1.5, 0.1, 0.4), at(0.0, -1.0, 0.5)},
+                                          {Vec3(0.4, 0.4, 0.4), at(-1.1, 0.8, 1.0)}};
+  ccd::SelfCollisionSetup setup;
+  setup.enabled = true;
+  const RobotCcd ccd(model, ccdObstacles(boxes), setup);
+  const TruthScene truth(model, truthObstacles(boxes));
+  std::mt19937_64 rng(17);
+  Tally tally;
+  int edges = 0;
+  for (int i = 0; i < 80 && edges < 30; ++i) {
+    const auto q0 = robot::test_util::randomJoints(model, rng, 0.5);
+    auto q1 = q0;
+    const auto step = robot::test_util::randomJoints(model, rng, 0.3);
+    for (std::size_t c = 0; c < q1.size(); ++c) q1[c] += step[c];
+    const int quat = model.joints()[model.links()[model.linkIndex("float_link")].parent_joint].value_index + 3;
+    if (Eigen::Vector4d(q0[quat], q0[quat + 1], q0[quat + 2], q0[quat + 3]).norm() < 0.3) continue;  // near zero
+    ++edges;
+    for (auto form : {robot::BoundForm::Chord, robot::BoundForm::Trajectory}) {
+      RobotCcdOptions options;
+      options.bound = form;
+      options.check_limits = false;
+      const auto r = ccd.query(q0, q1, options);
+      Tally ignored;
+      expectAgrees(r, truth, q0, q1, options.tolerance, ccd.selfPairs(), form == robot::BoundForm::Chord ? tally : ignored,
+                   "edge " + std::to_string(i));
+    }
+  }
+  EXPECT_EQ(edges, 30);
+  EXPECT_GE(tally.contact, 5);
+  EXPECT_GE(tally.free, 5);
 }
 
 TEST(RobotCcdChain, ThinPlateBetweenTwoSamplesOfADiscreteChecker) {

@@ -133,6 +133,16 @@ double TruthScene::speedBound(const std::vector<double>& q0, const std::vector<d
     const robot::Joint& source = j.mimic_of >= 0 ? model_.joints()[j.mimic_of] : j;
     return std::abs((j.mimic_of >= 0 ? j.mimic_multiplier : 1.0) * (q1[source.value_index] - q0[source.value_index]));
   };
+  // A joint's motion maps a point p of its child frame to R(τ) p + t(τ) (robot_model.cpp), so
+  // the point moves at most |dt/dτ| + ω |p|, ω the rotation's angular speed; |p| ≤ the reach
+  // of the link's points from the joint's frame over the segment.
+  auto norm2 = [](double x, double y) { return std::sqrt(x * x + y * y); };
+  auto translationAtEnds = [&](const robot::Joint& a) {  // max |t| over the segment: |t| is convex in τ
+    const double* u = q0.data() + a.value_index;
+    const double* v = q1.data() + a.value_index;
+    if (a.type == JointType::Planar) return std::max(norm2(u[0], u[1]), norm2(v[0], v[1]));
+    return std::max(Vec3(u[0], u[1], u[2]).norm(), Vec3(v[0], v[1], v[2]).norm());
+  };
   double speed = 0;
   for (std::size_t i = 0; i < path.size(); ++i) {
     const robot::Joint& j = model_.joints()[path[i]];
@@ -141,9 +151,31 @@ double TruthScene::speedBound(const std::vector<double>& q0, const std::vector<d
       speed += rate(j);
       continue;
     }
-    if (j.type != JointType::Revolute && j.type != JointType::Continuous)
-      throw std::invalid_argument("ground truth: only revolute, continuous, prismatic and fixed joints");
-    // Distance of link points to joint j's origin, in any configuration.
+    double omega = 0;  // the joint's angular speed, constant or a bound over the segment
+    const double* u = q0.data() + j.value_index;
+    const double* v = q1.data() + j.value_index;
+    switch (j.type) {
+      case JointType::Revolute:
+      case JointType::Continuous: omega = rate(j); break;
+      case JointType::Planar:
+        speed += norm2(v[0] - u[0], v[1] - u[1]);
+        omega = std::abs(v[2] - u[2]);
+        break;
+      case JointType::Floating: {
+        speed += Vec3(v[0] - u[0], v[1] - u[1], v[2] - u[2]).norm();
+        // q(τ) = a + τ (b − a) in R⁴, normalised: the unit quaternion moves at most at
+        // |b − a| / |q(τ)|, the rotation at twice that; |q(τ)| ≥ the distance of 0 to the segment.
+        const Eigen::Vector4d a(u[3], u[4], u[5], u[6]), b(v[3], v[4], v[5], v[6]);
+        const Eigen::Vector4d d = b - a;
+        const double s = d.squaredNorm() > 0 ? std::clamp(-a.dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+        const double closest = (a + s * d).norm();
+        if (!(closest > 1e-12)) throw std::invalid_argument("ground truth: a floating joint's quaternion passes near zero");
+        omega = 2 * d.norm() / closest;
+        break;
+      }
+      default: throw std::invalid_argument("ground truth: unknown joint type");
+    }
+    // Distance of link points to joint j's origin, in any configuration of the segment.
     double reach = radius_[link];
     for (std::size_t after = i + 1; after < path.size(); ++after) {
       const robot::Joint& a = model_.joints()[path[after]];
@@ -153,8 +185,9 @@ double TruthScene::speedBound(const std::vector<double>& q0, const std::vector<d
         const double m = a.mimic_of >= 0 ? a.mimic_multiplier : 1.0;
         reach += std::max(std::abs(m * q0[s.value_index] + a.mimic_offset), std::abs(m * q1[s.value_index] + a.mimic_offset));
       }
+      if (a.type == JointType::Planar || a.type == JointType::Floating) reach += translationAtEnds(a);
     }
-    speed += rate(j) * reach;
+    speed += omega * reach;
   }
   return speed;
 }

@@ -6,9 +6,13 @@
 // triangle meshes; neither uses cdist's CCD layer or its joint-space bounds.
 //
 // Ground truth: for a link k, every point's speed along q(τ) = q0 + τ (q1 − q0) is at most
-//   L_k = Σ_{moving joints j before k} |Δq_j| · R_jk   (revolute; prismatic: + |Δq_j|),
-// where R_jk bounds the distance of link k's points to joint j's origin in EVERY configuration:
-// the lengths of the joint origins between j and k plus link k's radius (triangle inequality).
+//   L_k = Σ_{moving joints j before k} (|Δt_j| + ω_j · R_jk),
+// a joint mapping a point p of its child frame to R(τ) p + t(τ): Δt_j its translation's change
+// (prismatic, planar, floating), ω_j a bound on its angular speed (revolute: |Δq_j|; planar:
+// |Δyaw|; floating, the normalised lerp of the quaternion ends a, b: 2 |b − a| / min |q(τ)|),
+// and R_jk a bound on the distance of link k's points to joint j's origin over the segment:
+// the lengths of the joint origins and translations between j and k plus link k's radius
+// (triangle inequality).
 // So a distance d(τ) (link to obstacles, or two links: L_a + L_b) is L-Lipschitz, and on
 // [τa, τb] it stays ≥ (d(τa) + d(τb) − L (τb − τa)) / 2. The truth bisects from a coarse
 // sampling until each interval is certified above `touch` or shrinks below touch / (10 L),
