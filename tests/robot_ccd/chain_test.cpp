@@ -84,15 +84,7 @@ TEST(RobotCcdChain, EveryJointTypeAgreesWithGroundTruth) {
     const int quat = model.joints()[model.links()[model.linkIndex("float_link")].parent_joint].value_index + 3;
     if (Eigen::Vector4d(q0[quat], q0[quat + 1], q0[quat + 2], q0[quat + 3]).norm() < 0.3) continue;  // near zero
     ++edges;
-    for (auto form : {robot::BoundForm::Chord, robot::BoundForm::Trajectory}) {
-      RobotCcdOptions options;
-      options.bound = form;
-      options.check_limits = false;
-      const auto r = ccd.query(q0, q1, options);
-      Tally ignored;
-      expectAgrees(r, truth, q0, q1, options.tolerance, ccd.selfPairs(), form == robot::BoundForm::Chord ? tally : ignored,
-                   "edge " + std::to_string(i));
-    }
+    expectBothFormsAgree(ccd, truth, q0, q1, tally, "edge " + std::to_string(i));
   }
   EXPECT_EQ(edges, 30);
   EXPECT_GE(tally.contact, 5);

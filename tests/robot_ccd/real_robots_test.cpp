@@ -180,18 +180,12 @@ TEST_P(RealRobot, SelfCollisionAgreesWithGroundTruth) {
   // bound leaves out (JointSegmentBound::pairBound).
   for (int i = 0; i < 6; ++i) {
     const auto q0 = randomWithinLimits(model, rng), q1 = randomWithinLimits(model, rng);
-    for (auto form : {robot::BoundForm::Chord, robot::BoundForm::Trajectory}) {
-      RobotCcdOptions options;
-      options.bound = form;
-      options.check_limits = false;
-      const auto r = ccd.query(q0, q1, options);
-      Tally per_form;
-      expectAgrees(r, truth, q0, q1, options.tolerance, ccd.selfPairs(), form == robot::BoundForm::Chord ? tally : per_form,
-                   std::string(GetParam()) + " self edge " + std::to_string(i));
+    const auto [chord, trajectory] =
+        expectBothFormsAgree(ccd, truth, q0, q1, tally, std::string(GetParam()) + " self edge " + std::to_string(i));
+    for (const auto& r : {chord, trajectory})
       if (r.collides) {
         EXPECT_GE(r.other_link, 0);
       }
-    }
   }
   std::printf("%s self-collision: %d contact, %d free, %d ambiguous edges\n", GetParam(), tally.contact, tally.free,
               tally.ambiguous);

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "random_joints.hpp"
@@ -108,6 +109,25 @@ inline void expectAgrees(const ccd::RobotCcdResult& ours, const TruthScene& trut
       EXPECT_LE((ours.point_a - ours.point_b).norm(), delta * (1 + 1e-6) + 1e-9) << what;
     }
   }
+}
+
+/// Queries the edge with both bound forms (limits unchecked) and checks each answer against
+/// the truth (expectAgrees, with the checker's self pairs); the chord form's outcome is added
+/// to `tally`. Returns the two results, chord first.
+inline std::pair<ccd::RobotCcdResult, ccd::RobotCcdResult> expectBothFormsAgree(
+    const ccd::RobotCcd& ccd, const TruthScene& truth, const std::vector<double>& q0, const std::vector<double>& q1,
+    Tally& tally, const std::string& what) {
+  ccd::RobotCcdResult results[2];
+  for (int form = 0; form < 2; ++form) {
+    ccd::RobotCcdOptions options;
+    options.bound = form == 0 ? robot::BoundForm::Chord : robot::BoundForm::Trajectory;
+    options.check_limits = false;
+    results[form] = ccd.query(q0, q1, options);
+    Tally ignored;
+    expectAgrees(results[form], truth, q0, q1, options.tolerance, ccd.selfPairs(), form == 0 ? tally : ignored,
+                 what + (form == 0 ? " (chord)" : " (trajectory)"));
+  }
+  return {results[0], results[1]};
 }
 
 }  // namespace cdist::robot_ccd_test
