@@ -34,7 +34,10 @@
 ///    body points (the last closest points moved with the bodies, or a support vertex's
 ///    distance to the other body): a turn on it costs a few µs, an exact distance tens, so
 ///    several shorter steps are cheaper than one exact one — near a grazing contact the link's
-///    extreme part lies on its hull and this bound carries the approach;
+///    extreme part lies on its hull and this bound carries the approach. When both bodies
+///    are convex (box, sphere, capsule, or a mesh recognised as a closed convex surface,
+///    Body::isClosedConvexMesh) the hulls' distance is the pair's distance: GJK's iterate then
+///    decides contact and the slab carries every step, with no exact distance at all;
 /// 3. the exact distance of the rigid layer (the FCL path of CcdChecker::separation, its test
 ///    for a mesh inside a solid box at τ = 0 only: later the surfaces would have had to come
 ///    within δ/2 first) and its certified lower bound; its closest points feed the next turn's
