@@ -27,11 +27,18 @@ struct BodyScrew {
     const Mat3 R0t = q0.linear().transpose();
     Rb = R0t * q1.linear();
     tb = R0t * (q1.translation() - q0.translation()) + (Rb * centre - centre);
-    // The quaternion (w, v) of Rb up to scale: v ∥ axis, w/|v| = cot(θ/2), w ≥ 0. One square
-    // root and one division on the way to the axis (the query waits for it).
-    Eigen::Quaterniond q(Rb);
-    const double w = std::abs(q.w());
-    const Vec3 v = q.w() < 0 ? Vec3(-q.vec()) : Vec3(q.vec());
+    // The quaternion (w, v) of Rb up to a positive scale: v ∥ axis, w/|v| = cot(θ/2), w ≥ 0.
+    // Away from θ = π it is (1 + trace, antisymmetric part) = 4 w_unit (w_unit, v_unit) with
+    // no square root or division (the query waits for this); near π (1 + trace = 4 w_unit²
+    // small) that form loses precision and Eigen's conversion, which works from the largest
+    // diagonal entry there, takes over. One square root and one division on the way to the axis.
+    double w = 1.0 + Rb.trace();
+    Vec3 v(Rb(2, 1) - Rb(1, 2), Rb(0, 2) - Rb(2, 0), Rb(1, 0) - Rb(0, 1));
+    if (!(w > 0.25)) {  // θ beyond ~151°
+      const Eigen::Quaterniond q(Rb);
+      w = std::abs(q.w());
+      v = q.w() < 0 ? Vec3(-q.vec()) : Vec3(q.vec());
+    }
     const double vv = v.squaredNorm();
     two_sin_half = 2.0 * std::sqrt(vv / (vv + w * w));
     if (!(vv > 0)) return;

@@ -76,7 +76,11 @@ TEST(DispMethods, EdgePosesEqualBruteForce) {
     Pose shifted = base;
     shifted.translation() += Vec3(0.3, -0.2, 0.7);
     cases.push_back({base, shifted});
-    for (double angle : {1e-12, 1e-8, 1e-3, M_PI - 1e-9, M_PI}) {
+    // 2 acos(1/4) ≈ 151°: where the body-frame screw switches from the trace form of the
+    // rotation's quaternion to Eigen's conversion (body_screw.hpp).
+    const double switch_angle = 2 * std::acos(0.25);
+    for (double angle : {1e-12, 1e-8, 1e-3, 2.0, switch_angle - 1e-9, switch_angle, switch_angle + 1e-9, 2.9,
+                         M_PI - 1e-9, M_PI}) {
       for (int k = 0; k < 4; ++k) {
         const Vec3 axis = Vec3::Random().normalized();
         Pose q1 = Pose::Identity();
