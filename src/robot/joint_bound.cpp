@@ -211,7 +211,7 @@ double JointSegmentBound::largestStep(int link_a, int link_b, double budget, Bou
     for (int iteration = 0; iteration < 8; ++iteration) {
       if (!(derivative > 0) || !(budget > value)) break;
       const double next = std::min(max_delta, lo + (budget - value) / derivative);
-      if (!(next > lo * (1 + 1e-7))) break;  // converged (to well within what a step needs)
+      if (!(next > lo * (1 + 1e-5))) break;  // converged: the next step would gain < 10⁻⁵
       double next_value, next_derivative;
       evaluate(next, next_value, next_derivative);
       if (next_value > budget) break;  // rounding at the root: keep the last step that holds
