@@ -6,11 +6,13 @@
 //
 // Edges: q0 random within 0.8 of each joint's limits and free of self-contact, q1 = q0 +
 // N(0, 1.2 rad) per joint (seed 2026). Pairs whose meshes touch in the zero configuration
-// (the IRB 2400's linkage) are skipped, as a planner's disabled-collision list would. The
+// (the IRB 2400's linkage) are skipped, as a planner's disabled-collision list would; the
+// UR5 is run a second time with the pairs its SRDF (MoveIt's) disables skipped instead. The
 // two forms run one after the other on each edge, the first of them alternating.
 //
 // Usage: cdist_bench_self [--edges N]   (default 60 per model)
 #include <cdist/ccd/robot_ccd.hpp>
+#include <cdist/robot/srdf.hpp>
 #include <cdist/robot/urdf.hpp>
 
 #include <algorithm>
@@ -53,26 +55,38 @@ int main(int argc, char** argv) {
       return a == "--help" ? 0 : 2;
     }
   }
-  const char* const models[][2] = {{"Puma 560 (arm)", "puma560/puma560_description/urdf/puma560_robot_expanded.urdf"},
-                                   {"IRB 2400", "irb2400/urdf/irb2400.urdf"},
-                                   {"UR5", "ur5/urdf/ur5_robot.urdf"}};
+  struct Spec {
+    const char* label;
+    const char* urdf;
+    const char* srdf;  // nullptr: none
+  };
+  const Spec models[] = {{"Puma 560 (arm)", "puma560/puma560_description/urdf/puma560_robot_expanded.urdf", nullptr},
+                         {"IRB 2400", "irb2400/urdf/irb2400.urdf", nullptr},
+                         {"UR5", "ur5/urdf/ur5_robot.urdf", nullptr},
+                         {"UR5 with its SRDF", "ur5/urdf/ur5_robot.urdf", "ur5/srdf/ur5.srdf"}};
   std::printf("Self-collision edges: %d per model; times per edge in µs\n\n", edges);
   std::printf("| model | pairs checked | bound | median | p90 | loop turns per edge | exact distance calls per edge | "
               "edges reported colliding | truth: colliding | missed | toc later than truth |\n");
   std::printf("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-  for (const auto& [label, urdf] : models) {
-    const std::string path = cdist::testing::findRealMesh(urdf);
-    if (path.empty()) {
-      std::printf("| %s | skipped: %s |\n", label, cdist::testing::missingMeshMessage(urdf).c_str());
+  for (const Spec& spec : models) {
+    const std::string path = cdist::testing::findRealMesh(spec.urdf);
+    const std::string srdf_path = spec.srdf ? cdist::testing::findRealMesh(spec.srdf) : "";
+    if (path.empty() || (spec.srdf && srdf_path.empty())) {
+      std::printf("| %s | skipped: %s |\n", spec.label,
+                  cdist::testing::missingMeshMessage(path.empty() ? spec.urdf : spec.srdf).c_str());
       continue;
     }
     const robot::RobotModel model = robot::loadUrdf(path);
     const robot_ccd_test::TruthScene truth(model, {});
     ccd::SelfCollisionSetup setup;
     setup.enabled = true;
-    const std::vector<double> zero(model.jointVectorSize(), 0.0);
-    for (const auto& [a, b] : ccd::selfCollisionPairs(model, setup))
-      if (truth.distance(zero, a, b) <= 1e-3) setup.skip.push_back({model.links()[a].name, model.links()[b].name});
+    if (spec.srdf) {
+      ccd::applySrdf(setup, robot::loadSrdf(srdf_path, model), model);
+    } else {
+      const std::vector<double> zero(model.jointVectorSize(), 0.0);
+      for (const auto& [a, b] : ccd::selfCollisionPairs(model, setup))
+        if (truth.distance(zero, a, b) <= 1e-3) setup.skip.push_back({model.links()[a].name, model.links()[b].name});
+    }
     const ccd::RobotCcd ccd(model, {}, setup);
     auto ws = ccd.makeWorkspace();
     std::mt19937_64 rng(2026);
@@ -105,7 +119,7 @@ int main(int argc, char** argv) {
     }
     for (int form = 0; form < 2; ++form) {
       const Tally& s = tally[form];
-      std::printf("| %s | %zu | %s | %.1f | %.1f | %.1f | %.2f | %d | %d | %d | %d |\n", label, ccd.selfPairs().size(),
+      std::printf("| %s | %zu | %s | %.1f | %.1f | %.1f | %.2f | %d | %d | %d | %d |\n", spec.label, ccd.selfPairs().size(),
                   form == 0 ? "displacement (chord)" : "trajectory length", percentile(s.micros, 0.5),
                   percentile(s.micros, 0.9), double(s.turns) / edges, double(s.exact_calls) / edges, s.collides,
                   truth_contacts, s.missed, s.late);

@@ -71,4 +71,18 @@ std::vector<std::pair<int, int>> selfCollisionPairs(const RobotModel& model, con
   return pairs;
 }
 
+void applySrdf(SelfCollisionSetup& setup, const robot::SrdfCollisions& srdf, const RobotModel& model) {
+  std::set<std::pair<int, int>> enabled, disabled;
+  for (const auto& p : srdf.enabled) enabled.insert(ordered(linkNamed(model, p.first), linkNamed(model, p.second)));
+  for (const auto& p : srdf.disabled) disabled.insert(ordered(linkNamed(model, p.first), linkNamed(model, p.second)));
+  for (const auto& p : srdf.disabled) setup.skip.push_back(p);
+  for (const std::string& name : srdf.disabled_default) {
+    const int a = linkNamed(model, name);
+    for (int b = 0; b < int(model.links().size()); ++b)
+      if (b != a && !enabled.count(ordered(a, b))) setup.skip.emplace_back(name, model.links()[b].name);
+  }
+  for (const auto& p : srdf.enabled)
+    if (!disabled.count(ordered(linkNamed(model, p.first), linkNamed(model, p.second)))) setup.check.push_back(p);
+}
+
 }  // namespace cdist::ccd

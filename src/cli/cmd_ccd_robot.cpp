@@ -35,6 +35,7 @@ struct CcdRobotOptions {
   std::optional<long long> max_iterations;
   bool self_collision = false;
   std::vector<std::string> skip_pairs, check_pairs;  // LINK_A,LINK_B
+  std::string srdf;                                  // "": none
   bool ignore_limits = false;
 };
 
@@ -93,11 +94,12 @@ int runCcdRobot(const CcdRobotOptions& cli) {
   self.enabled = cli.self_collision;
   self.skip = parsePairs(cli.skip_pairs, "--skip-pair");
   self.check = parsePairs(cli.check_pairs, "--check-pair");
-  if (!self.enabled && (!self.skip.empty() || !self.check.empty()))
-    throw Error(ErrorCode::InvalidArgument, "--skip-pair and --check-pair need --self-collision");
+  if (!self.enabled && (!self.skip.empty() || !self.check.empty() || !cli.srdf.empty()))
+    throw Error(ErrorCode::InvalidArgument, "--skip-pair, --check-pair and --srdf need --self-collision");
   options.check_limits = !cli.ignore_limits;
 
   robot::RobotModel model = robot::loadUrdf(cli.urdf, urdfPackageOptions(cli.packages));
+  if (!cli.srdf.empty()) ccd::applySrdf(self, robot::loadSrdf(cli.srdf, model), model);
   ccd::Environment env = ccd::loadEnvironment(cli.env);
   options.tolerance = cli.tolerance ? *cli.tolerance : env.tolerance.value_or(options.tolerance);
   options.max_iterations = cli.max_iterations ? static_cast<int>(*cli.max_iterations)
@@ -154,6 +156,9 @@ const RegisterCommand kRegister{Command{[](CLI::App& top) {
                 "with geometry)");
   app->add_option("--skip-pair", options->skip_pairs, "LINK_A,LINK_B: do not check this pair (repeatable)");
   app->add_option("--check-pair", options->check_pairs, "LINK_A,LINK_B: check this pair even if adjacent (repeatable)");
+  app->add_option("--srdf", options->srdf,
+                  "an SRDF file (MoveIt): skip its <disable_collisions> pairs (and <disable_default_collisions> links "
+                  "unless <enable_collisions> names the pair)");
   app->add_flag("--ignore-limits", options->ignore_limits, "accept joint vectors outside the URDF limits");
   app->add_option("--output", options->output,
                   "write the JSON to this file instead of stdout (atomically: the complete file or none)");

@@ -121,21 +121,23 @@ TEST(RobotCcdChain, ThinPlateBetweenTwoSamplesOfADiscreteChecker) {
   }
 }
 
+// "linkA-linkB" for each pair.
+std::vector<std::string> pairNames(const robot::RobotModel& model, const std::vector<std::pair<int, int>>& pairs) {
+  std::vector<std::string> out;
+  for (auto [a, b] : pairs) out.push_back(model.links()[a].name + "-" + model.links()[b].name);
+  return out;
+}
+
 TEST(RobotCcdChain, SelfCollisionPairsAndOverrides) {
   const robot::RobotModel model = planarChain({0.4, 0.4, 0.4, 0.4});
-  auto names = [&](const std::vector<std::pair<int, int>>& pairs) {
-    std::vector<std::string> out;
-    for (auto [a, b] : pairs) out.push_back(model.links()[a].name + "-" + model.links()[b].name);
-    return out;
-  };
   ccd::SelfCollisionSetup setup;
   setup.enabled = true;
-  EXPECT_EQ(names(ccd::selfCollisionPairs(model, setup)),
+  EXPECT_EQ(pairNames(model, ccd::selfCollisionPairs(model, setup)),
             (std::vector<std::string>{"base-link2", "base-link3", "base-link4", "link1-link3", "link1-link4",
                                       "link2-link4"}));
   setup.skip = {{"link3", "link1"}};
   setup.check = {{"link1", "link2"}};
-  EXPECT_EQ(names(ccd::selfCollisionPairs(model, setup)),
+  EXPECT_EQ(pairNames(model, ccd::selfCollisionPairs(model, setup)),
             (std::vector<std::string>{"base-link2", "base-link3", "base-link4", "link1-link2", "link1-link4",
                                       "link2-link4"}));
   setup.skip_adjacent = false;
@@ -149,6 +151,20 @@ TEST(RobotCcdChain, SelfCollisionPairsAndOverrides) {
     EXPECT_EQ(e.code(), ErrorCode::InvalidArgument);
     EXPECT_NE(std::string(e.what()).find("'nosuch'"), std::string::npos) << e.what();
   }
+}
+
+TEST(RobotCcdChain, SrdfEntriesSelectThePairs) {
+  const robot::RobotModel model = planarChain({0.4, 0.4, 0.4, 0.4});
+  robot::SrdfCollisions srdf;
+  srdf.disabled = {{"base", "link3"}};
+  srdf.disabled_default = {"link1"};                   // link1 against nothing ...
+  srdf.enabled = {{"link3", "link1"}, {"link2", "link3"}, {"base", "link3"}};  // ... but link3; adjacent link2-link3
+  ccd::SelfCollisionSetup setup;
+  setup.enabled = true;
+  ccd::applySrdf(setup, srdf, model);
+  // base-link3 stays disabled although enabled too (an explicit disable wins).
+  EXPECT_EQ(pairNames(model, ccd::selfCollisionPairs(model, setup)),
+            (std::vector<std::string>{"base-link2", "base-link4", "link1-link3", "link2-link3", "link2-link4"}));
 }
 
 TEST(RobotCcdChain, SelfCollisionAgreesWithGroundTruth) {

@@ -109,6 +109,31 @@ TEST_F(CcdRobotCli, SelfCollision) {
   EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "free");
 }
 
+TEST_F(CcdRobotCli, SrdfDisabledPairsAreSkipped) {
+  // Folding the elbow drives the forearm into the base; an SRDF that disables that pair
+  // leaves no self pair to check, so the same edge is free.
+  writeFile(dir / "far.json", R"({"obstacles": [{"sphere": 0.1, "pose": [-2, -2, 0, 1, 0, 0, 0]}]})");
+  writeFile(dir / "arm.srdf", "<robot name=\"arm\">\n  <disable_collisions link1=\"fore\" link2=\"base\" reason=\"Never\"/>\n</robot>\n");
+  std::vector<std::string> args = {"ccd-robot", "--urdf", "arm.urdf", "--env", "far.json", "--from", "0,0",
+                                    "--to", "0,3.0", "--ignore-limits", "--self-collision"};
+  CliRun r = run(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "contact");
+  args.push_back("--srdf");
+  args.push_back("arm.srdf");
+  r = run(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "free");
+  EXPECT_EQ(j["self_pairs"], 0);
+  // An enable_collisions entry brings an adjacent pair back.
+  writeFile(dir / "adjacent.srdf", R"(<robot name="arm"><enable_collisions link1="upper" link2="fore"/></robot>)");
+  args.back() = "adjacent.srdf";
+  r = run(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["self_pairs"], 2);
+}
+
 TEST_F(CcdRobotCli, BadInputExitsTwoWithOneMessageAndNoOutput) {
   writeFile(dir / "ball.urdf", std::string(kArmUrdf).replace(std::string(kArmUrdf).find("revolute"), 8, "ball"));
   writeFile(dir / "empty.json", R"({"tolerance": 1e-4})");
@@ -150,6 +175,7 @@ TEST_F(CcdRobotCli, BadInputExitsTwoWithOneMessageAndNoOutput) {
       {with(1, "nosuch.urdf"), "nosuch.urdf"},
       {with(1, "ball.urdf"), "unknown type 'ball'"},
   };
+  writeFile(dir / "typo.srdf", "<robot>\n<disable_collisions link1=\"base\" link2=\"forearm\"/>\n</robot>");
   for (const auto& [args, message] : cases) {
     const CliRun r = run(args);
     EXPECT_EQ(r.exit_code, 2) << message << "\n" << r.err;
@@ -164,7 +190,10 @@ TEST_F(CcdRobotCli, BadInputExitsTwoWithOneMessageAndNoOutput) {
                                                                 {"--max-iterations", "0"},
                                                                 {"--skip-pair", "base,fore"},
                                                                 {"--self-collision", "--skip-pair", "base"},
-                                                                {"--self-collision", "--skip-pair", "base,nosuch"}}) {
+                                                                {"--self-collision", "--skip-pair", "base,nosuch"},
+                                                                {"--srdf", "typo.srdf"},
+                                                                {"--self-collision", "--srdf", "nosuch.srdf"},
+                                                                {"--self-collision", "--srdf", "typo.srdf"}}) {
     std::vector<std::string> a = {"ccd-robot"};
     a.insert(a.end(), ok.begin(), ok.end());
     a.insert(a.end(), extra.begin(), extra.end());
@@ -175,6 +204,12 @@ TEST_F(CcdRobotCli, BadInputExitsTwoWithOneMessageAndNoOutput) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir / "out.json"));
   }
+  // The SRDF's error names the file, the line and the link.
+  std::vector<std::string> srdf = {"ccd-robot"};
+  srdf.insert(srdf.end(), ok.begin(), ok.end());
+  for (const char* extra : {"--self-collision", "--srdf", "typo.srdf"}) srdf.push_back(extra);
+  const CliRun typo = run(srdf);
+  EXPECT_NE(typo.err.find("typo.srdf:2: <disable_collisions> names link 'forearm'"), std::string::npos) << typo.err;
   // A missing required option is bad usage as well.
   const CliRun r = run({"ccd-robot", "--urdf", "arm.urdf", "--env", "env.json", "--from", "0,0"});
   EXPECT_EQ(r.exit_code, 2);

@@ -72,6 +72,7 @@
 #include <cdist/ccd/ccd.hpp>
 #include <cdist/robot/joint_bound.hpp>
 #include <cdist/robot/robot_disp.hpp>
+#include <cdist/robot/srdf.hpp>
 
 #include <memory>
 #include <optional>
@@ -218,5 +219,11 @@ class RobotCcd {
 /// first < second, over the links that have collision geometry.
 /// @throws Error InvalidArgument for an unknown link name in setup.skip / setup.check.
 std::vector<std::pair<int, int>> selfCollisionPairs(const robot::RobotModel& model, const SelfCollisionSetup& setup);
+
+/// Adds an SRDF's self-collision entries (cdist/robot/srdf.hpp) to `setup`: every
+/// `<disable_collisions>` pair is skipped; a `<disable_default_collisions>` link is skipped
+/// against every other link except the pairs an `<enable_collisions>` names; an enabled pair
+/// is checked even when adjacent. An explicitly disabled pair stays skipped.
+void applySrdf(SelfCollisionSetup& setup, const robot::SrdfCollisions& srdf, const robot::RobotModel& model);
 
 }  // namespace cdist::ccd
