@@ -126,8 +126,12 @@ struct Answer {
   double seconds = 0.0;
 };
 
-const char* kMethods[] = {"displacement", "trajectory", "fcl_ca_obbrss", "fcl_ca_rss", "fcl_naive1000"};
-constexpr int kMethodCount = 5;
+// 0, 1: the plain loop with each bound (CcdOptions::swept_sets off: turns depend on the bound
+// alone); 2–4: FCL; 5: the library's default (displacement bound with the swept-set certificate).
+const char* kMethods[] = {"displacement", "trajectory", "fcl_ca_obbrss", "fcl_ca_rss", "fcl_naive1000",
+                          "displacement_default"};
+constexpr int kMethodCount = 6;
+constexpr int kDefault = 5;
 constexpr int kRepeats = 3;
 // Scene placements. "mix": the obstacle close (two thirds: the bounding balls overlap by up
 // to 43 % of the sum of their radii or are up to 3 % apart) or far (a third: 28–98 % of the
@@ -312,9 +316,10 @@ int main(int argc, char** argv) {
           // --- cdist, both bounds ---------------------------------------------------------------------
           const ccd::Motion cm_a = ccd::Motion::screw(qa, axis_point, axis_dir, theta, d);
           const ccd::Motion cm_b = ccd::Motion::stationary(qb);
-          for (int m = 0; m < 2; ++m) {
+          for (int m : {0, 1, kDefault}) {
             ccd::CcdOptions o;
-            o.bound = m == 0 ? ccd::BoundKind::Displacement : ccd::BoundKind::Trajectory;
+            o.bound = m == 1 ? ccd::BoundKind::Trajectory : ccd::BoundKind::Displacement;
+            o.swept_sets = m == kDefault;
             o.tolerance = tolerance;
             o.max_iterations = 100000;
             ccd::CcdResult r;
@@ -334,7 +339,7 @@ int main(int argc, char** argv) {
           // --- FCL, where it can express the motion (|θ| < π) -----------------------------------------
           if (std::abs(theta) < kPi) {
             const Pose qa1 = ts.a.motion.worldMotion(1.0) * qa;
-            for (int m = 2; m < kMethodCount; ++m) {
+            for (int m = 2; m <= 4; ++m) {
               if (m < 4 && (!fcl_ca || placement > 0 || (!p.ca_all && k > 0))) continue;
               const auto* ga = (m == 3 ? p.a->fcl_rss : p.a->fcl_obbrss).get();
               const auto* gb = (m == 3 ? p.b->fcl_rss : p.b->fcl_obbrss).get();
@@ -422,7 +427,7 @@ int main(int argc, char** argv) {
               evals[m].push_back(a.iterations);
               ms[m].push_back(1e3 * a.seconds);
               one[m] += a.iterations <= 1;
-            } else {
+            } else if (m <= 4) {
               fms[m - 2].push_back(1e3 * a.seconds);
             }
             miss[m] += r.truth.collides && !a.collides;
@@ -471,14 +476,15 @@ int main(int argc, char** argv) {
   };
   int missed_ours = 0, late_ours = 0;
   for (const Row& r : rows)
-    for (int m = 0; m < 2; ++m) {
+    for (int m : {0, 1, kDefault}) {
       missed_ours += r.truth.collides && !r.m[m].collides;
       late_ours += r.truth.collides && r.m[m].collides && r.m[m].toc > r.truth.toc_hi;
     }
   auto rot_ge_pi = [&](const Row& r) { return speeds[r.speed].second >= kPi; };
   auto free_ge_4pi = [&](const Row& r) { return speeds[r.speed].second >= 4 * kPi && !r.truth.collides; };
   std::printf("\n## Targets\n");
-  std::printf("- missed collisions / late tocs, both bounds, all %zu scenes: %d / %d (target 0 / 0)\n", rows.size(), missed_ours, late_ours);
+  std::printf("- missed collisions / late tocs, both bounds and the library default, all %zu scenes: %d / %d (target 0 / 0)\n",
+              rows.size(), missed_ours, late_ours);
   for (int m = 0; m < 2; ++m) {
     // How early the reported tocs are: the truth's lower bracket minus the toc, on hits.
     std::vector<double> early;
@@ -501,6 +507,38 @@ int main(int argc, char** argv) {
                   kPlacements[placement_now], what, c_4_d, c_4_t, ratioText(c_4_t, c_4_d).c_str(),
                   meanCalls(0, free_ge_4pi, full), meanCalls(1, free_ge_4pi, full));
     }
+  }
+  // The library's default (displacement bound and the swept-set certificate) against the plain
+  // loop with either bound: the same scenes.
+  for (placement_now = 0; placement_now < (broadphase ? 2 : 1); ++placement_now) {
+    std::printf("\n### Library default (swept sets on) vs the plain loop, placement %s\n\n", kPlacements[placement_now]);
+    std::printf("| speed | class | n | default evals | plain disp evals | plain traj evals | default ms | plain disp ms | "
+                "default 1-step | traj / default evals | missed/late (default) |\n");
+    std::printf("|---|---|---:|---|---|---|---|---|---:|---:|---|\n");
+    for (std::size_t si = 0; si <= speeds.size(); ++si)
+      for (const char* cls : classes) {
+        const bool all_speeds = si == speeds.size();
+        if (all_speeds && std::string(cls) != "all") continue;
+        std::vector<double> ev[3], ms3[2];
+        int n = 0, one = 0, miss = 0, late = 0;
+        for (const Row& r : rows) {
+          if (r.placement != placement_now || (!all_speeds && r.speed != static_cast<int>(si))) continue;
+          if (std::string(cls) != "all" && r.cls != cls) continue;
+          ++n;
+          const Answer& d = r.m[kDefault];
+          ev[0].push_back(d.iterations), ev[1].push_back(r.m[0].iterations), ev[2].push_back(r.m[1].iterations);
+          ms3[0].push_back(1e3 * d.seconds), ms3[1].push_back(1e3 * r.m[0].seconds);
+          one += d.iterations <= 1;
+          miss += r.truth.collides && !d.collides;
+          late += r.truth.collides && d.collides && d.toc > r.truth.toc_hi;
+        }
+        if (n == 0) continue;
+        std::printf("| %s | %s | %d | %.0f / %.0f | %.0f / %.0f | %.0f / %.0f | %.3f / %.3f | %.3f / %.3f | %.0f%% | %.2f | %d / %d |\n",
+                    all_speeds ? "all" : speeds[si].first.c_str(), cls, n, quantile(ev[0], 0.5), quantile(ev[0], 0.9),
+                    quantile(ev[1], 0.5), quantile(ev[1], 0.9), quantile(ev[2], 0.5), quantile(ev[2], 0.9),
+                    quantile(ms3[0], 0.5), quantile(ms3[0], 0.9), quantile(ms3[1], 0.5), quantile(ms3[1], 0.9),
+                    100.0 * one / n, quantile(ev[2], 0.5) / std::max(1.0, quantile(ev[0], 0.5)), miss, late);
+      }
   }
   std::printf("\n| pair | FCL scenes | disp ms med | naive1000 ms med | naive/disp | CA-OBBRSS ms med | CA/disp | 1 BVH distance ms (truth avg) | disp med / distance call |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");

@@ -15,8 +15,13 @@
 #include "distance.hpp"
 #include "hull_gap.hpp"
 #include "slab_bound.hpp"
+#include "swept_core.hpp"
 
 namespace cdist::ccd {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}  // namespace
 
 const char* toString(CcdStatus status) noexcept {
   switch (status) {
@@ -97,6 +102,13 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
   const bool hull_exact = (ia.convex || ia.convex_surface) && (ib.convex || ib.convex_surface);
   const bool solid = ia.convex && ib.convex;
   bool hulls_apart = false;
+  // The swept-set certificate (swept_core.hpp) for rotating bodies: each moving body must
+  // rotate (its swept set is then a core polygon ⊕ ball(η)); a static one is its hull.
+  // Built when first needed (the bounding balls settle most far pairs at the first turn), and
+  // only for turns of a quarter turn or more: below, the plain loop's few steps are cheaper.
+  detail::SweptCore swept_a, swept_b;
+  bool sweep_test = options.swept_sets && std::max(motion_a.angle(), motion_b.angle()) >= 0.5 * kPi,
+       swept_built = false;
 
   CcdResult r;
   double best_distance = std::numeric_limits<double>::infinity();
@@ -130,6 +142,43 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
       }
       r.status = CcdStatus::Free;
       break;
+    }
+    // The swept sets over the whole rest [t, 1]: apart, they prove the rest free however many
+    // turns remain (a body spinning next to a wall). Tried at turns 1, 2, 4, 8, …: a few GJK
+    // calls on four points per query at most.
+    if (sweep_test && !swept_built) {
+      swept_built = true;
+      swept_a = detail::SweptCore(impl.a, motion_a), swept_b = detail::SweptCore(impl.b, motion_b);
+      sweep_test = (swept_a.usable() || motion_a.isStatic()) && (swept_b.usable() || motion_b.isStatic());
+    }
+    if (sweep_test && (r.iterations & (r.iterations - 1)) == 0) {
+      thread_local detail::SupportPoints core_a, core_b;
+      const detail::SupportPoints* pa = &ia.hull_points;
+      const detail::SupportPoints* pb = &ib.hull_points;
+      Pose pose_a = qa, pose_b = qb;
+      double radius_a = ia.inflation, radius_b = ib.inflation;
+      if (swept_a.usable()) {
+        swept_a.corners(t, core_a);
+        pa = &core_a, pose_a = Pose::Identity(), radius_a = swept_a.radius();
+      }
+      if (swept_b.usable()) {
+        swept_b.corners(t, core_b);
+        pb = &core_b, pose_b = Pose::Identity(), radius_b = swept_b.radius();
+      }
+      std::uint32_t ha = 0, hb = 0;
+      const detail::HullGap swept = detail::hullGap(*pa, pose_a, *pb, pose_b, wa - wb, ha, hb);
+      ++r.swept_checks;
+      // Rounding: the margin of these poses, twice, and of the cores' reach (c + v).
+      const double rounding =
+          2 * margin + 1e-10 * (motion_a.velocity().norm() + motion_b.velocity().norm() + radius_a + radius_b);
+      if (swept.lower - radius_a - radius_b - rounding > 0.5 * delta) {
+        if (ball_gap < best_distance) {
+          best_distance = ball_gap;
+          setWitness(r, wa, wb, wa, wb);
+        }
+        r.status = CcdStatus::Free;
+        break;
+      }
     }
     // Second level: the hulls' separating slab. It steps alone when far apart (the bound is at
     // least half the distance of a real vertex pair) or when it is the bodies' distance.

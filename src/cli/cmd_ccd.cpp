@@ -22,11 +22,13 @@ struct CcdCliOptions {
   std::string bound = "displacement";
   std::optional<double> tolerance;
   std::optional<long long> max_iterations;
+  bool plain_loop = false;  // --no-swept-sets
 };
 
 int runCcd(const CcdCliOptions& cli) {
   ccd::CcdOptions options;
   options.bound = ccd::parseBoundKind(cli.bound);  // fail before any work
+  options.swept_sets = !cli.plain_loop;
   if (cli.tolerance && !(std::isfinite(*cli.tolerance) && *cli.tolerance > 0))
     throw Error(ErrorCode::InvalidArgument, "--tolerance must be a positive number");
   if (cli.max_iterations && (*cli.max_iterations < 1 || *cli.max_iterations > 2147483647LL))
@@ -47,6 +49,7 @@ int runCcd(const CcdCliOptions& cli) {
   // Extensions (FORMATS.md allows new keys): which bound ran, cheap hull-bound evaluations.
   out["bound"] = ccd::toString(options.bound);
   out["hull_calls"] = r.hull_calls;
+  out["swept_checks"] = r.swept_checks;
   std::cout << out.dump() << std::endl;
   if (!std::cout) throw Error(ErrorCode::UnreadableFile, "cannot write the result to stdout");
   return kExitOk;
@@ -68,6 +71,9 @@ const RegisterCommand kRegister{Command{[](CLI::App& top) {
   app->add_option("--bound", options->bound, "displacement|trajectory: the motion bound the loop uses")
       ->capture_default_str();
   app->add_option("--tolerance", options->tolerance, "contact distance (overrides the scene's \"tolerance\")");
+  app->add_flag("--no-swept-sets", options->plain_loop,
+                "the plain loop, without the swept-set certificate for rotating bodies (its turns then depend on the "
+                "bound alone: for comparing bounds)");
   app->add_option("--max-iterations", options->max_iterations,
                   "iteration budget (overrides the scene's \"max_iterations\")");
   return Subcommand{app, [options] { return runCcd(*options); }};

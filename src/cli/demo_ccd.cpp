@@ -55,9 +55,12 @@ void ccdSection(const DemoContext& ctx) {
   if (!has_triangles) ctx.out << "(The model has no triangles; its bounding cube stands in for it.)\n\n";
   ctx.out << row("The model spins about the z axis through its centre (eta = %.4g) next to a wall; tolerance 1e-4 x size.\n",
                  eta)
-          << "calls = exact BVH distances, hull = certified convex-hull bounds, ms = time of the query.\n\n";
-  ctx.out << row("%-14s %6s | %-8s %7s %5s %5s %8s | %-8s %7s %5s %5s %8s\n", "wall", "turn", "lambda", "toc", "calls",
-                 "hull", "ms", "mu", "toc", "calls", "hull", "ms");
+          << "calls = exact BVH distances, hull = certified convex-hull bounds, ms = time of the query; both\n"
+             "bounds in the plain loop. Last column: the library's default, lambda with the swept-set\n"
+             "certificate (the spinning model never leaves the cylinder of radius eta about its axis): its\n"
+             "status and loop turns.\n\n";
+  ctx.out << row("%-14s %6s | %-8s %7s %5s %5s %8s | %-8s %7s %5s %5s %8s | %-8s %5s\n", "wall", "turn", "lambda", "toc",
+                 "calls", "hull", "ms", "mu", "toc", "calls", "hull", "ms", "default", "turns");
   struct Case {
     const char* name;
     double gap;  // wall face distance from the axis, in units of eta
@@ -66,6 +69,10 @@ void ccdSection(const DemoContext& ctx) {
   CcdOptions options;
   options.tolerance = 1e-4 * size;
   options.max_iterations = 20000;
+  options.swept_sets = false;  // the plain loop: its turns depend on the bound alone
+  CcdOptions library_default = options;
+  library_default.swept_sets = true;
+  library_default.bound = BoundKind::Displacement;
   for (const Case& k : cases) {
     const Motion wall_at = Motion::stationary(Pose(Eigen::Translation3d(c + Vec3(0, k.gap * eta + 0.05 * size, 0))));
     for (double turns : {0.125, 0.5, 2.0, 10.0}) {
@@ -74,7 +81,9 @@ void ccdSection(const DemoContext& ctx) {
       const CcdResult lambda = checker.query(spin, wall_at, options);
       options.bound = BoundKind::Trajectory;
       const CcdResult mu = checker.query(spin, wall_at, options);
-      ctx.out << row("%-14s %4.3gpi | ", k.name, 2 * turns) << describe(lambda) << " | " << describe(mu) << "\n";
+      const CcdResult fast = checker.query(spin, wall_at, library_default);
+      ctx.out << row("%-14s %4.3gpi | ", k.name, 2 * turns) << describe(lambda) << " | " << describe(mu) << " | "
+              << row("%-8s %5d", ccd::toString(fast.status), fast.iterations) << "\n";
     }
   }
   ctx.out << "\nThe same command-line query: cdist ccd --scene SCENE.json [--bound displacement|trajectory]\n";

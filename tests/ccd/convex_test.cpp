@@ -326,9 +326,11 @@ ConvexCase boxCase(const Vec3& s) { return {Body::box(s), truth::boxBody(s)}; }
 
 // Checks one query against the ground truth: never free when it collides, never late, the
 // reported toc within δ; and free only if the truth is free.
-void checkAgainstTruth(const CcdChecker& checker, const ConvexCase& a, const ConvexCase& b, const Pose& qa,
-                       const Vec3& c, const Vec3& v, const Vec3& w, const Motion& mb, const truth::TruthMotion& tmb,
-                       const Pose& qb, BoundKind kind, const std::string& what) {
+// Returns the answer checked (a default-constructed one when the bodies touch at τ = 0, which
+// is skipped).
+CcdResult checkAgainstTruth(const CcdChecker& checker, const ConvexCase& a, const ConvexCase& b, const Pose& qa,
+                            const Vec3& c, const Vec3& v, const Vec3& w, const Motion& mb, const truth::TruthMotion& tmb,
+                            const Pose& qb, BoundKind kind, const std::string& what) {
   truth::TruthScene ts;
   ts.a = a.truth;
   ts.a.pose = qa;
@@ -338,13 +340,13 @@ void checkAgainstTruth(const CcdChecker& checker, const ConvexCase& a, const Con
   ts.b.motion = tmb;
   bool contact0 = false;
   truth::separationAt(ts, 0.0, &contact0);
-  if (contact0) return;
+  if (contact0) return CcdResult{};
   const truth::TruthResult tr = truth::groundTruth(ts);
   CcdOptions o;
   o.bound = kind;
   o.tolerance = 1e-4;
   const CcdResult r = checker.query(Motion::linearAngular(qa, c, v, w), mb, o);
-  ASSERT_NE(r.status, CcdStatus::Unresolved) << what;
+  EXPECT_NE(r.status, CcdStatus::Unresolved) << what;
   if (tr.collides) {
     EXPECT_TRUE(r.collides) << what;
     if (r.collides) {
@@ -360,14 +362,21 @@ void checkAgainstTruth(const CcdChecker& checker, const ConvexCase& a, const Con
   } else {
     EXPECT_FALSE(tr.collides) << what;
   }
+  return r;
+}
+
+// A random hull and a box, each above a 3 × 3 × 0.4 slab: the first pairs of the loop tests.
+std::vector<std::pair<ConvexCase, ConvexCase>> slabPairs(std::mt19937_64& rng) {
+  std::vector<std::pair<ConvexCase, ConvexCase>> pairs;
+  pairs.push_back({hullCase(rng), boxCase(Vec3(3, 3, 0.4))});
+  pairs.push_back({boxCase(Vec3(0.8, 0.5, 0.3)), boxCase(Vec3(3, 3, 0.4))});
+  return pairs;
 }
 
 TEST(ConvexLoop, AgreesWithTheGroundTruth) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::vector<std::pair<ConvexCase, ConvexCase>> pairs;
-  pairs.push_back({hullCase(rng), boxCase(Vec3(3, 3, 0.4))});
-  pairs.push_back({boxCase(Vec3(0.8, 0.5, 0.3)), boxCase(Vec3(3, 3, 0.4))});
+  std::vector<std::pair<ConvexCase, ConvexCase>> pairs = slabPairs(rng);
   pairs.push_back({{Body::capsule(0.2, 0.6), truth::capsuleBody(0.2, 0.6)}, boxCase(Vec3(3, 3, 0.4))});
   pairs.push_back({{Body::sphere(0.3), truth::sphereBody(0.3)}, hullCase(rng)});
   pairs.push_back({hullCase(rng), hullCase(rng)});
@@ -400,6 +409,48 @@ TEST(ConvexLoop, AgreesWithTheGroundTruth) {
       }
     ++n;
   }
+}
+
+// Bodies spinning fast (2π to 20π) about an axis through them next to an obstacle at about
+// their own radius: the swept-set certificate (swept_core.hpp) settles many in one turn; every
+// answer is checked against the ground truth, including B turning too (two swept sets).
+TEST(ConvexLoop, SweptSetCertificatesAgreeWithTheGroundTruth) {
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<std::pair<ConvexCase, ConvexCase>> pairs = slabPairs(rng);
+  pairs.push_back({{Body::capsule(0.2, 0.6), truth::capsuleBody(0.2, 0.6)}, hullCase(rng)});
+  const Mesh soup = soupOf(hullMesh(rng, 30, Vec3(0.5, 0.3, 0.3)));
+  pairs.push_back({{Body::mesh(soup), truth::meshBody(soup)}, boxCase(Vec3(3, 3, 0.4))});
+  int settled = 0, checked = 0;
+  int n = 0;
+  for (const auto& [a, b] : pairs) {
+    const CcdChecker checker(a.body, b.body);
+    const double radius = a.body.boundingRadius();
+    for (int k = 0; k < 16; ++k) {
+      // A's centre above B's top face (z = 0.2 for the slab) by 0.6–1.6 of its radius, spinning about a
+      // random axis through a point near its centre, drifting slowly; B static or turning.
+      const Vec3 c0(0.3 * (u(rng) - 0.5), 0.3 * (u(rng) - 0.5), 0.2 + radius * (0.6 + u(rng)));
+      const Vec3 v(0.05 * (u(rng) - 0.5), 0.05 * (u(rng) - 0.5), -0.05 * u(rng));
+      const Vec3 w = Vec3(randomVec(rng).normalized() * (2 * kPi * (1 + 9 * u(rng))));
+      Pose qa = testing::randomPose(rng);
+      qa.translation() = c0 + 0.05 * radius * randomVec(rng);
+      const bool b_moves = k % 3 == 2;
+      const Vec3 wb = b_moves ? Vec3(0, 0, 0.3) : Vec3::Zero();
+      const Motion mb = b_moves ? Motion::linearAngular(Pose::Identity(), Vec3::Zero(), Vec3::Zero(), wb)
+                                : Motion::stationary(Pose::Identity());
+      const truth::TruthMotion tmb = b_moves ? truth::linearAngularMotion(Vec3::Zero(), Vec3::Zero(), wb)
+                                             : truth::staticMotion();
+      for (BoundKind kind : {BoundKind::Displacement, BoundKind::Trajectory}) {
+        const CcdResult r = checkAgainstTruth(checker, a, b, qa, c0, v, w, mb, tmb, Pose::Identity(), kind,
+                                              "pair " + std::to_string(n) + " k " + std::to_string(k));
+        checked += r.iterations > 0;
+        settled += r.status == CcdStatus::Free && r.swept_checks > 0 && r.iterations <= 2;
+      }
+    }
+    ++n;
+  }
+  EXPECT_GT(checked, 60);
+  EXPECT_GT(settled, 10) << "the certificate should settle a good share of these spins";
 }
 
 TEST(ConvexLoop, TouchingAtTheStartIsInitialContact) {

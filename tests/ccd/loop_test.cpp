@@ -31,6 +31,14 @@ CcdOptions options(BoundKind bound, double tolerance = 1e-6, int iterations = 10
   return o;
 }
 
+// The plain conservative-advancement loop (no swept-set certificate): its turns depend on
+// the bound alone, which is what the tests comparing the two bounds look at.
+CcdOptions plain(BoundKind bound) {
+  CcdOptions o = options(bound);
+  o.swept_sets = false;
+  return o;
+}
+
 const BoundKind kBounds[] = {BoundKind::Displacement, BoundKind::Trajectory};
 
 TEST(Loop, TwoSpheresApproachingBothMoving) {
@@ -93,8 +101,8 @@ TEST(Loop, FastSpinNearAWallIsProvenFree) {
   // The corner's circle has radius ρ = 2.0025; the wall is at 2.05: free for any spin.
   for (double turns : {1.0, 10.0}) {
     const BarScene scene(2.05, 2 * kPi * turns);
-    const CcdResult lambda = scene.checker.query(scene.bar(), scene.wall(), options(BoundKind::Displacement));
-    const CcdResult mu = scene.checker.query(scene.bar(), scene.wall(), options(BoundKind::Trajectory));
+    const CcdResult lambda = scene.checker.query(scene.bar(), scene.wall(), plain(BoundKind::Displacement));
+    const CcdResult mu = scene.checker.query(scene.bar(), scene.wall(), plain(BoundKind::Trajectory));
     EXPECT_EQ(lambda.status, CcdStatus::Free);
     EXPECT_EQ(mu.status, CcdStatus::Free);
     EXPECT_FALSE(lambda.collides);
@@ -110,13 +118,38 @@ TEST(Loop, DisplacementBoundSettlesAFarSpinInOneStep) {
   // proves "free" from one distance, whatever the number of turns; μ grows with the angle.
   for (double turns : {2.0, 10.0}) {
     const BarScene scene(4.5, 2 * kPi * turns);
-    const CcdResult lambda = scene.checker.query(scene.bar(), scene.wall(), options(BoundKind::Displacement));
-    const CcdResult mu = scene.checker.query(scene.bar(), scene.wall(), options(BoundKind::Trajectory));
+    const CcdResult lambda = scene.checker.query(scene.bar(), scene.wall(), plain(BoundKind::Displacement));
+    const CcdResult mu = scene.checker.query(scene.bar(), scene.wall(), plain(BoundKind::Trajectory));
     EXPECT_EQ(lambda.status, CcdStatus::Free);
     EXPECT_EQ(mu.status, CcdStatus::Free);
     EXPECT_EQ(lambda.distance_calls + lambda.hull_calls, 1);
     EXPECT_GT(mu.distance_calls + mu.hull_calls, 3 * turns) << turns;
   }
+}
+
+TEST(Loop, SweptSetsSettleASpinNextToAWallInOneTurn) {
+  // The near-wall spin above: the bar stays within ρ = 2.0025 of its axis, the wall is 2.05
+  // away from it — one swept-set certificate proves it free, for any number of turns and
+  // either bound, where the plain loop walks round the circle.
+  for (double turns : {1.0, 10.0, 1000.0}) {
+    const BarScene scene(2.05, 2 * kPi * turns);
+    for (BoundKind bound : kBounds) {
+      const CcdResult r = scene.checker.query(scene.bar(), scene.wall(), options(bound));
+      EXPECT_EQ(r.status, CcdStatus::Free) << turns;
+      EXPECT_EQ(r.iterations, 1) << turns;
+      EXPECT_EQ(r.swept_checks, 1);
+      EXPECT_EQ(r.distance_calls, 0);
+      const CcdResult walked = scene.checker.query(scene.bar(), scene.wall(), plain(bound));
+      EXPECT_EQ(walked.status, CcdStatus::Free);
+      EXPECT_EQ(walked.swept_checks, 0);
+      EXPECT_GT(walked.iterations, 10 * turns);
+    }
+  }
+  // A wall just inside the circle (2.0 < ρ): the certificate cannot hold, the contact is found.
+  const BarScene touching(2.0, 2 * kPi * 10);
+  const CcdResult r = touching.checker.query(touching.bar(), touching.wall(), options(BoundKind::Displacement));
+  EXPECT_EQ(r.status, CcdStatus::Contact);
+  EXPECT_LE(r.toc, touching.trueToc());
 }
 
 TEST(Loop, FarApartIsSettledByTheBoundingBallsAlone) {

@@ -47,6 +47,29 @@ TEST_F(CcdAuditCli, TwentyPiSpinWithBothBounds) {
   }
 }
 
+TEST_F(CcdAuditCli, SpinNextToABallIsOneSweptCheckUnlessThePlainLoopIsAsked) {
+  // The bar of kSpin with the ball at (0, 4.1, 0): its near side at 3.6 is beyond the 3.5014
+  // that the bar's corners reach (sqrt(3.5² + 0.1²)), so the spin is free for any number of
+  // turns, and the swept-set certificate proves it at once.
+  std::string scene = kSpin;
+  scene.replace(scene.find("[0,3,0,1,0,0,0]"), 15, "[0,4.1,0,1,0,0,0]");
+  for (const char* bound : {"displacement", "trajectory"}) {
+    SCOPED_TRACE(bound);
+    CliRun r = ccd(scene, {"--bound", bound});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["status"], "free");
+    EXPECT_EQ(j["iterations"], 1);
+    EXPECT_EQ(j["swept_checks"], 1);
+    r = ccd(scene, {"--bound", bound, "--no-swept-sets"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["status"], "free");
+    EXPECT_GT(j["iterations"].get<int>(), 10);
+    EXPECT_EQ(j["swept_checks"], 0);
+  }
+}
+
 TEST_F(CcdAuditCli, MisspeltOrRepeatedKeysAreOneError) {
   const char* bodies = R"("b": {"sphere": 1, "pose": [5,0,0,1,0,0,0]})";
   for (const auto& [scene, needle] : std::vector<std::pair<std::string, std::string>>{

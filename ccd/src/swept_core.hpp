@@ -1,0 +1,101 @@
+#pragma once
+// Internal: a convex set that holds everything a rotating body occupies over the rest [t, 1]
+// of its motion, whatever the angle turned — the certificate that settles a body spinning
+// next to an obstacle, which conservative advancement would walk through turn by turn.
+//
+// Every motion is x(τ) = exp(τ[ω]) (x − c) + c + τ v (motion.hpp). With u = ω/|ω|, split a
+// body point as x − c = a u + r, r ⊥ u: then x(τ) = c + τ v + a u + R(τ) r with R(τ) r ⊥ u and
+// ‖R(τ) r‖ = ‖r‖ — the rotation keeps each point's coordinate a along the axis and its
+// distance ‖r‖ to it. So for τ ∈ [t, 1] the point lies in
+//     { c + τ v + s u + e : τ ∈ [t, 1], s ∈ [a_min, a_max], e ⊥ u, ‖e‖ ≤ η },
+// [a_min, a_max] the body's extent along u and η its largest distance to the axis line (the
+// DISP engine's η): a cylinder of radius η along u, swept along v (the same cylinder for a
+// screw motion, v ∥ u). That set is convex, and inside the convex hull of the corners of a
+// regular K-gon circumscribing the disc ‖e‖ ≤ η, placed at the four corners (τ, s) — the
+// point set handed to GJK. Two such sets (or one and a static body's hull) that are apart
+// prove that the bodies stay apart over [t, 1].
+#include <cdist/ccd/body.hpp>
+#include <cdist/ccd/motion.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "body_impl.hpp"
+#include "hull_gap.hpp"
+
+namespace cdist::ccd::detail {
+
+/// The swept-set model of one body under one motion, computed once per query.
+class SweptCore {
+ public:
+  /// Not usable (the certificate is off).
+  SweptCore() = default;
+  /// `usable` is false for a static body (use its hull instead) and for a motion without
+  /// rotation (the loop's steps are already exact there).
+  SweptCore(const Body& body, const Motion& motion) : motion_(motion) {
+    const double angle = motion.angle();
+    if (!(angle > 0)) return;
+    axis_ = motion.angularVelocity() / angle;
+    // In body coordinates (the body turns about this line, so it is the same line at every τ).
+    const Pose& q0 = motion.start();
+    const Mat3 Rt = q0.linear().transpose();
+    const Vec3 c_body = Rt * (motion.center() - q0.translation()), u_body = Rt * axis_;
+    radius_ = body.maxDistanceToLine(c_body, u_body);  // η of the points, plus the inflation radius
+    const SupportPoints& points = body.impl().hull_points;
+    a_max_ = u_body.dot(points.point(points.scan(u_body)) - c_body) + body.inflation();
+    a_min_ = u_body.dot(points.point(points.scan(-u_body)) - c_body) - body.inflation();
+    // An orthonormal pair across the axis.
+    e1_ = (std::abs(axis_.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(axis_).normalized();
+    e2_ = axis_.cross(e1_);
+    usable_ = std::isfinite(radius_) && std::isfinite(a_min_) && std::isfinite(a_max_);
+  }
+
+  bool usable() const { return usable_; }
+  /// The corners' set is the swept set's hull itself: no ball to inflate it by.
+  double radius() const { return 0.0; }
+  /// Writes the corners of the swept set's polytope for [t, 1] (world) into `out`.
+  void corners(double t, SupportPoints& out) const {
+    const std::size_t n = 4 * kSides;
+    out.x.resize(n), out.y.resize(n), out.z.resize(n);
+    out.offsets.clear(), out.neighbors.clear();  // scanned
+    const Vec3& c = motion_.center();
+    const Vec3& v = motion_.velocity();
+    const double reach = radius_ / std::cos(kPi / kSides);  // the K-gon's circumradius
+    const Polygon& unit = polygon();
+    std::size_t k = 0;
+    for (double tau : {t, 1.0})
+      for (double s : {a_min_, a_max_}) {
+        const Vec3 centre = c + tau * v + s * axis_;
+        for (int side = 0; side < kSides; ++side) {
+          const Vec3 p = centre + reach * (unit.cos[side] * e1_ + unit.sin[side] * e2_);
+          out.x[k] = p.x(), out.y[k] = p.y(), out.z[k] = p.z();
+          ++k;
+        }
+      }
+  }
+
+ private:
+  static constexpr double kPi = 3.14159265358979323846;
+  static constexpr int kSides = 16;  // K: the K-gon's circumradius exceeds η by 1/cos(π/16) − 1 ≈ 2 %
+
+  // The regular K-gon's corners on the unit circle (computed once).
+  struct Polygon {
+    double cos[kSides], sin[kSides];
+  };
+  static const Polygon& polygon() {
+    static const Polygon p = [] {
+      Polygon q{};
+      for (int side = 0; side < kSides; ++side)
+        q.cos[side] = std::cos(2 * kPi * side / kSides), q.sin[side] = std::sin(2 * kPi * side / kSides);
+      return q;
+    }();
+    return p;
+  }
+
+  Motion motion_;
+  Vec3 axis_ = Vec3::Zero(), e1_ = Vec3::Zero(), e2_ = Vec3::Zero();
+  double radius_ = 0, a_min_ = 0, a_max_ = 0;  // η (with the inflation), the extent along u
+  bool usable_ = false;
+};
+
+}  // namespace cdist::ccd::detail
