@@ -143,43 +143,6 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
       r.status = CcdStatus::Free;
       break;
     }
-    // The swept sets over the whole rest [t, 1]: apart, they prove the rest free however many
-    // turns remain (a body spinning next to a wall). Tried at turns 1, 2, 4, 8, …: a few GJK
-    // calls on four points per query at most.
-    if (sweep_test && !swept_built) {
-      swept_built = true;
-      swept_a = detail::SweptCore(impl.a, motion_a), swept_b = detail::SweptCore(impl.b, motion_b);
-      sweep_test = (swept_a.usable() || motion_a.isStatic()) && (swept_b.usable() || motion_b.isStatic());
-    }
-    if (sweep_test && (r.iterations & (r.iterations - 1)) == 0) {
-      thread_local detail::SupportPoints core_a, core_b;
-      const detail::SupportPoints* pa = &ia.hull_points;
-      const detail::SupportPoints* pb = &ib.hull_points;
-      Pose pose_a = qa, pose_b = qb;
-      double radius_a = ia.inflation, radius_b = ib.inflation;
-      if (swept_a.usable()) {
-        swept_a.corners(t, core_a);
-        pa = &core_a, pose_a = Pose::Identity(), radius_a = swept_a.radius();
-      }
-      if (swept_b.usable()) {
-        swept_b.corners(t, core_b);
-        pb = &core_b, pose_b = Pose::Identity(), radius_b = swept_b.radius();
-      }
-      std::uint32_t ha = 0, hb = 0;
-      const detail::HullGap swept = detail::hullGap(*pa, pose_a, *pb, pose_b, wa - wb, ha, hb);
-      ++r.swept_checks;
-      // Rounding: the margin of these poses, twice, and of the cores' reach (c + v).
-      const double rounding =
-          2 * margin + 1e-10 * (motion_a.velocity().norm() + motion_b.velocity().norm() + radius_a + radius_b);
-      if (swept.lower - radius_a - radius_b - rounding > 0.5 * delta) {
-        if (ball_gap < best_distance) {
-          best_distance = ball_gap;
-          setWitness(r, wa, wb, wa, wb);
-        }
-        r.status = CcdStatus::Free;
-        break;
-      }
-    }
     // Second level: the hulls' separating slab. It steps alone when far apart (the bound is at
     // least half the distance of a real vertex pair) or when it is the bodies' distance.
     // GJK starts from the previous turn's closest-point direction (the bodies moved little).
@@ -204,6 +167,50 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
       r.toc = t;
       hullWitness();
       break;
+    }
+    // The swept sets over the whole rest [t, 1]: apart, they prove the rest free however many
+    // turns remain (a body spinning next to a wall). Tried at turns 1, 8, 64, 128, …: a
+    // failed try (a hit, or an obstacle within η of the axis) costs one GJK on 64 points.
+    if (sweep_test && !swept_built) {
+      swept_built = true;
+      swept_a = detail::SweptCore(impl.a, motion_a), swept_b = detail::SweptCore(impl.b, motion_b);
+      sweep_test = (swept_a.usable() || motion_a.isStatic()) && (swept_b.usable() || motion_b.isStatic());
+    }
+    // Not when the static body's closest hull point is within reach of the cylinder the other
+    // body fills now: the swept set cannot be apart from it then (a hit coming up).
+    const bool within_reach =
+        (motion_b.isStatic() && swept_a.usable() &&
+         swept_a.reachDistance(t, hull.hull_b) - ib.inflation <= 0.5 * delta + 2 * margin) ||
+        (motion_a.isStatic() && swept_b.usable() &&
+         swept_b.reachDistance(t, hull.hull_a) - ia.inflation <= 0.5 * delta + 2 * margin);
+    if (sweep_test && !within_reach && (r.iterations == 1 || r.iterations == 8 || r.iterations % 64 == 0)) {
+      thread_local detail::SupportPoints core_a, core_b;
+      const detail::SupportPoints* pa = &ia.hull_points;
+      const detail::SupportPoints* pb = &ib.hull_points;
+      Pose pose_a = qa, pose_b = qb;
+      double radius_a = ia.inflation, radius_b = ib.inflation;
+      if (swept_a.usable()) {
+        swept_a.corners(t, core_a);
+        pa = &core_a, pose_a = Pose::Identity(), radius_a = swept_a.radius();
+      }
+      if (swept_b.usable()) {
+        swept_b.corners(t, core_b);
+        pb = &core_b, pose_b = Pose::Identity(), radius_b = swept_b.radius();
+      }
+      std::uint32_t ha = 0, hb = 0;
+      const detail::HullGap swept = detail::hullGap(*pa, pose_a, *pb, pose_b, hull.hull_a - hull.hull_b, ha, hb);
+      ++r.swept_checks;
+      // Rounding: the margin of these poses, twice, and of the cores' reach (c + v).
+      const double rounding =
+          2 * margin + 1e-10 * (motion_a.velocity().norm() + motion_b.velocity().norm() + radius_a + radius_b);
+      if (swept.lower - radius_a - radius_b - rounding > 0.5 * delta) {
+        if (hull_len - inflation < best_distance) {  // the closest pair seen: this turn's hulls
+          best_distance = hull_len - inflation;
+          hullWitness();
+        }
+        r.status = CcdStatus::Free;
+        break;
+      }
     }
     // The step the slab alone allows (0 when it does not separate by more than δ/2).
     const double hull_step = hull_lower > 0.5 * delta ? slabStep(hull.direction, hull_lower, remaining) : 0.0;

@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "body_impl.hpp"
 #include "hull_gap.hpp"
@@ -53,6 +54,23 @@ class SweptCore {
   bool usable() const { return usable_; }
   /// The corners' set is the swept set's hull itself: no ball to inflate it by.
   double radius() const { return 0.0; }
+  /// An upper bound of the distance from the world point y to the swept set over [t, 1]: the
+  /// least distance to the cylinder the body fills at five times τ of [t, 1] (its axis through
+  /// c + τ v), each inside the swept set. Cheap, no GJK: a point of the obstacle this close
+  /// means the certificate cannot hold, so the loop does not try it.
+  double reachDistance(double t, const Vec3& y) const {
+    double best = std::numeric_limits<double>::infinity();
+    for (int k = 0; k <= 4; ++k) {
+      const double tau = t + 0.25 * k * (1.0 - t);
+      const Vec3 w = y - (motion_.center() + tau * motion_.velocity());
+      const double a = w.dot(axis_);
+      const double axial = std::max({0.0, a - a_max_, a_min_ - a});
+      const double radial = std::max(0.0, (w - a * axis_).norm() - radius_);
+      best = std::min(best, std::sqrt(axial * axial + radial * radial));
+    }
+    return best;
+  }
+
   /// Writes the corners of the swept set's polytope for [t, 1] (world) into `out`.
   void corners(double t, SupportPoints& out) const {
     const std::size_t n = 4 * kSides;

@@ -74,7 +74,7 @@ struct CcdOptions {
   /// cylinder spanned by its extent along the axis and swept by the axis's own travel,
   /// however many turns it makes; two such sets (or one and a static body's hull) found apart
   /// prove the rest of the interval free in one turn — a body spinning next to a wall. Tried
-  /// at turns 1, 2, 4, 8, … when a body turns by π/2 or more (one GJK on 64 points each).
+  /// at turns 1, 8, 64, 128, … when a body turns by π/2 or more (one GJK on 64 points each).
   /// false: the plain conservative-advancement loop, whose turns depend on the bound alone —
   /// what the bound comparison of bench/ccd measures.
   bool swept_sets = true;
@@ -92,7 +92,7 @@ struct CcdResult {
   /// Convex-hull evaluations (second cascade level): a lower bound, and for two convex
   /// bodies (primitives or closed convex meshes) their distance to GJK's 0.1 %.
   int hull_calls = 0;
-  /// Swept-set certificates tried (CcdOptions::swept_sets): one GJK on 64 points each.
+  /// Swept-set certificates tried (CcdOptions::swept_sets): one GJK on 48 points each.
   int swept_checks = 0;
   /// Closest points of A and B (world): at toc for Contact and InitialContact; otherwise
   /// those of the smallest distance computed during the query (for a query settled by the
