@@ -103,7 +103,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
   const bool solid = ia.convex && ib.convex;
   bool hulls_apart = false;
   // The swept-set certificate (swept_core.hpp) for rotating bodies: each moving body must
-  // rotate (its swept set is then a core polygon ⊕ ball(η)); a static one is its hull.
+  // rotate (its swept set is then inside a prism about its axis); a static one is its hull.
   // Built when first needed (the bounding balls settle most far pairs at the first turn), and
   // only for turns of a quarter turn or more: below, the plain loop's few steps are cheaper.
   detail::SweptCore swept_a, swept_b;
@@ -176,26 +176,28 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
       swept_a = detail::SweptCore(impl.a, motion_a), swept_b = detail::SweptCore(impl.b, motion_b);
       sweep_test = (swept_a.usable() || motion_a.isStatic()) && (swept_b.usable() || motion_b.isStatic());
     }
-    // Not when the static body's closest hull point is within reach of the cylinder the other
-    // body fills now: the swept set cannot be apart from it then (a hit coming up).
-    const bool within_reach =
-        (motion_b.isStatic() && swept_a.usable() &&
-         swept_a.reachDistance(t, hull.hull_b) - ib.inflation <= 0.5 * delta + 2 * margin) ||
-        (motion_a.isStatic() && swept_b.usable() &&
-         swept_b.reachDistance(t, hull.hull_a) - ia.inflation <= 0.5 * delta + 2 * margin);
-    if (sweep_test && !within_reach && (r.iterations == 1 || r.iterations == 8 || r.iterations % 64 == 0)) {
+    // Not tried when the static body's closest hull point is within reach of the cylinder the
+    // other body fills: the swept set cannot be apart from it then (a hit coming up).
+    auto withinReach = [&] {
+      return (motion_b.isStatic() && swept_a.usable() &&
+              swept_a.reachDistance(t, hull.hull_b) - ib.inflation <= 0.5 * delta + 2 * margin) ||
+             (motion_a.isStatic() && swept_b.usable() &&
+              swept_b.reachDistance(t, hull.hull_a) - ia.inflation <= 0.5 * delta + 2 * margin);
+    };
+    if (sweep_test && (r.iterations == 1 || r.iterations == 8 || r.iterations % 64 == 0) && !withinReach()) {
       thread_local detail::SupportPoints core_a, core_b;
       const detail::SupportPoints* pa = &ia.hull_points;
       const detail::SupportPoints* pb = &ib.hull_points;
       Pose pose_a = qa, pose_b = qb;
+      // A static body is its hull ⊕ ball(inflation); a swept set is its polytope itself.
       double radius_a = ia.inflation, radius_b = ib.inflation;
       if (swept_a.usable()) {
         swept_a.corners(t, core_a);
-        pa = &core_a, pose_a = Pose::Identity(), radius_a = swept_a.radius();
+        pa = &core_a, pose_a = Pose::Identity(), radius_a = 0.0;
       }
       if (swept_b.usable()) {
         swept_b.corners(t, core_b);
-        pb = &core_b, pose_b = Pose::Identity(), radius_b = swept_b.radius();
+        pb = &core_b, pose_b = Pose::Identity(), radius_b = 0.0;
       }
       std::uint32_t ha = 0, hb = 0;
       const detail::HullGap swept = detail::hullGap(*pa, pose_a, *pb, pose_b, hull.hull_a - hull.hull_b, ha, hb);

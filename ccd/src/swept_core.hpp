@@ -52,8 +52,6 @@ class SweptCore {
   }
 
   bool usable() const { return usable_; }
-  /// The corners' set is the swept set's hull itself: no ball to inflate it by.
-  double radius() const { return 0.0; }
   /// An upper bound of the distance from the world point y to the swept set over [t, 1]: the
   /// least distance to the cylinder the body fills at five times τ of [t, 1] (its axis through
   /// c + τ v), each inside the swept set. Cheap, no GJK: a point of the obstacle this close
