@@ -4,12 +4,11 @@
 #include <cdist/ccd/scene.hpp>
 #include <cdist/error.hpp>
 #include <cdist/mesh.hpp>
+#include <cdist/text_file.hpp>
 
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 namespace cdist::ccd {
 
@@ -22,15 +21,9 @@ bool endsWithJson(const std::string& path) {
 }
 
 Environment sceneEnvironment(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw Error(ErrorCode::FileNotFound, path + ": is a directory, not an environment file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(ErrorCode::FileNotFound, path + ": cannot open the environment file (does it exist?)");
-  std::ostringstream text;
-  text << in.rdbuf();
+  const std::string text = readTextFile(path, "environment file");
   const std::string dir = std::filesystem::path(path).parent_path().string();
-  SceneObstacles parsed = parseSceneObstacles(text.str(), path, dir.empty() ? "." : dir);
+  SceneObstacles parsed = parseSceneObstacles(text, path, dir.empty() ? "." : dir);
   Environment env;
   for (std::size_t i = 0; i < parsed.bodies.size(); ++i)
     env.obstacles.push_back(Obstacle{parsed.bodies[i].body, parsed.bodies[i].motion.start(), parsed.names[i]});

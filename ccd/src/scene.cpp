@@ -2,16 +2,14 @@
 // file and the key (dotted path, e.g. "a.motion.axis_direction").
 #include <cdist/ccd/scene.hpp>
 #include <cdist/error.hpp>
+#include <cdist/text_file.hpp>
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <initializer_list>
 #include <set>
-#include <sstream>
 
 namespace cdist::ccd {
 
@@ -331,15 +329,9 @@ SceneObstacles parseSceneObstacles(const std::string& text, const std::string& n
 }
 
 Scene loadScene(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw Error(ErrorCode::FileNotFound, path + ": is a directory, not a scene file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(ErrorCode::FileNotFound, path + ": cannot open the scene file");
-  std::ostringstream text;
-  text << in.rdbuf();
+  const std::string text = readTextFile(path, "scene file");
   const auto slash = path.find_last_of('/');
-  return parseScene(text.str(), path, slash == std::string::npos ? "." : path.substr(0, slash));
+  return parseScene(text, path, slash == std::string::npos ? "." : path.substr(0, slash));
 }
 
 }  // namespace cdist::ccd

@@ -2,12 +2,9 @@
 // itself uses.
 #include <cdist/error.hpp>
 #include <cdist/robot/srdf.hpp>
+#include <cdist/text_file.hpp>
 
 #include <tinyxml.h>
-
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 
 namespace cdist::robot {
 
@@ -49,14 +46,7 @@ SrdfCollisions parseSrdf(const std::string& xml, const std::string& name, const 
 }
 
 SrdfCollisions loadSrdf(const std::string& path, const RobotModel& model) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw Error(ErrorCode::FileNotFound, path + ": is a directory, not an SRDF file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(ErrorCode::FileNotFound, path + ": cannot open the SRDF file (does it exist?)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parseSrdf(text.str(), path, model);
+  return parseSrdf(readTextFile(path, "SRDF file"), path, model);
 }
 
 }  // namespace cdist::robot

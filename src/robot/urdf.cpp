@@ -3,6 +3,7 @@
 // collision geometry of every link.
 #include <cdist/error.hpp>
 #include <cdist/robot/urdf.hpp>
+#include <cdist/text_file.hpp>
 
 #include <console_bridge/console.h>
 #include <tinyxml.h>
@@ -11,7 +12,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -173,14 +173,6 @@ void addCollision(const urdf::Collision& c, const std::string& link, const std::
       fail(ErrorCode::NonFiniteValue, urdf_path + ": link '" + link + "' has a non-finite collision point");
 }
 
-std::string readFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(ErrorCode::FileNotFound, path + ": cannot open the URDF file (does it exist?)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 bool isFile(const fs::path& p) {
   std::error_code ec;
   return fs::is_regular_file(p, ec);
@@ -226,7 +218,7 @@ std::string resolveMeshPath(const std::string& uri, const std::string& urdf_path
 }
 
 RobotModel loadUrdf(const std::string& path, const UrdfOptions& options) {
-  return loadUrdfString(readFile(path), path, options);
+  return loadUrdfString(readTextFile(path, "URDF file"), path, options);
 }
 
 RobotModel loadUrdfString(const std::string& xml, const std::string& path, const UrdfOptions& options) {
