@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace cdist::robot {
 
@@ -42,19 +43,26 @@ JointSegmentBound::JointSegmentBound(const RobotDisp& robot) : robot_(robot) {
   }
   for (std::size_t k = 0; k < n; ++k)
     if (robot.hasGeometry(int(k))) terms_[k].resize(path_[k].size());
+  prepared_from_.assign(n, 0);
   poses_.resize(n);
   qt_.resize(m.jointVectorSize());
 }
 
 void JointSegmentBound::prepare(const double* q0, const double* q1, double t) {
   placeAt(q0, q1, t);
-  for (std::size_t k = 0; k < terms_.size(); ++k) prepareTerms(int(k), q0, q1);
+  for (std::size_t k = 0; k < terms_.size(); ++k) prepareTerms(int(k), q0, q1, 0);
 }
 
 void JointSegmentBound::prepareLinks(const double* q0, const double* q1, double t, int link_a, int link_b) {
   placeAt(q0, q1, t);
-  prepareTerms(link_a, q0, q1);
-  if (link_b >= 0 && link_b != link_a) prepareTerms(link_b, q0, q1);
+  if (link_b < 0 || link_b == link_a) {
+    prepareTerms(link_a, q0, q1, 0);
+    return;
+  }
+  // A pair's bound leaves out the joints both links share (pairBound): their η are not needed.
+  const int shared = sharedJoints(link_a, link_b);
+  prepareTerms(link_a, q0, q1, shared);
+  prepareTerms(link_b, q0, q1, shared);
 }
 
 void JointSegmentBound::placeAt(const double* q0, const double* q1, double t) {
@@ -62,9 +70,10 @@ void JointSegmentBound::placeAt(const double* q0, const double* q1, double t) {
   robot_.model().forwardKinematics(qt_.data(), poses_.data());
 }
 
-void JointSegmentBound::prepareTerms(int k, const double* q0, const double* q1) {
+void JointSegmentBound::prepareTerms(int k, const double* q0, const double* q1, int first) {
   const RobotModel& m = robot_.model();
   if (terms_[k].empty()) return;
+  prepared_from_[k] = first;
   {
     const RigidModel& link = robot_.linkModel(int(k));
     const Pose to_link = poses_[k].inverse(Eigen::Isometry);
@@ -74,6 +83,10 @@ void JointSegmentBound::prepareTerms(int k, const double* q0, const double* q1) 
       Term& term = terms_[k][i];
       term = Term{};
       term.joint = j;
+      if (int(i) < first) {  // not prepared: marked, and sumTerms refuses to use it
+        term.eta = std::numeric_limits<double>::infinity();
+        continue;
+      }
       // Joint j's child frame at q(t), in link k's coordinates: the axis passes through its
       // origin along joint.axis (the joint's own motion leaves that line in place).
       const Pose frame = to_link * poses_[joint.child_link];
@@ -138,6 +151,8 @@ double JointSegmentBound::pairBound(int link_a, int link_b, double delta, BoundF
 }
 
 double JointSegmentBound::sumTerms(int link, int first, double delta, BoundForm form) const {
+  // Terms that the last prepareLinks left out (a pair's shared joints): no finite bound.
+  if (!prepared(link, first)) return std::numeric_limits<double>::infinity();
   double sum = 0;
   delta = std::max(0.0, delta);
   const std::vector<Term>& terms = terms_[link];
@@ -164,6 +179,7 @@ double JointSegmentBound::largestStep(int link_a, int link_b, double budget, Bou
   const auto sum = [&](double d) { return pairBound(link_a, link_b, d, form); };
   // The terms that count: all of a single link's; of a pair, those after the joints they share.
   const int first = sharedJoints(link_a, link_b);
+  if (!prepared(link_a, first) || (link_b >= 0 && !prepared(link_b, first))) return 0;  // bound +∞
   const auto each_term = [&](auto&& visit) {
     for (int k : {link_a, link_b}) {
       if (k < 0) continue;

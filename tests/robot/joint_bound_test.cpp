@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "robot_test_util.hpp"
 #include "support/mesh_paths.hpp"
@@ -130,7 +131,7 @@ void checkStepInversion(const RobotDisp& robot, int segments, double scale, std:
 void checkPairBounds(const RobotDisp& robot, int segments, double scale, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   const RobotModel& m = robot.model();
-  JointSegmentBound bound(robot);
+  JointSegmentBound bound(robot), pair_only(robot);  // pair_only: prepared by prepareLinks(a, b)
   std::vector<int> links;
   for (std::size_t k = 0; k < m.links().size(); ++k)
     if (robot.hasGeometry(int(k))) links.push_back(int(k));
@@ -167,6 +168,15 @@ void checkPairBounds(const RobotDisp& robot, int segments, double scale, std::ui
           tighter += shared > 0 && pair < 0.999 * both;
           const double step = bound.largestStep(a, b, 0.3 * pair, form, delta);
           ASSERT_LE(bound.pairBound(a, b, step, form), 0.3 * pair);
+          // prepareLinks(a, b) skips the shared joints' η: the pair's values are the same,
+          // and neither link alone gives a bound that would leave those joints out.
+          pair_only.prepareLinks(q0.data(), q1.data(), t, a, b);
+          ASSERT_EQ(pair_only.pairBound(a, b, delta, form), pair);
+          ASSERT_EQ(pair_only.largestStep(a, b, 0.3 * pair, form, delta), step);
+          if (shared > 0) {
+            ASSERT_EQ(pair_only.bound(a, delta, form), std::numeric_limits<double>::infinity());
+            ASSERT_EQ(pair_only.largestStep(b, 0.3 * pair, form, delta), 0.0);
+          }
         }
       }
   }

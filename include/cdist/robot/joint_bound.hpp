@@ -54,7 +54,10 @@ class JointSegmentBound {
 
   /// As prepare(), but computes the η of only one or two links (link_b = −1: only link_a):
   /// what a loop that advances each link (or link pair) on its own needs. The bounds of the
-  /// other links keep the values of an earlier prepare and must not be used.
+  /// other links keep the values of an earlier prepare and must not be used. For two links,
+  /// only what pairBound needs is computed: the η of the joints both links share are left
+  /// out (their Term has η = +∞), and until the next prepare, bound() and largestStep() of
+  /// either link alone return +∞ resp. 0 rather than a value without those joints.
   void prepareLinks(const double* q0, const double* q1, double t, int link_a, int link_b = -1);
 
   /// The pose (link frame → base frame) of link k at q(t) of the last prepare / prepareLinks.
@@ -93,7 +96,8 @@ class JointSegmentBound {
     int joint = -1;          ///< index into RobotModel::joints()
     double rotation_rate = 0;   ///< |dθ/dτ| (revolute/continuous/mimic/planar yaw)
     double translation_rate = 0;  ///< ‖d(translation)/dτ‖ (prismatic, planar, floating)
-    double eta = 0;          ///< distance of link k to the axis (or to the origin for floating)
+    double eta = 0;          ///< distance of link k to the axis (or to the origin for floating);
+                             ///< +∞: not computed (a shared joint of the last prepareLinks pair)
     bool floating = false;   ///< rotation given by the quaternion below instead of rotation_rate
     double quat[4] = {0, 0, 0, 0};   ///< floating: quaternion 4-vector at t
     double dquat[4] = {0, 0, 0, 0};  ///< floating: its rate d/dτ
@@ -111,7 +115,9 @@ class JointSegmentBound {
   std::vector<double> qt_;
 
   void placeAt(const double* q0, const double* q1, double t);
-  void prepareTerms(int link, const double* q0, const double* q1);
+  std::vector<int> prepared_from_;          // per link: the first term the last prepare computed
+  bool prepared(int link, int first) const { return terms_[link].empty() || first >= prepared_from_[link]; }
+  void prepareTerms(int link, const double* q0, const double* q1, int first);
 };
 
 }  // namespace cdist::robot
