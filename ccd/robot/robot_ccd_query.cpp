@@ -45,8 +45,12 @@ RobotCcdResult RobotCcd::query(const double* q0, const double* q1, Workspace& ws
   Witness closest;
   LoopEnd earliest;  // Free with time 1: nothing found yet
   for (const Impl::Unit& unit : impl_->units) {
-    const LoopEnd end = detail::robot_loop::advance(*this, unit, q0, q1, ws.bound, options, earliest.time, count, closest,
-                                                    unit.distance);
+    detail::DistanceHint closest_triangles;  // of the unit's previous exact distance
+    const auto exact = [&](const Pose& qa, const Pose& qb, bool check_containment) {
+      return unit.distance(qa, qb, check_containment, &closest_triangles);
+    };
+    const LoopEnd end =
+        detail::robot_loop::advance(*this, unit, q0, q1, ws.bound, options, earliest.time, count, closest, exact);
     if (end.status == CcdStatus::Free) continue;
     // A contact at the same time as an unresolved loop's last safe time is the better answer.
     if (earliest.status == CcdStatus::Free || end.time < earliest.time ||

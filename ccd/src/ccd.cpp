@@ -116,6 +116,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
   Vec3 gjk_start = motion_a.start() * ca - motion_b.start() * cb;
   std::uint32_t hint_a = 0, hint_b = 0;  // support vertices of the previous turn
   detail::GjkSimplex simplex;            // GJK's simplex of the previous turn
+  detail::DistanceHint closest_triangles;  // of the previous exact distance
   for (;;) {
     if (r.iterations >= options.max_iterations) {
       r.status = CcdStatus::Unresolved;
@@ -246,7 +247,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
       throw Error(ErrorCode::InvalidArgument,
                   "CCD tolerance " + std::to_string(delta) + " is too small for this scene: the distance margin at "
                   "these coordinates is " + std::to_string(margin) + " (the tolerance must exceed 4 × the margin)");
-    const Separation s = impl.distance(qa, qb, t == 0.0);
+    const Separation s = impl.distance(qa, qb, t == 0.0, &closest_triangles);
     ++r.distance_calls;
     if (s.upper <= delta) {
       r.status = t == 0.0 ? CcdStatus::InitialContact : CcdStatus::Contact;

@@ -1,6 +1,7 @@
 // Distances of placed bodies with certified lower bounds (distance.hpp).
 #include "distance.hpp"
 
+#include <fcl/narrowphase/detail/primitive_shape_algorithm/triangle_distance.h>
 #include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
@@ -154,10 +155,10 @@ double PairDistance::margin(const Pose& qa, const Pose& qb) const {
   return m;
 }
 
-Separation PairDistance::operator()(const Pose& qa, const Pose& qb, bool check_containment) const {
+Separation PairDistance::operator()(const Pose& qa, const Pose& qb, bool check_containment, DistanceHint* hint) const {
   Separation s;
   switch (path_) {
-    case DistancePath::TrianglesFcl: s = trianglesFcl(qa, qb, check_containment); break;
+    case DistancePath::TrianglesFcl: s = trianglesFcl(qa, qb, check_containment, hint); break;
     case DistancePath::MeshRound: s = meshRound(qa, qb); break;
     case DistancePath::MeshShapeFcl:
     case DistancePath::ShapeShapeFcl: s = shapesFcl(qa, qb); break;
@@ -166,11 +167,42 @@ Separation PairDistance::operator()(const Pose& qa, const Pose& qb, bool check_c
   return s;
 }
 
-Separation PairDistance::trianglesFcl(const Pose& qa, const Pose& qb, bool check_containment) const {
+Separation PairDistance::trianglesFcl(const Pose& qa, const Pose& qb, bool check_containment,
+                                      DistanceHint* hint) const {
+  const BvhModel* bvh_a = a_->triangles.get();
+  const BvhModel* bvh_b = b_->triangles.get();
   fcl::DistanceRequest<double> request(true);
   fcl::DistanceResult<double> result;
-  fcl::distance(a_->triangles.get(), qa, b_->triangles.get(), qb, request, result);
-  Separation s = fromFcl(result, qa, qb, *a_, *b_);
+  Separation s;
+  bool settled = false;
+  if (hint && hint->triangle_a >= 0 && hint->triangle_a < bvh_a->num_tris && hint->triangle_b >= 0 &&
+      hint->triangle_b < bvh_b->num_tris) {
+    // Start from the hinted pair, exactly as FCL's traversal starts from its pair (0, 0): its
+    // distance (computed by FCL's own triangle distance, in A's frame) enters the result, and
+    // the traversal keeps the smaller of it and every pair it cannot prune. A DistanceResult
+    // accumulates over calls (FCL's broadphase relies on that), so the answer is FCL's.
+    const fcl::Triangle& ta = bvh_a->tri_indices[hint->triangle_a];
+    const fcl::Triangle& tb = bvh_b->tri_indices[hint->triangle_b];
+    const Pose b_in_a = qa.inverse(Eigen::Isometry) * qb;
+    Vec3 p, q;
+    const double d = fcl::detail::TriangleDistance<double>::triDistance(
+        bvh_a->vertices[ta[0]], bvh_a->vertices[ta[1]], bvh_a->vertices[ta[2]], bvh_b->vertices[tb[0]],
+        bvh_b->vertices[tb[1]], bvh_b->vertices[tb[2]], b_in_a, p, q);
+    if (d > 0) {
+      result.update(d, bvh_a, bvh_b, hint->triangle_a, hint->triangle_b, p, q);
+    } else {
+      // The hinted triangles touch: distance 0 (FCL would stop at once without moving the
+      // points to world coordinates, so it is not called).
+      s.upper = 0;
+      s.point_a = qa * p, s.point_b = qa * q;
+      settled = true;
+    }
+  }
+  if (!settled) {
+    fcl::distance(bvh_a, qa, bvh_b, qb, request, result);
+    s = fromFcl(result, qa, qb, *a_, *b_);
+    if (hint && result.o1 == bvh_a && result.o2 == bvh_b) hint->triangle_a = result.b1, hint->triangle_b = result.b2;
+  }
   s.lower = s.upper;
   if (check_containment && s.upper > 0 && (a_->kind == ShapeKind::Box) != (b_->kind == ShapeKind::Box)) {
     // A mesh inside the solid box without touching its faces: some vertex is inside.

@@ -18,6 +18,16 @@ enum class DistancePath {
 /// primitive (0 inside). Cheap: one BVH descent for a mesh, closed forms otherwise.
 double pointToBody(const Body::Impl& body, const Pose& q, const Vec3& point);
 
+/// What a loop carries from one exact distance of a pair to the next: the closest triangles
+/// found (indices into the bodies' triangle BVHs; −1: none yet). The next call starts from
+/// their distance at the new poses — a real distance of two surface points, so an upper
+/// bound of the answer — and FCL's traversal then prunes every pair of bounding volumes
+/// that cannot beat it. Near contact, where the loop's steps are small and the closest pair
+/// changes little, that is most of the traversal. One per loop (per query and pair).
+struct DistanceHint {
+  int triangle_a = -1, triangle_b = -1;
+};
+
 class PairDistance {
  public:
   PairDistance(const Body& a, const Body& b);
@@ -25,7 +35,9 @@ class PairDistance {
   /// The distance of A at qa and B at qb. `check_containment`: also detect a mesh lying
   /// inside a box (solid) with no triangle touching it — needed only at τ = 0 (later, by
   /// continuity, the surfaces would have to touch first).
-  Separation operator()(const Pose& qa, const Pose& qb, bool check_containment) const;
+  /// `hint` (in/out, optional): see DistanceHint; used by the mesh–mesh and mesh–box path.
+  /// The answer is the same with or without it.
+  Separation operator()(const Pose& qa, const Pose& qb, bool check_containment, DistanceHint* hint = nullptr) const;
 
   /// The safety margin at these poses (see docs/ccd.md).
   double margin(const Pose& qa, const Pose& qb) const;
@@ -33,7 +45,7 @@ class PairDistance {
   DistancePath path() const { return path_; }
 
  private:
-  Separation trianglesFcl(const Pose& qa, const Pose& qb, bool check_containment) const;
+  Separation trianglesFcl(const Pose& qa, const Pose& qb, bool check_containment, DistanceHint* hint) const;
   Separation meshRound(const Pose& qa, const Pose& qb) const;
   Separation shapesFcl(const Pose& qa, const Pose& qb) const;
 

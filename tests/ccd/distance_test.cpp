@@ -71,6 +71,44 @@ TEST(Distance, MeshMesh) {
   std::mt19937_64 rng(5);
   checkPair(Body::mesh(knot()), Body::mesh(testing::jaggedOctahedron(rng, 1.0)), 50, 2.5, 25);
 }
+// A DistanceHint (the previous call's closest triangles) changes the work, not the answer:
+// along a continuous motion (as the loop uses it), with hints left over from elsewhere
+// (stale or out of range), and when the hinted triangles touch.
+void checkHintKeepsAnswers(const Body& a, const Body& b, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const detail::PairDistance distance(a, b);
+  ASSERT_EQ(distance.path(), detail::DistancePath::TrianglesFcl);
+  int hinted = 0, touching = 0;
+  for (int path = 0; path < 12; ++path) {
+    const Motion ma = testing::randomMotion(rng, 6.0, path), mb = testing::randomMotion(rng, 3.0, path + 1);
+    detail::DistanceHint hint;
+    if (path % 3 == 1) hint = {int(rng() % 100000), int(rng() % 7)};  // whatever a stale hint holds
+    for (int k = 0; k <= 40; ++k) {
+      const Pose qa = ma.poseAt(k / 40.0), qb = mb.poseAt(k / 40.0);
+      const Separation cold = distance(qa, qb, false);
+      const bool had_hint = hint.triangle_a >= 0;
+      const Separation warm = distance(qa, qb, false, &hint);
+      hinted += had_hint;
+      touching += cold.upper == 0;
+      ASSERT_NEAR(warm.upper, cold.upper, 1e-12 * (1 + cold.upper)) << "path " << path << " step " << k;
+      ASSERT_NEAR(warm.lower, cold.lower, 1e-12 * (1 + cold.upper));
+      if (warm.upper > 0) {
+        ASSERT_NEAR((warm.point_a - warm.point_b).norm(), warm.upper, 1e-9 * (1 + warm.upper));
+      }
+      ASSERT_GE(hint.triangle_a, 0);  // the answer's triangles, for the next call
+      ASSERT_GE(hint.triangle_b, 0);
+    }
+  }
+  EXPECT_GT(hinted, 400);
+  EXPECT_GT(touching, 0);  // some steps overlap: the hinted pair may touch
+}
+TEST(Distance, HintOfClosestTrianglesKeepsMeshMeshAnswers) {
+  std::mt19937_64 rng(31);
+  checkHintKeepsAnswers(Body::mesh(knot()), Body::mesh(testing::jaggedOctahedron(rng, 1.0)), 32);
+}
+TEST(Distance, HintOfClosestTrianglesKeepsMeshBoxAnswers) {
+  checkHintKeepsAnswers(Body::mesh(knot()), Body::box(Vec3(1, 2, 0.5)), 33);
+}
 TEST(Distance, PrimitivePairs) {
   const std::vector<Body> shapes = {Body::box(Vec3(1, 0.3, 2)), Body::sphere(0.5), Body::capsule(0.2, 1.0),
                                     Body::cylinder(0.4, 0.9)};
