@@ -17,6 +17,11 @@ target_include_directories(ccd_convex_soup_bench PRIVATE ${PROJECT_SOURCE_DIR}/t
 target_compile_definitions(ccd_convex_soup_bench PRIVATE CDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(ccd_convex_soup_bench PRIVATE cdist::ccd cdist_warnings)
 
+add_executable(ccd_warm_start_bench warm_start_bench.cpp)
+target_include_directories(ccd_warm_start_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(ccd_warm_start_bench PRIVATE CDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(ccd_warm_start_bench PRIVATE cdist::ccd cdist_warnings)
+
 # Bullet (Debian libbullet-dev) is an optional, benchmark-only dependency.
 find_package(Bullet QUIET)
 if(BULLET_FOUND)

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "query_runs.hpp"
 #include "support/mesh_paths.hpp"
 
 using namespace cdist;
@@ -41,16 +42,8 @@ Mesh soupOfHull(const std::vector<Vec3>& points) {
   return soup;
 }
 
-struct Run {
-  std::vector<double> micros;
-  std::vector<CcdResult> results;
-  double distance_calls = 0;
-};
-
-double percentile(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(p * double(v.size() - 1))];
-}
+using Run = bench::QueryRun;
+using bench::percentile;
 
 Run runQueries(const Body& a, int queries) {
   const CcdChecker checker(a, Body::box(Vec3(4, 4, 0.3)));

@@ -62,6 +62,12 @@ void setWitness(CcdResult& r, const Vec3& pa, const Vec3& pb, const Vec3& ca, co
 }  // namespace
 
 CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, const CcdOptions& options) const {
+  CcdWarmStart cold;
+  return query(motion_a, motion_b, options, cold);
+}
+
+CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, const CcdOptions& options,
+                            CcdWarmStart& warm) const {
   if (!std::isfinite(options.tolerance) || !(options.tolerance > 0))
     throw Error(ErrorCode::InvalidArgument, "CCD tolerance must be positive and finite, got " +
                                                 std::to_string(options.tolerance));
@@ -114,9 +120,20 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
   double best_distance = std::numeric_limits<double>::infinity();
   double t = 0.0;
   Vec3 gjk_start = motion_a.start() * ca - motion_b.start() * cb;
-  std::uint32_t hint_a = 0, hint_b = 0;  // support vertices of the previous turn
-  detail::GjkSimplex simplex;            // GJK's simplex of the previous turn
-  detail::DistanceHint closest_triangles;  // of the previous exact distance
+  // Where the searches start: the previous turn's state, at the first turn the previous
+  // query's (CcdWarmStart), its indices checked against these hulls.
+  std::uint32_t hint_a = warm.support_a, hint_b = warm.support_b;  // support vertices
+  detail::GjkSimplex simplex;                                        // GJK's simplex
+  detail::DistanceHint closest_triangles{warm.triangle_a, warm.triangle_b};  // of the exact distance
+  {
+    const std::size_t na = ia.hull_points.x.size(), nb = ib.hull_points.x.size();
+    bool valid = warm.simplex_size >= 0 && warm.simplex_size <= 4;
+    for (int i = 0; valid && i < warm.simplex_size; ++i) valid = warm.simplex_a[i] < na && warm.simplex_b[i] < nb;
+    if (valid) {
+      simplex.n = warm.simplex_size;
+      for (int i = 0; i < simplex.n; ++i) simplex.a[i] = warm.simplex_a[i], simplex.b[i] = warm.simplex_b[i];
+    }
+  }
   for (;;) {
     if (r.iterations >= options.max_iterations) {
       r.status = CcdStatus::Unresolved;
@@ -269,6 +286,10 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
     }
     t += step;
   }
+  warm.support_a = hint_a, warm.support_b = hint_b;
+  warm.simplex_size = simplex.n;
+  for (int i = 0; i < simplex.n; ++i) warm.simplex_a[i] = simplex.a[i], warm.simplex_b[i] = simplex.b[i];
+  warm.triangle_a = closest_triangles.triangle_a, warm.triangle_b = closest_triangles.triangle_b;
   if (r.status == CcdStatus::Free) {
     r.collides = false;
     r.toc = std::numeric_limits<double>::quiet_NaN();

@@ -12,6 +12,8 @@
 #include <fcl/narrowphase/distance.h>
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "support/mesh_paths.hpp"
 #include "test_helpers.hpp"
 
@@ -206,6 +208,22 @@ TEST(Loop, RejectsBadOptions) {
                Error);
 }
 
+// Checks a result against dense sampling of FCL's distance: no sampled contact before the
+// reported toc (or at all, for "free"), and the bodies within the tolerance at the toc.
+void expectCertified(const Body& a, const Motion& ma, const Body& b, const Motion& mb, const CcdResult& r,
+                     double tolerance, const std::string& what) {
+  const double end = r.collides ? r.toc : 1.0;
+  for (int k = 0; k <= 300; ++k) {
+    const double tau = end * k / 300.0;
+    if (r.collides && tau >= r.toc) break;
+    ASSERT_GT(testing::fclReferenceDistance(a, ma.poseAt(tau), b, mb.poseAt(tau)), 0.0)
+        << "contact at " << tau << " before the reported " << toString(r.status) << " toc " << r.toc << ", " << what;
+  }
+  if (r.collides) {
+    EXPECT_LE(testing::fclReferenceDistance(a, ma.poseAt(r.toc), b, mb.poseAt(r.toc)), tolerance * (1 + 1e-6)) << what;
+  }
+}
+
 // Random scenes of meshes and primitives with multi-turn motions, checked against dense
 // sampling of FCL's distance.
 TEST(Loop, RandomScenesAgreeWithDenseSampling) {
@@ -229,24 +247,52 @@ TEST(Loop, RandomScenesAgreeWithDenseSampling) {
     for (BoundKind bound : kBounds) {
       const CcdResult r = checker.query(ma, mb, options(bound, tolerance));
       ASSERT_NE(r.status, CcdStatus::Unresolved) << trial;
-      const double end = r.collides ? r.toc : 1.0;
-      for (int k = 0; k <= 300; ++k) {
-        const double tau = end * k / 300.0;
-        if (r.collides && tau >= r.toc) break;
-        ASSERT_GT(testing::fclReferenceDistance(a, ma.poseAt(tau), b, mb.poseAt(tau)), 0.0)
-            << "contact at " << tau << " before the reported " << toString(r.status) << " toc " << r.toc
-            << ", trial " << trial << " " << toString(bound);
-      }
-      if (r.collides) {
-        ++contacts;
-        EXPECT_LE(testing::fclReferenceDistance(a, ma.poseAt(r.toc), b, mb.poseAt(r.toc)), tolerance * (1 + 1e-6)) << trial;
-      } else {
-        ++frees;
-      }
+      expectCertified(a, ma, b, mb, r, tolerance, "trial " + std::to_string(trial) + " " + toString(bound));
+      ++(r.collides ? contacts : frees);
     }
   }
   EXPECT_GT(contacts, 10);
   EXPECT_GT(frees, 10);
+}
+
+// A dynamics engine's steps: one motion cut into consecutive queries, each starting from the
+// state the previous one ended with (CcdWarmStart). Every answer is certified as without it
+// (the statuses may differ only on a near miss within the tolerance, where both are right);
+// a state from another pair (indices beyond these hulls) is harmless.
+TEST(Loop, WarmStartAcrossConsecutiveQueries) {
+  std::mt19937_64 rng(43);
+  const Mesh knot = loadMesh(cdist::testing::projectMesh("torus_knot.ply"));
+  const Body mesh_a = Body::mesh(knot), mesh_b = Body::mesh(testing::jaggedOctahedron(rng, 1.0));
+  const Body box_a = Body::box(Vec3(0.4, 2.0, 0.6)), box_b = Body::box(Vec3(1.0, 1.0, 1.0));
+  const double tolerance = 1e-4;
+  int steps = 0, collided = 0, warm_triangles = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    const bool meshes = trial % 2 == 0;
+    const Body& a = meshes ? mesh_a : box_a;
+    const Body& b = meshes ? mesh_b : box_b;
+    const CcdChecker checker(a, b);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    // A slow pass close by: B drifts past A (the knot's radius is about 1.5) while both turn.
+    const Motion ma = Motion::linearAngular(testing::randomPose(rng, 0.2), Vec3::Zero(), Vec3(0, 0.1 * u(rng), 0),
+                                            Vec3(2 * u(rng), 2 * u(rng), 6 * u(rng)));
+    const Motion mb = Motion::linearAngular(at(2.2 + 0.4 * u(rng), -3, 0.3 * u(rng)), Vec3(2.2, -3, 0), Vec3(0, 6, 0),
+                                            Vec3(u(rng), 3 * u(rng), u(rng)));
+    CcdWarmStart warm;
+    if (trial == 1) warm = {1000000, 999999, 3, {7, 70000, 9, 0}, {800000, 1, 2, 0}, 123456, 654321};  // another pair's
+    for (int k = 0; k < 40; ++k) {
+      const Motion sa = ma.restricted(k / 40.0, (k + 1) / 40.0), sb = mb.restricted(k / 40.0, (k + 1) / 40.0);
+      const CcdResult r = checker.query(sa, sb, options(BoundKind::Displacement, tolerance), warm);
+      ASSERT_NE(r.status, CcdStatus::Unresolved);
+      expectCertified(a, sa, b, sb, r, tolerance, "trial " + std::to_string(trial) + " step " + std::to_string(k));
+      ++steps;
+      collided += r.collides;
+      warm_triangles += warm.triangle_a >= 0;
+      if (r.status == CcdStatus::InitialContact) break;  // an engine would resolve it first
+    }
+  }
+  EXPECT_GT(steps, 100);
+  EXPECT_GT(collided, 0);
+  EXPECT_GT(warm_triangles, 20);  // the mesh pairs carried their closest triangles over
 }
 
 TEST(Loop, BatchEqualsOneByOne) {

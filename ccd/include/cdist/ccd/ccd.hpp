@@ -49,6 +49,7 @@
 #include <cdist/ccd/motion.hpp>
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 
 namespace cdist::ccd {
@@ -105,6 +106,24 @@ struct CcdResult {
   double seconds = 0.0;  ///< wall-clock time of the query
 };
 
+/// What one query of a pair can hand to the next query of the same pair — a dynamics
+/// engine's next step, a planner's next edge — so that its first turns start where the last
+/// query ended: GJK's last simplex and support vertices on the two hulls, and the closest
+/// triangles of the last exact mesh distance. It only changes where the searches start: every
+/// bound is recomputed and certified at the new poses, so an answer is as certain as without
+/// it (GJK may stop at a slightly different slab, so the steps, a toc, or the status of a near
+/// miss within the tolerance can differ — both answers are right). Default-constructed:
+/// nothing known.
+/// One per pair (and thread); one from another pair is safe — indices are range-checked —
+/// but wasted. The fields are the loop's own state, not for editing.
+struct CcdWarmStart {
+  std::uint32_t support_a = 0, support_b = 0;   ///< support vertices (hull vertex indices)
+  int simplex_size = 0;                          ///< 0 … 4
+  std::uint32_t simplex_a[4] = {0, 0, 0, 0};     ///< GJK simplex: hull vertex indices of A
+  std::uint32_t simplex_b[4] = {0, 0, 0, 0};     ///< … and of B
+  int triangle_a = -1, triangle_b = -1;          ///< closest triangles of the last exact distance
+};
+
 /// The distance between two placed bodies.
 struct Separation {
   double lower = 0.0;   ///< a certified lower bound on the true distance (≥ 0)
@@ -125,6 +144,9 @@ class CcdChecker {
   /// @throws Error InvalidArgument for tolerance ≤ 0 or not finite, max_iterations < 1, or
   ///         a tolerance not above 2 × distanceMargin() of this scene.
   CcdResult query(const Motion& motion_a, const Motion& motion_b, const CcdOptions& options = {}) const;
+  /// The same, starting from (and updating) `warm`, the state the previous query of this
+  /// pair ended with (see CcdWarmStart).
+  CcdResult query(const Motion& motion_a, const Motion& motion_b, const CcdOptions& options, CcdWarmStart& warm) const;
 
   /// The exact distance of A at pose qa and B at pose qb, with its certified lower bound.
   Separation separation(const Pose& qa, const Pose& qb) const;
