@@ -23,6 +23,10 @@ enum class ErrorCode {
 /// Returns a short, stable name for the code ("file_not_found", ...).
 const char* toString(ErrorCode code) noexcept;
 
+/// A number as error messages show it: up to 6 significant digits, in exponent form when
+/// very large or small ("0.25", "1e-320", "4.2e+99", "nan", "inf").
+std::string formatNumber(double x);
+
 /// The exception thrown by every cdist function that can fail on its input.
 class Error : public std::runtime_error {
  public:

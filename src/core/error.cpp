@@ -1,6 +1,14 @@
 #include <cdist/error.hpp>
 
+#include <cstdio>
+
 namespace cdist {
+
+std::string formatNumber(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", x);
+  return text;
+}
 
 const char* toString(ErrorCode code) noexcept {
   switch (code) {

@@ -82,12 +82,15 @@ RobotModel::RobotModel(std::vector<Link> links, std::vector<Joint> joints, const
     }
   }
 
-  // Cycles: following parents from any link must reach a root.
+  // Cycles: following parents from any link must reach a root. Each link is walked once:
+  // a walk stops at a link an earlier walk has already traced to a root.
+  enum : char { kUnvisited, kOnPath, kReachesRoot };
+  std::vector<char> state(links.size(), kUnvisited);
+  std::vector<int> path;
   for (std::size_t start = 0; start < links.size(); ++start) {
-    std::vector<int> path;
-    std::vector<char> on_path(links.size(), 0);
-    for (int k = int(start); k >= 0 && links[k].parent_joint >= 0; k = joints[links[k].parent_joint].parent_link) {
-      if (on_path[k]) {
+    path.clear();
+    for (int k = int(start); k >= 0 && state[k] != kReachesRoot; k = links[k].parent_joint >= 0 ? joints[links[k].parent_joint].parent_link : -1) {
+      if (state[k] == kOnPath) {
         std::string cycle;
         bool in = false;
         for (int p : path) {
@@ -96,9 +99,10 @@ RobotModel::RobotModel(std::vector<Link> links, std::vector<Joint> joints, const
         }
         fail(what, "the links " + cycle + "'" + links[k].name + "' form a cycle (a robot is a tree)");
       }
-      on_path[k] = 1;
+      state[k] = kOnPath;
       path.push_back(k);
     }
+    for (int p : path) state[p] = kReachesRoot;
   }
   std::vector<int> roots;
   for (std::size_t i = 0; i < links.size(); ++i)

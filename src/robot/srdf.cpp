@@ -6,6 +6,10 @@
 
 #include <tinyxml.h>
 
+#include <utility>
+
+#include "xml_nesting.hpp"
+
 namespace cdist::robot {
 
 namespace {
@@ -24,6 +28,7 @@ std::string linkAttribute(const TiXmlElement* e, const char* key, const std::str
 }  // namespace
 
 SrdfCollisions parseSrdf(const std::string& xml, const std::string& name, const RobotModel& model) {
+  detail::checkXmlNesting(xml, name);
   TiXmlDocument doc;
   doc.Parse(xml.c_str(), nullptr, TIXML_ENCODING_UTF8);
   if (doc.Error())
@@ -37,7 +42,10 @@ SrdfCollisions parseSrdf(const std::string& xml, const std::string& name, const 
     const std::string at = name + ":" + std::to_string(e->Row());
     if (tag == "disable_collisions" || tag == "enable_collisions") {
       auto& list = tag == "disable_collisions" ? out.disabled : out.enabled;
-      list.emplace_back(linkAttribute(e, "link1", at, model), linkAttribute(e, "link2", at, model));
+      std::string link1 = linkAttribute(e, "link1", at, model), link2 = linkAttribute(e, "link2", at, model);
+      if (link1 == link2)  // a link never collides with itself: such an entry is a mistake in the file
+        throw Error(ErrorCode::InvalidModel, at + ": <" + tag + "> names link '" + link1 + "' twice");
+      list.emplace_back(std::move(link1), std::move(link2));
     } else if (tag == "disable_default_collisions") {
       out.disabled_default.push_back(linkAttribute(e, "link", at, model));
     }

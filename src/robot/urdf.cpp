@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "link_geometry.hpp"
+#include "xml_nesting.hpp"
 
 namespace cdist::robot {
 namespace {
@@ -25,15 +26,22 @@ namespace fs = std::filesystem;
 
 [[noreturn]] void fail(ErrorCode code, const std::string& message) { throw Error(code, message); }
 
+std::string formatVector(const Vec3& v) {
+  return "(" + formatNumber(v.x()) + ", " + formatNumber(v.y()) + ", " + formatNumber(v.z()) + ")";
+}
+
 // What the XML scan finds about one joint.
 struct ScannedJoint {
   std::string name, type, parent, child;
   int line = 0;
+  int limit_line = 0;        // of its <limit>, 0 if none
+  bool explicit_limits = false;  // <limit> gives both lower and upper
 };
 
 struct Scan {
   std::vector<std::string> links;
   std::map<std::string, int> link_line;
+  std::map<std::string, std::vector<int>> collision_lines;  // per link: its <collision> elements
   std::vector<ScannedJoint> joints;
 };
 
@@ -54,6 +62,7 @@ JointType parseJointType(const ScannedJoint& j, const std::string& where) {
 }
 
 Scan scanXml(const std::string& xml, const std::string& where) {
+  detail::checkXmlNesting(xml, where);
   TiXmlDocument doc;
   doc.Parse(xml.c_str(), nullptr, TIXML_ENCODING_UTF8);
   if (doc.Error())
@@ -61,6 +70,8 @@ Scan scanXml(const std::string& xml, const std::string& where) {
          where + ":" + std::to_string(doc.ErrorRow()) + ": not a valid XML document: " + doc.ErrorDesc());
   const TiXmlElement* robot = doc.FirstChildElement("robot");
   if (!robot) fail(ErrorCode::UnreadableFile, where + ": no <robot> element (is this a URDF file?)");
+  if (const TiXmlElement* second = robot->NextSiblingElement("robot"))
+    fail(ErrorCode::InvalidModel, where + ":" + std::to_string(second->Row()) + ": a second <robot> element");
   Scan scan;
   for (const TiXmlElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
     const std::string tag = e->Value();
@@ -71,6 +82,9 @@ Scan scanXml(const std::string& xml, const std::string& where) {
       if (!scan.link_line.emplace(name, e->Row()).second)
         fail(ErrorCode::InvalidModel, at + ": a second link named '" + name + "'");
       scan.links.push_back(name);
+      std::vector<int>& lines = scan.collision_lines[name];
+      for (const TiXmlElement* c = e->FirstChildElement("collision"); c; c = c->NextSiblingElement("collision"))
+        lines.push_back(c->Row());
     } else if (tag == "joint") {
       ScannedJoint j;
       j.name = attribute(e, "name");
@@ -78,6 +92,14 @@ Scan scanXml(const std::string& xml, const std::string& where) {
       j.line = e->Row();
       j.parent = attribute(e->FirstChildElement("parent"), "link");
       j.child = attribute(e->FirstChildElement("child"), "link");
+      for (const char* only : {"parent", "child", "limit"})
+        if (const TiXmlElement* first = e->FirstChildElement(only); first && first->NextSiblingElement(only))
+          fail(ErrorCode::InvalidModel, where + ":" + std::to_string(first->NextSiblingElement(only)->Row()) + ": joint '" +
+                                            j.name + "' has a second <" + only + ">");
+      if (const TiXmlElement* limit = e->FirstChildElement("limit")) {
+        j.limit_line = limit->Row();
+        j.explicit_limits = limit->Attribute("lower") && limit->Attribute("upper");
+      }
       if (j.name.empty()) fail(ErrorCode::InvalidModel, at + ": a <joint> has no name");
       if (j.type.empty()) fail(ErrorCode::InvalidModel, at + ": joint '" + j.name + "' has no type");
       if (j.parent.empty() || j.child.empty())
@@ -104,7 +126,9 @@ class CaptureLog : public console_bridge::OutputHandler {
   std::string messages;
 };
 
-urdf::ModelInterfaceSharedPtr parseWithUrdfdom(const std::string& xml, const std::string& where) {
+// urdfdom's model of the file; `messages` receives what it logged (it logs, and drops, a
+// <collision> whose geometry or origin it cannot read, and still returns a model).
+urdf::ModelInterfaceSharedPtr parseWithUrdfdom(const std::string& xml, const std::string& where, std::string& messages) {
   static std::mutex mutex;  // console_bridge's handler is global
   std::lock_guard<std::mutex> lock(mutex);
   CaptureLog capture;
@@ -116,6 +140,7 @@ urdf::ModelInterfaceSharedPtr parseWithUrdfdom(const std::string& xml, const std
     capture.messages += std::string(capture.messages.empty() ? "" : "; ") + e.what();
   }
   console_bridge::restorePreviousOutputHandler();
+  messages = capture.messages;
   if (!model)
     fail(ErrorCode::UnreadableFile,
          where + ": urdfdom rejects the file: " + (capture.messages.empty() ? "no reason given" : capture.messages));
@@ -138,18 +163,18 @@ void addCollision(const urdf::Collision& c, const std::string& link, const std::
     case urdf::Geometry::BOX: {
       const auto& b = static_cast<const urdf::Box&>(*c.geometry);
       shape.type = ShapeType::Box;
-      shape.size = Vec3(b.dim.x, b.dim.y, b.dim.z).cwiseAbs();
+      shape.size = Vec3(b.dim.x, b.dim.y, b.dim.z);
       break;
     }
     case urdf::Geometry::CYLINDER: {
       const auto& y = static_cast<const urdf::Cylinder&>(*c.geometry);
       shape.type = ShapeType::Cylinder;
-      shape.size = Vec3(std::abs(y.radius), std::abs(y.length), 0);
+      shape.size = Vec3(y.radius, y.length, 0);
       break;
     }
     case urdf::Geometry::SPHERE:
       shape.type = ShapeType::Sphere;
-      shape.size = Vec3(std::abs(static_cast<const urdf::Sphere&>(*c.geometry).radius), 0, 0);
+      shape.size = Vec3(static_cast<const urdf::Sphere&>(*c.geometry).radius, 0, 0);
       break;
     case urdf::Geometry::MESH: {
       const auto& m = static_cast<const urdf::Mesh&>(*c.geometry);
@@ -159,13 +184,21 @@ void addCollision(const urdf::Collision& c, const std::string& link, const std::
       } catch (const Error& e) {
         fail(e.code(), std::string(e.what()) + " (collision mesh of link '" + link + "')");
       }
-      detail::ElementPoints element = detail::loadMeshPoints(file, Vec3(m.scale.x, m.scale.y, m.scale.z));
+      const Vec3 scale(m.scale.x, m.scale.y, m.scale.z);
+      if (!(scale.cwiseAbs().minCoeff() > 0) || !scale.allFinite())
+        fail(ErrorCode::InvalidModel, urdf_path + ": the collision mesh of link '" + link + "' has scale " +
+                                          formatVector(scale) + " (every factor must be non-zero and finite)");
+      detail::ElementPoints element = detail::loadMeshPoints(file, scale);
       shape.type = ShapeType::Mesh;
       shape.mesh.vertices = std::move(element.points);
       shape.mesh.triangles = std::move(element.faces);
       break;
     }
   }
+  if (shape.type != ShapeType::Mesh && !(shape.size.minCoeff() >= 0))
+    fail(ErrorCode::InvalidModel, urdf_path + ": a collision " +
+                                      std::string(shape.type == ShapeType::Box ? "box" : shape.type == ShapeType::Sphere ? "sphere" : "cylinder") +
+                                      " of link '" + link + "' has a negative or non-finite size " + formatVector(shape.size));
   const std::size_t first = out.points.size();
   addCollisionShape(out, std::move(shape), urdf_path + ": a collision element of link '" + link + "'");
   for (std::size_t i = first; i < out.points.size(); ++i)
@@ -242,7 +275,8 @@ RobotModel loadUrdfString(const std::string& xml, const std::string& path, const
   }
   RobotModel(links, joints, path);  // throws on a structural error
 
-  const urdf::ModelInterfaceSharedPtr model = parseWithUrdfdom(xml, path);
+  std::string urdfdom_messages;
+  const urdf::ModelInterfaceSharedPtr model = parseWithUrdfdom(xml, path, urdfdom_messages);
   for (std::size_t j = 0; j < joints.size(); ++j) {
     const urdf::JointConstSharedPtr u = model->getJoint(joints[j].name);
     const std::string at = path + ":" + std::to_string(scan.joints[j].line) + ": joint '" + joints[j].name + "'";
@@ -250,9 +284,17 @@ RobotModel loadUrdfString(const std::string& xml, const std::string& path, const
     joints[j].origin = toPose(u->parent_to_joint_origin_transform);
     joints[j].axis = Vec3(u->axis.x, u->axis.y, u->axis.z);
     if (joints[j].type == JointType::Planar && joints[j].axis.squaredNorm() == 0) joints[j].axis = Vec3::UnitZ();
-    if (u->limits && (joints[j].type == JointType::Revolute || joints[j].type == JointType::Prismatic) &&
-        u->limits->lower < u->limits->upper)
-      joints[j].lower = u->limits->lower, joints[j].upper = u->limits->upper;
+    // Limits: lower < upper; lower = upper locks the joint when both are written (URDF's
+    // defaults are 0 and 0, which older files leave out to mean "no limits"); lower > upper
+    // is an error.
+    const bool limited = joints[j].type == JointType::Revolute || joints[j].type == JointType::Prismatic;
+    if (u->limits && limited) {
+      const double lower = u->limits->lower, upper = u->limits->upper;
+      if (lower > upper || std::isnan(lower) || std::isnan(upper))
+        fail(ErrorCode::InvalidModel, path + ":" + std::to_string(scan.joints[j].limit_line) + ": joint '" + joints[j].name +
+                                          "' has limits lower " + formatNumber(lower) + " > upper " + formatNumber(upper));
+      if (lower < upper || scan.joints[j].explicit_limits) joints[j].lower = lower, joints[j].upper = upper;
+    }
     if (u->mimic && joints[j].type != JointType::Fixed) {
       const auto it = joint_index.find(u->mimic->joint_name);
       if (it == joint_index.end())
@@ -265,6 +307,16 @@ RobotModel loadUrdfString(const std::string& xml, const std::string& path, const
   for (auto& link : links) {
     const urdf::LinkConstSharedPtr u = model->getLink(link.name);
     if (!u) fail(ErrorCode::UnreadableFile, path + ": link '" + link.name + "' was not read by urdfdom");
+    // urdfdom drops a <collision> it cannot read (and logs why): a robot missing geometry
+    // would be checked as if that part were not there.
+    const std::vector<int>& lines = scan.collision_lines.at(link.name);
+    std::size_t read = 0;
+    for (const auto& c : u->collision_array) read += c != nullptr;
+    if (read < lines.size())
+      fail(ErrorCode::InvalidModel, path + ":" + std::to_string(lines[read < lines.size() ? read : 0]) + ": link '" + link.name +
+                                        "': " + std::to_string(lines.size() - read) + " of its " + std::to_string(lines.size()) +
+                                        " <collision> elements could not be read" +
+                                        (urdfdom_messages.empty() ? std::string() : " (urdfdom: " + urdfdom_messages + ")"));
     for (const auto& c : u->collision_array)
       if (c) addCollision(*c, link.name, path, options, link);
   }

@@ -58,6 +58,13 @@ TEST(Srdf, ErrorsNameTheFileTheLineAndTheProblem) {
               "robot.srdf:3: <enable_collisions> names link 'elbow', which");
   expectError("<robot><disable_default_collisions/></robot>", ErrorCode::InvalidModel,
               "<disable_default_collisions> has no link attribute");
+  expectError("<robot>\n<disable_collisions link1=\"base\" link2=\"base\"/></robot>", ErrorCode::InvalidModel,
+              "robot.srdf:2: <disable_collisions> names link 'base' twice");
+  // Nested 50,000 deep, TinyXML's recursive parser would overflow the stack.
+  std::string deep = "<robot>\n";
+  for (int i = 0; i < 50000; ++i) deep += "<a>";
+  for (int i = 0; i < 50000; ++i) deep += "</a>";
+  expectError(deep + "</robot>", ErrorCode::UnreadableFile, "robot.srdf:2: elements nest deeper than 256 levels");
   try {
     loadSrdf("/nonexistent/robot.srdf", allJoints());
     ADD_FAILURE() << "no error";

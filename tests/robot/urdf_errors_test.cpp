@@ -4,7 +4,10 @@
 #include <cdist/robot/urdf.hpp>
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "robot_test_util.hpp"
+#include "support/mesh_paths.hpp"
 
 using namespace cdist;
 using namespace cdist::robot;
@@ -84,6 +87,18 @@ TEST(UrdfErrors, NotXmlNotUrdfAndUrdfdomRejections) {
               ErrorCode::InvalidModel, {"bad.urdf", "'j1'", "axis"});
 }
 
+TEST(UrdfErrors, DeepNestingIsRejectedBeforeParsing) {
+  std::string xml = "<robot name=\"r\">\n<link name=\"a\"/>\n";
+  for (int i = 0; i < 50000; ++i) xml += "<a>";
+  for (int i = 0; i < 50000; ++i) xml += "</a>";
+  expectError(xml + "</robot>", ErrorCode::UnreadableFile, {"bad.urdf:3", "nest deeper than 256"});
+  // Comments, CDATA, declarations and empty elements do not count as levels.
+  std::string fine = "<?xml version=\"1.0\"?>\n<!DOCTYPE robot>\n<robot name=\"r\"><!-- <a><a> --><![CDATA[<b><b>]]>";
+  for (int i = 0; i < 300; ++i) fine += "<link name=\"l" + std::to_string(i) + "\"/>";
+  for (int i = 1; i < 300; ++i) fine += joint("j" + std::to_string(i), "fixed", "l" + std::to_string(i - 1), "l" + std::to_string(i));
+  EXPECT_NO_THROW(loadUrdfString(fine + "</robot>", "/nonexistent/fine.urdf"));
+}
+
 TEST(UrdfErrors, MissingFile) {
   try {
     loadUrdf("/nonexistent/robot.urdf");
@@ -111,4 +126,52 @@ TEST(UrdfErrors, WrongJointVector) {
   EXPECT_NO_THROW(m.forwardKinematics(q));
   q[11] = std::nan("");
   EXPECT_THROW(m.forwardKinematics(q), Error);
+}
+
+// urdfdom logs and drops a <collision> it cannot read, and still returns the model: that must
+// not become a robot without that geometry (a CCD query would answer "free").
+TEST(UrdfErrors, CollisionThatUrdfdomCannotReadIsAnError) {
+  const std::string head = "<robot name=\"r\">\n<link name=\"base\"/>\n<link name=\"L\">\n";
+  const std::string tail = "</link>\n" + joint("j", "continuous", "base", "L", "<axis xyz=\"0 0 1\"/>") + "</robot>";
+  for (const std::string& geometry : {std::string("<box size=\"0.2 0.2\"/>"), std::string("<box size=\"nan 0.2 0.2\"/>"),
+                                      std::string("<capsule radius=\"1\" length=\"2\"/>"), std::string("<sphere/>"),
+                                      std::string("<mesh/>"), std::string("")}) {
+    expectError(head + "<collision><origin xyz=\"1 0 0\"/><geometry>" + geometry + "</geometry></collision>\n" + tail,
+                ErrorCode::InvalidModel, {"bad.urdf:4", "link 'L'", "could not be read"});
+  }
+  expectError(head + "<collision><geometry><box size=\"1 1 1\"/></geometry></collision>\n"
+                     "<collision><origin xyz=\"1 0 nan\"/><geometry><box size=\"1 1 1\"/></geometry></collision>\n" + tail,
+              ErrorCode::InvalidModel, {"bad.urdf:5", "1 of its 2 <collision> elements"});
+}
+
+TEST(UrdfErrors, NegativeSizesAndZeroScale) {
+  const std::string head = "<robot name=\"r\"><link name=\"a\"><collision><geometry>";
+  const std::string tail = "</geometry></collision></link></robot>";
+  expectError(head + "<box size=\"1 -1 1\"/>" + tail, ErrorCode::InvalidModel, {"bad.urdf", "box", "link 'a'", "negative"});
+  expectError(head + "<sphere radius=\"-0.5\"/>" + tail, ErrorCode::InvalidModel, {"sphere", "link 'a'"});
+  expectError(head + "<cylinder radius=\"1\" length=\"-2\"/>" + tail, ErrorCode::InvalidModel, {"cylinder", "link 'a'"});
+  expectError(head + "<mesh filename=\"" + cdist::testing::projectMesh("tetrahedron.obj") + "\" scale=\"0 0 0\"/>" + tail,
+              ErrorCode::InvalidModel, {"link 'a'", "scale"});
+}
+
+TEST(UrdfErrors, LimitsLowerAboveUpperAndRepeatedElements) {
+  const std::string inverted = "<limit lower=\"1\" upper=\"-1\" effort=\"1\" velocity=\"1\"/>";
+  expectError(kHead + joint("j1", "revolute", "a", "b", "\n" + inverted) + joint("j2", "fixed", "b", "c") + "</robot>",
+              ErrorCode::InvalidModel, {"bad.urdf:6", "'j1'", "lower 1 > upper -1"});
+  expectError(kHead + joint("j1", "fixed", "a", "b", "<parent link=\"c\"/>") + joint("j2", "fixed", "b", "c") + "</robot>",
+              ErrorCode::InvalidModel, {"bad.urdf:5", "'j1'", "second <parent>"});
+  expectError(kHead + joint("j1", "fixed", "a", "b") + joint("j2", "fixed", "b", "c") + "</robot>\n<robot name=\"s\"/>",
+              ErrorCode::InvalidModel, {"bad.urdf:8", "second <robot>"});
+}
+
+// lower = upper written out locks the joint; URDF's defaults (both 0, left out) still mean no limits.
+TEST(UrdfLimits, EqualLimitsLockTheJointOnlyWhenWritten) {
+  const std::string locked = "<limit lower=\"0.5\" upper=\"0.5\" effort=\"1\" velocity=\"1\"/>";
+  const std::string defaults = "<limit effort=\"1\" velocity=\"1\"/>";
+  const RobotModel a = loadUrdfString(kHead + joint("j1", "revolute", "a", "b", locked) + joint("j2", "revolute", "b", "c", defaults) +
+                                          "</robot>",
+                                      "/nonexistent/limits.urdf");
+  EXPECT_EQ(a.joints()[0].lower, 0.5);
+  EXPECT_EQ(a.joints()[0].upper, 0.5);
+  EXPECT_FALSE(std::isfinite(a.joints()[1].upper));
 }
