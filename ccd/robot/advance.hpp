@@ -92,11 +92,7 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
     const Pose qb = unit.other >= 0 ? Pose(bound.linkPose(unit.other) * ccd.linkShapes(unit.other)[unit.target].origin)
                                     : ccd.environment()[unit.target].pose;
     const double margin = checker.distanceMargin(qa, qb);
-    if (!(margin < 0.25 * delta))
-      throw Error(ErrorCode::InvalidArgument,
-                  "robot CCD tolerance " + std::to_string(delta) + " is too small for this scene: the distance "
-                  "margin at these coordinates is " + std::to_string(margin) +
-                  " (the tolerance must exceed 4 × the margin)");
+    if (!(margin < 0.25 * delta)) throw detail::toleranceTooSmall("robot CCD", delta, margin);
     const Vec3 ca = qa * body_a.boundingCenter(), cb = qb * body_b.boundingCenter();
     const double ball = (cb - ca).norm() - radii - margin;
     // How far the link (pair) can move over all the rest: balls further apart settle the pair.

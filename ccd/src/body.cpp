@@ -85,9 +85,11 @@ Body Body::mesh(const Mesh& mesh, double scale) {
   impl->mesh = mesh;
   if (scale != 1.0)
     for (auto& v : impl->mesh.vertices) v *= scale;
+  // The DISP model first: it rejects coordinates out of range (e.g. after scaling) with a
+  // clear error before FCL's BVH builder, which only prints warnings about them.
+  finish(*impl, impl->mesh.vertices);
   impl->triangles = buildBvh(impl->mesh.vertices, impl->mesh.triangles);
   impl->geometry = impl->triangles;
-  finish(*impl, impl->mesh.vertices);
   impl->convex_surface = detail::coversHullBoundary(impl->mesh, impl->model->hull());
   return Body(std::move(impl));
 }
@@ -113,8 +115,8 @@ Body Body::box(const Vec3& sides) {
       {0, 2, 6}, {0, 6, 4}, {1, 5, 7}, {1, 7, 3},   // x = −, x = +
       {0, 4, 5}, {0, 5, 1}, {2, 3, 7}, {2, 7, 6},   // y = −, y = +
       {0, 1, 3}, {0, 3, 2}, {4, 6, 7}, {4, 7, 5}};  // z = −, z = +
+  finish(*impl, corners);  // before the BVH (see Body::mesh)
   impl->triangles = buildBvh(corners, faces);
-  finish(*impl, corners);
   return Body(std::move(impl));
 }
 

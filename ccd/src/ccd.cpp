@@ -260,10 +260,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
       continue;
     }
     // Third level: the exact distance with its certified lower bound.
-    if (!(margin < 0.25 * delta))
-      throw Error(ErrorCode::InvalidArgument,
-                  "CCD tolerance " + std::to_string(delta) + " is too small for this scene: the distance margin at "
-                  "these coordinates is " + std::to_string(margin) + " (the tolerance must exceed 4 × the margin)");
+    if (!(margin < 0.25 * delta)) throw detail::toleranceTooSmall("CCD", delta, margin);
     const Separation s = impl.distance(qa, qb, t == 0.0, &closest_triangles);
     ++r.distance_calls;
     if (s.upper <= delta) {

@@ -108,6 +108,14 @@ Separation fromFcl(const fcl::DistanceResult<double>& result, const Pose& qa, co
 
 }  // namespace
 
+Error toleranceTooSmall(const char* who, double delta, double margin) {
+  return Error(ErrorCode::InvalidArgument,
+               std::string(who) + " tolerance " + formatNumber(delta) +
+                   " is too small for this scene: the distance margin (floating-point rounding at these coordinates) is " +
+                   formatNumber(margin) + ", and the tolerance (`tolerance` of a scene file, --tolerance) must exceed 4 × "
+                   "the margin = " + formatNumber(4 * margin));
+}
+
 double pointToBody(const Body::Impl& body, const Pose& q, const Vec3& point) {
   const Vec3 x = q.inverse() * point;
   switch (body.kind) {

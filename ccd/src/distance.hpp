@@ -3,6 +3,7 @@
 // Built once per pair: the constructor chooses the path by the two shapes.
 #include <cdist/ccd/body.hpp>
 #include <cdist/ccd/ccd.hpp>
+#include <cdist/error.hpp>
 
 namespace cdist::ccd::detail {
 
@@ -27,6 +28,10 @@ double pointToBody(const Body::Impl& body, const Pose& q, const Vec3& point);
 struct DistanceHint {
   int triangle_a = -1, triangle_b = -1;
 };
+
+/// The error for a tolerance δ that the rounding margin of a scene does not leave room for
+/// (δ must exceed 4 × margin): `who` is "CCD" or "robot CCD".
+Error toleranceTooSmall(const char* who, double delta, double margin);
 
 class PairDistance {
  public:

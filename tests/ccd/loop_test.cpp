@@ -201,11 +201,19 @@ TEST(Loop, RejectsBadOptions) {
   EXPECT_THROW(checker.query(Motion(), Motion(), options(BoundKind::Displacement, 0.0)), Error);
   EXPECT_THROW(checker.query(Motion(), Motion(), options(BoundKind::Displacement, std::nan(""))), Error);
   EXPECT_THROW(checker.query(Motion(), Motion(), options(BoundKind::Displacement, 1e-4, 0)), Error);
-  // A tolerance below the floating-point margin at these coordinates cannot be honoured.
-  EXPECT_THROW(checker.query(Motion::linearAngular(at(1e9, 0, 0), Vec3(1e9, 0, 0), Vec3(3, 0, 0), Vec3::Zero()),
-                             Motion::stationary(at(1e9 + 3, 0, 0)),
-                             options(BoundKind::Displacement, 1e-3)),
-               Error);
+  // A tolerance below the floating-point margin at these coordinates cannot be honoured; the
+  // message gives the numbers readably and says which setting to change.
+  try {
+    checker.query(Motion::linearAngular(at(1e9, 0, 0), Vec3(1e9, 0, 0), Vec3(3, 0, 0), Vec3::Zero()),
+                  Motion::stationary(at(1e9 + 3, 0, 0)), options(BoundKind::Displacement, 1e-3));
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(e.code(), ErrorCode::InvalidArgument);
+    EXPECT_NE(what.find("CCD tolerance 0.001 is too small"), std::string::npos) << what;
+    EXPECT_NE(what.find("--tolerance"), std::string::npos) << what;
+    EXPECT_EQ(what.find("0.000"), std::string::npos) << what;  // not std::to_string's fixed six decimals
+  }
 }
 
 // Checks a result against dense sampling of FCL's distance: no sampled contact before the
