@@ -9,12 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -23,6 +20,8 @@
 #include "command.hpp"
 #include "package_options.hpp"
 #include "output_file.hpp"
+#include "pose_csv.hpp"
+#include "quote.hpp"
 
 namespace cdist::cli {
 namespace {
@@ -39,27 +38,28 @@ struct CcdRobotOptions {
   bool ignore_limits = false;
 };
 
-// "a,b,c" → numbers; every field must be a finite number.
+// "a,b,c" → numbers, each read as the CSV reader reads a field (parseNumber: docs/cli.md), so
+// that a number means the same on the command line as in a file; every one must be finite.
 std::vector<double> parseJointVector(const std::string& text, const std::string& option) {
+  if (trimField(text).empty() || text.back() == ',')
+    throw Error(ErrorCode::InvalidArgument, option + ": expected comma-separated joint values, got " + quoted(text));
   std::vector<double> q;
-  std::stringstream fields(text);
-  std::string field;
-  int index = 0;
-  while (std::getline(fields, field, ',')) {
-    ++index;
-    const auto first = field.find_first_not_of(" \t"), last = field.find_last_not_of(" \t");
-    const std::string f = first == std::string::npos ? "" : field.substr(first, last - first + 1);
-    char* end = nullptr;
-    errno = 0;
-    const double v = std::strtod(f.c_str(), &end);
-    if (f.empty() || end != f.c_str() + f.size())
-      throw Error(ErrorCode::InvalidArgument, option + ": value " + std::to_string(index) + " '" + f + "' is not a number");
-    if (!std::isfinite(v) || errno == ERANGE)
-      throw Error(ErrorCode::NonFiniteValue, option + ": value " + std::to_string(index) + " '" + f + "' is not finite");
+  std::size_t start = 0;
+  for (std::size_t index = 1;; ++index) {
+    const std::size_t comma = text.find(',', start);
+    const std::string field = trimField(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    double v = 0.0;
+    const NumberField kind = parseNumber(field, v);
+    if (kind == NumberField::NotANumber)
+      throw Error(ErrorCode::InvalidArgument,
+                  option + ": value " + std::to_string(index) + " " + quoted(field) + " is not a number");
+    if (kind == NumberField::NonFinite)
+      throw Error(ErrorCode::NonFiniteValue,
+                  option + ": value " + std::to_string(index) + " " + quoted(field) + " is NaN or infinite");
     q.push_back(v);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
   }
-  if (q.empty() || (!text.empty() && text.back() == ','))
-    throw Error(ErrorCode::InvalidArgument, option + ": expected comma-separated joint values, got '" + text + "'");
   return q;
 }
 
@@ -69,7 +69,7 @@ std::vector<std::pair<std::string, std::string>> parsePairs(const std::vector<st
   for (const auto& p : items) {
     const auto comma = p.find(',');
     if (comma == std::string::npos || comma == 0 || comma + 1 == p.size() || p.find(',', comma + 1) != std::string::npos)
-      throw Error(ErrorCode::InvalidArgument, option + " '" + p + "': expected LINK_A,LINK_B");
+      throw Error(ErrorCode::InvalidArgument, option + " " + quoted(p) + ": expected LINK_A,LINK_B");
     out.emplace_back(p.substr(0, comma), p.substr(comma + 1));
   }
   return out;
@@ -83,7 +83,7 @@ int runCcdRobot(const CcdRobotOptions& cli) {
   else if (cli.bound == "trajectory")
     options.bound = robot::BoundForm::Trajectory;
   else
-    throw Error(ErrorCode::InvalidArgument, "unknown --bound '" + cli.bound + "' (expected displacement or trajectory)");
+    throw Error(ErrorCode::InvalidArgument, "unknown --bound " + quoted(cli.bound) + " (expected displacement or trajectory)");
   if (cli.tolerance && !(std::isfinite(*cli.tolerance) && *cli.tolerance > 0))
     throw Error(ErrorCode::InvalidArgument, "--tolerance must be a positive number");
   if (cli.max_iterations && (*cli.max_iterations < 1 || *cli.max_iterations > 2147483647LL))
@@ -97,6 +97,7 @@ int runCcdRobot(const CcdRobotOptions& cli) {
   if (!self.enabled && (!self.skip.empty() || !self.check.empty() || !cli.srdf.empty()))
     throw Error(ErrorCode::InvalidArgument, "--skip-pair, --check-pair and --srdf need --self-collision");
   options.check_limits = !cli.ignore_limits;
+  checkOutput(cli.output, {{"--urdf", cli.urdf}, {"--env", cli.env}, {"--srdf", cli.srdf}});
 
   robot::RobotModel model = robot::loadUrdf(cli.urdf, urdfPackageOptions(cli.packages));
   if (!cli.srdf.empty()) ccd::applySrdf(self, robot::loadSrdf(cli.srdf, model), model);

@@ -19,6 +19,7 @@
 #include "command.hpp"
 #include "demo_model.hpp"
 #include "demo_section.hpp"
+#include "model_file.hpp"
 #include "timing.hpp"
 
 namespace cdist::cli {
@@ -218,7 +219,7 @@ int runDemo(const DemoOptions& options) {
     throw Error(ErrorCode::InvalidArgument, "--pairs must be between 1 and 10000000");
   const Mesh mesh = options.mesh.empty() ? trefoilKnotTube() : loadMesh(options.mesh);
   const std::string name = options.mesh.empty() ? "embedded trefoil knot tube" : options.mesh;
-  const RigidModel model(mesh);
+  const RigidModel model = rigidModelOf(mesh, name);
 
   std::cout << "cdist demo: DISP, the distance in configuration space of the C-DIST paper\n\n"
             << strf("Model: %s, %zu vertices, %zu triangles, convex hull %zu vertices, size %.4g\n", name.c_str(),

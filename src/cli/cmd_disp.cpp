@@ -7,13 +7,13 @@
 
 #include <cmath>
 #include <iomanip>
-#include <iostream>
 #include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "command.hpp"
+#include "model_file.hpp"
 #include "output_file.hpp"
 #include "pose_csv.hpp"
 #include "timing.hpp"
@@ -43,11 +43,12 @@ std::string formatResults(const RigidModel& model, const std::vector<DispResult>
 
 int runDisp(const DispOptions& options) {
   const DispMethod method = parseDispMethod(options.method);  // fail before any work
+  checkOutput(options.output, {{"--mesh", options.mesh}, {"--poses", options.poses}});
   const Mesh mesh = loadMesh(options.mesh);
   const std::vector<PosePair> pairs = readPosePairs(options.poses);
 
   const double t0 = monotonicSeconds();
-  const RigidModel model(mesh);
+  const RigidModel model = rigidModelOf(mesh, options.mesh);
   const double preprocess_s = monotonicSeconds() - t0;
 
   std::vector<DispResult> results(pairs.size());
@@ -84,7 +85,7 @@ int runDisp(const DispOptions& options) {
 
   // Everything is computed: only now write, so a failure above leaves no output at all.
   writeResult(options.output, formatResults(model, results));
-  if (options.timing) std::cerr << timing.dump() << std::endl;
+  if (options.timing) printTimingLine(timing.dump());
   return kExitOk;
 }
 

@@ -8,17 +8,20 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "command.hpp"
 #include "package_options.hpp"
 #include "output_file.hpp"
 #include "pose_csv.hpp"
+#include "quote.hpp"
 #include "timing.hpp"
 
 namespace cdist::cli {
@@ -46,13 +49,13 @@ robot::CullOptions cullOptions(const RobotOptions& options) {
     if (options.cull_order == toString(o)) c.order = o;
   if (options.cull_order != toString(c.order))
     throw Error(ErrorCode::InvalidArgument,
-                "unknown --cull-order '" + options.cull_order + "' (expected by_bound, far_first or base_first)");
+                "unknown --cull-order " + quoted(options.cull_order) + " (expected by_bound, far_first or base_first)");
   bool known = false;
   for (auto b : {CullBound::SphereBox, CullBound::Box, CullBound::Sphere})
     if (options.cull_bound == toString(b)) c.bound = b, known = true;
   if (!known)
     throw Error(ErrorCode::InvalidArgument,
-                "unknown --cull-bound '" + options.cull_bound + "' (expected sphere_box, box or sphere)");
+                "unknown --cull-bound " + quoted(options.cull_bound) + " (expected sphere_box, box or sphere)");
   return c;
 }
 
@@ -67,8 +70,17 @@ int runJoints(const RobotOptions& options) {
 int runDispRobot(const RobotOptions& options) {
   const RobotDispMethod method = robot::parseRobotDispMethod(options.method);  // fail before any work
   const robot::CullOptions cull = cullOptions(options);
+  checkOutput(options.output, {{"--urdf", options.urdf}, {"--joints", options.joints}});
   const double t0 = monotonicSeconds();
-  const RobotDisp robot(robot::loadUrdf(options.urdf, urdfPackageOptions(options.packages)));
+  const RobotDisp robot = [&] {
+    robot::RobotModel model = robot::loadUrdf(options.urdf, urdfPackageOptions(options.packages));
+    // The rigid models of the links name a vertex beyond 1e150, not the file.
+    try {
+      return RobotDisp(std::move(model));
+    } catch (const Error& e) {
+      throw Error(e.code(), options.urdf + ": " + e.what());
+    }
+  }();
   const double preprocess_s = monotonicSeconds() - t0;
   const std::size_t n = robot.model().jointVectorSize();
   const std::vector<CsvRow> rows =
@@ -89,6 +101,12 @@ int runDispRobot(const RobotOptions& options) {
   for (std::size_t i = 0; i < rows.size(); ++i) {
     results[i] = robot.disp(rows[i].values.data(), rows[i].values.data() + n, ws, method, cull);
     evaluated += results[i].links_evaluated;
+    // As for `cdist disp`: DISP is computed from squared lengths, which overflow for link
+    // coordinates or joint translations beyond about 1e154. An "inf" row is no result.
+    if (!std::isfinite(results[i].disp))
+      throw Error(ErrorCode::NonFiniteValue,
+                  options.joints + ":" + std::to_string(rows[i].line) +
+                      ": DISP overflows in double precision (link coordinates or translations beyond about 1e154)");
   }
   std::ostringstream out;
   out << std::setprecision(17) << "disp,link\n";
@@ -123,7 +141,7 @@ int runDispRobot(const RobotOptions& options) {
     timing["repeats"] = t.repeats;
   }
   writeResult(options.output, out.str());
-  if (options.timing) std::cerr << timing.dump() << std::endl;
+  if (options.timing) printTimingLine(timing.dump());
   return kExitOk;
 }
 

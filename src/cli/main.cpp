@@ -5,6 +5,7 @@
 #include <string>
 
 #include "command.hpp"
+#include "quote.hpp"
 
 namespace cdist::cli {
 std::vector<Command>& commands() {
@@ -20,7 +21,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(0, 1);
   // Every usage error is one line, like every other error (FORMATS.md).
   app.failure_message([](const CLI::App*, const CLI::Error& e) {
-    return std::string("cdist: error: ") + e.what() + " (see --help)\n";
+    return "cdist: error: " + cdist::cli::escapeControl(e.what()) + " (see --help)\n";
   });
   std::vector<cdist::cli::Subcommand> subcommands;
   for (auto& command : cdist::cli::commands()) subcommands.push_back(command.setup(app));
@@ -39,10 +40,11 @@ int main(int argc, char** argv) {
     for (auto& sub : subcommands)
       if (sub.app->parsed()) return sub.run();
   } catch (const cdist::Error& e) {
-    std::cerr << "cdist: error: " << e.what() << "\n";
+    // One line whatever the message quotes (a file's bytes, an option's newline).
+    std::cerr << "cdist: error: " << cdist::cli::escapeControl(e.what()) << "\n";
     return cdist::cli::kExitBadInput;
   } catch (const std::exception& e) {
-    std::cerr << "cdist: error: " << e.what() << "\n";
+    std::cerr << "cdist: error: " << cdist::cli::escapeControl(e.what()) << "\n";
     return 1;
   }
   std::cerr << "cdist: error: a subcommand is required (see --help)\n";

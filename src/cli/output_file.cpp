@@ -64,15 +64,19 @@ int descriptorOf(const std::string& path) {
   return -1;
 }
 
-}  // namespace
+// What an --output path names once symbolic links are followed.
+struct OutputTarget {
+  int descriptor = -1;          // >= 0: /dev/stdout, /dev/fd/N, ...: write to this descriptor
+  std::filesystem::path file;   // otherwise: the file to write or replace
+  bool exists = false;          // `file` exists (then `status` is its stat)
+  struct stat status {};
+};
 
-void writeResult(const std::string& path, const std::string& text) {
-  if (path.empty()) {
-    std::cout << text;
-    std::cout.flush();
-    if (!std::cout) throw Error(ErrorCode::UnreadableFile, "cannot write the result to stdout");
-    return;
-  }
+// Follows `path` to what it names, and refuses what the write would get wrong: a directory,
+// a loop of symbolic links (which the rename would replace by a regular file), and an
+// existing regular file that the user may not write (rename only needs the folder's
+// permission, and would replace a write-protected file, which cp or `>` refuse).
+OutputTarget resolveOutput(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw Error(ErrorCode::InvalidArgument, path + ": is a directory; give a file name for --output");
@@ -81,21 +85,60 @@ void writeResult(const std::string& path, const std::string& text) {
   // A path naming one of this process's descriptors (/dev/stdout, /proc/self/fd/1, ...) is
   // written to that descriptor: its "file" may be a regular file that the shell opened, and
   // must not be replaced.
+  constexpr int kMaxLinks = 40;  // Linux's MAXSYMLINKS
+  OutputTarget out;
   std::filesystem::path target(path);
-  for (int hop = 0; hop < 40; ++hop) {
-    const int descriptor = descriptorOf(target.string());
-    if (descriptor >= 0) {
-      if (!writeAll(descriptor, text))
-        throw Error(ErrorCode::UnreadableFile, path + ": cannot write the output: " + std::strerror(errno));
-      return;
-    }
+  for (int hop = 0;; ++hop) {
+    out.descriptor = descriptorOf(target.string());
+    if (out.descriptor >= 0) return out;
     if (!std::filesystem::is_symlink(std::filesystem::symlink_status(target, ec))) break;
+    if (hop == kMaxLinks)
+      throw Error(ErrorCode::InvalidArgument, path + ": cannot write the output file: " + std::strerror(ELOOP) +
+                                                  " (a loop of symbolic links?)");
     const std::filesystem::path link = std::filesystem::read_symlink(target, ec);
-    if (ec) break;
+    if (ec)
+      throw Error(ErrorCode::FileNotFound, path + ": cannot follow the symbolic link " + target.string() + ": " +
+                                               ec.message());
     target = link.is_absolute() ? link : target.parent_path() / link;
   }
-  struct stat existing {};
-  const bool exists = ::stat(target.c_str(), &existing) == 0;
+  out.file = target;
+  out.exists = ::stat(target.c_str(), &out.status) == 0;
+  if (out.exists && S_ISREG(out.status.st_mode) && ::faccessat(AT_FDCWD, target.c_str(), W_OK, AT_EACCESS) != 0)
+    throw Error(ErrorCode::FileNotFound, path + ": cannot replace the output file: " + std::strerror(errno));
+  return out;
+}
+
+}  // namespace
+
+void checkOutput(const std::string& path, const std::vector<InputFile>& inputs) {
+  if (path.empty()) return;
+  const OutputTarget out = resolveOutput(path);
+  // Only a regular file is replaced; a device, FIFO or descriptor is written into.
+  if (out.descriptor >= 0 || !out.exists || !S_ISREG(out.status.st_mode)) return;
+  for (const InputFile& input : inputs) {
+    std::error_code ec;
+    if (!input.path.empty() && std::filesystem::equivalent(out.file, input.path, ec))
+      throw Error(ErrorCode::InvalidArgument, path + ": --output names the same file as " + input.option + " " +
+                                                  input.path + " (refusing to replace an input file)");
+  }
+}
+
+void writeResult(const std::string& path, const std::string& text) {
+  if (path.empty()) {
+    std::cout << text;
+    std::cout.flush();
+    if (!std::cout) throw Error(ErrorCode::UnreadableFile, "cannot write the result to stdout");
+    return;
+  }
+  const OutputTarget out = resolveOutput(path);
+  if (out.descriptor >= 0) {
+    if (!writeAll(out.descriptor, text))
+      throw Error(ErrorCode::UnreadableFile, path + ": cannot write the output: " + std::strerror(errno));
+    return;
+  }
+  const std::filesystem::path& target = out.file;
+  const bool exists = out.exists;
+  const struct stat& existing = out.status;
   if (exists && !S_ISREG(existing.st_mode)) {
     writeIntoSpecialFile(path, target.string(), text);
     return;

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "quote.hpp"
+
 namespace cdist::cli {
 
 /// UrdfOptions whose package map holds every NAME=DIR.
@@ -16,7 +18,7 @@ inline robot::UrdfOptions urdfPackageOptions(const std::vector<std::string>& pac
   for (const auto& p : packages) {
     const auto eq = p.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == p.size())
-      throw Error(ErrorCode::InvalidArgument, "--package '" + p + "': expected NAME=DIR");
+      throw Error(ErrorCode::InvalidArgument, "--package " + quoted(p) + ": expected NAME=DIR");
     u.packages[p.substr(0, eq)] = p.substr(eq + 1);
   }
   return u;

@@ -6,60 +6,18 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+
+#include "quote.hpp"
 
 namespace cdist::cli {
 namespace {
 
 bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
-std::string trim(const std::string& s) {
-  std::size_t b = 0, e = s.size();
-  while (b < e && isSpace(s[b])) ++b;
-  while (e > b && isSpace(s[e - 1])) --e;
-  return s.substr(b, e - b);
-}
-
 std::string location(const std::string& path, std::size_t line) { return path + ":" + std::to_string(line) + ": "; }
-
-// Parses one field as a whole number in the C locale (std::from_chars ignores the locale).
-bool parseDouble(const std::string& field, double& value) {
-  const char* begin = field.data();
-  const char* end = begin + field.size();
-  if (begin != end && *begin == '+') ++begin;  // from_chars does not accept a leading '+'
-  if (begin == end || *begin == '+' || (*begin == '-' && field[0] == '+')) return false;  // "+-1", "++1"
-  const auto [ptr, ec] = std::from_chars(begin, end, value);
-  // ERANGE leaves `value` unset: strtod gives what IEEE rounding does, ±HUGE_VAL for a number
-  // too large (1e999, reported as not finite below) and 0 for one too small (1e-400).
-  if (ec == std::errc::result_out_of_range) {
-    if (ptr != end) return false;
-    value = std::strtod(std::string(begin, end).c_str(), nullptr);
-    return true;
-  }
-  return ec == std::errc() && ptr == end;
-}
-
-// A field as quoted in a message: at most 40 characters, control bytes as \xNN.
-std::string quoted(const std::string& field) {
-  constexpr std::size_t kMax = 40;
-  std::string out = "'";
-  for (std::size_t i = 0; i < std::min(field.size(), kMax); ++i) {
-    const auto c = static_cast<unsigned char>(field[i]);
-    if (c < 0x20 || c == 0x7f) {
-      char hex[8];
-      std::snprintf(hex, sizeof hex, "\\x%02x", c);
-      out += hex;
-    } else {
-      out += field[i];
-    }
-  }
-  if (field.size() > kMax) out += "...' (" + std::to_string(field.size()) + " characters)";
-  else out += "'";
-  return out;
-}
 
 // The pose of v[0..6]. makePose normalises the quaternion by its Euclidean norm, which
 // overflows for components of about 1e154 and more (the rotation would silently become the
@@ -77,6 +35,29 @@ Pose poseOf(const double* v) {
 
 }  // namespace
 
+std::string trimField(const std::string& s) {
+  std::size_t b = 0, e = s.size();
+  while (b < e && isSpace(s[b])) ++b;
+  while (e > b && isSpace(s[e - 1])) --e;
+  return s.substr(b, e - b);
+}
+
+NumberField parseNumber(const std::string& field, double& value) {
+  // std::from_chars reads the C locale's decimal numbers whatever the global locale, and no
+  // hexadecimal ("0x1") unlike strtod; "inf", "nan" and "nan(...)" are read and then reported
+  // as not finite.
+  const char* begin = field.data();
+  const char* end = begin + field.size();
+  if (begin != end && *begin == '+') ++begin;  // from_chars does not accept a leading '+'
+  if (begin == end || *begin == '+' || (*begin == '-' && field[0] == '+')) return NumberField::NotANumber;  // "+-1", "++1"
+  const auto [ptr, ec] = std::from_chars(begin, end, value);
+  if (ptr != end || (ec != std::errc() && ec != std::errc::result_out_of_range)) return NumberField::NotANumber;
+  // ERANGE leaves `value` unset: strtod gives what IEEE rounding does, ±HUGE_VAL for a number
+  // too large (1e999: not finite) and 0 or a subnormal for one too small (1e-400, 1e-320).
+  if (ec == std::errc::result_out_of_range) value = std::strtod(std::string(begin, end).c_str(), nullptr);
+  return std::isfinite(value) ? NumberField::Number : NumberField::NonFinite;
+}
+
 std::vector<CsvRow> readNumericCsv(const std::string& path, std::size_t fields, const std::string& what) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
@@ -88,7 +69,7 @@ std::vector<CsvRow> readNumericCsv(const std::string& path, std::size_t fields, 
   std::string raw;
   for (std::size_t line = 1; std::getline(in, raw); ++line) {
     if (line == 1 && raw.rfind("\xEF\xBB\xBF", 0) == 0) raw.erase(0, 3);  // UTF-8 byte-order mark
-    const std::string text = trim(raw);
+    const std::string text = trimField(raw);
     if (text.empty() || text[0] == '#') continue;
     if (text.find('\r') != std::string::npos)
       throw Error(ErrorCode::UnreadableFile, location(path, line) +
@@ -100,13 +81,15 @@ std::vector<CsvRow> readNumericCsv(const std::string& path, std::size_t fields, 
     std::size_t start = 0;
     while (true) {
       const std::size_t comma = text.find(',', start);
-      const std::string field = trim(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+      const std::string field =
+          trimField(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
       double value = 0.0;
       const std::size_t index = row.values.size() + 1;
-      if (!parseDouble(field, value))
+      const NumberField kind = parseNumber(field, value);
+      if (kind == NumberField::NotANumber)
         throw Error(ErrorCode::UnreadableFile, location(path, line) + "field " + std::to_string(index) + " (" + quoted(field) +
                                                    ") is not a number");
-      if (!std::isfinite(value))
+      if (kind == NumberField::NonFinite)
         throw Error(ErrorCode::NonFiniteValue, location(path, line) + "field " + std::to_string(index) + " (" +
                                                    quoted(field) + ") is NaN or infinite");
       row.values.push_back(value);

@@ -12,13 +12,34 @@
 
 namespace cdist::cli {
 
+/// What a field reads as (parseNumber).
+enum class NumberField {
+  Number,      ///< a finite double
+  NotANumber,  ///< not a decimal number as a whole (e.g. "abc", "1 2", "0x1", "", "+-1")
+  NonFinite,   ///< a number, but NaN or infinite ("nan", "inf", "1e999")
+};
+
+/// Reads one number, the way every number of the CLI is read (docs/cli.md): a decimal
+/// floating-point number in the C locale (an optional sign, digits, an optional fraction and
+/// exponent; no hexadecimal), the whole field, rounded to the nearest double as IEEE does —
+/// a number below the double range (1e-400) is 0, a subnormal one (1e-320) is itself, one
+/// above it (1e999) is infinite. Used by the CSV reader and for the joint vectors of
+/// `--from`/`--to`, so that a number means the same thing everywhere.
+/// @param[in]  field  the text, already trimmed (trimField)
+/// @param[out] value  the number, when the result is not NotANumber
+NumberField parseNumber(const std::string& field, double& value);
+
+/// `s` without the spaces, tabs, carriage returns, vertical tabs and form feeds around it.
+std::string trimField(const std::string& s);
+
 /// One data line of a numeric CSV file.
 struct CsvRow {
   std::size_t line = 0;         ///< 1-based line number in the file
   std::vector<double> values;   ///< the numbers, all finite
 };
 
-/// Reads a numeric CSV file whose every data line holds exactly `fields` numbers.
+/// Reads a numeric CSV file whose every data line holds exactly `fields` numbers (each field
+/// trimmed, then read by parseNumber).
 /// @param[in] path    the file
 /// @param[in] fields  the required number of comma-separated numbers per line
 /// @param[in] what    what one line holds, for error messages (e.g. "a pose pair")

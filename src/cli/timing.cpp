@@ -1,12 +1,20 @@
 // Repeated-batch timing for --timing and the demo.
 #include "timing.hpp"
 
+#include <cdist/error.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iostream>
 #include <vector>
 
 namespace cdist::cli {
+
+void printTimingLine(const std::string& json) {
+  std::cerr << json << std::endl;
+  if (!std::cerr) throw Error(ErrorCode::UnreadableFile, "cannot write the --timing line to stderr");
+}
 
 double monotonicSeconds() {
   using Clock = std::chrono::steady_clock;

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <string>
 
 namespace cdist::cli {
 
@@ -24,6 +25,11 @@ struct BatchTiming {
 /// @param[in] queries  queries per run of the batch, ≥ 1
 BatchTiming timeBatch(const std::function<double()>& batch, std::size_t queries, double min_seconds = 0.2,
                       std::size_t min_repeats = 5);
+
+/// Prints the one JSON line of `--timing` (`json` and a newline) to stderr.
+/// @throws Error UnreadableFile when it cannot be written (e.g. stderr is /dev/full): the
+///         command then fails (exit 2) although its results were written.
+void printTimingLine(const std::string& json);
 
 /// Seconds elapsed on a monotonic clock since some fixed point (for measuring intervals).
 double monotonicSeconds();

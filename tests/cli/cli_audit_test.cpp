@@ -154,5 +154,142 @@ TEST_F(AuditCli, UsageErrorsAreOneLineNamingTheProblem) {
   EXPECT_NE(none.err.find("cdist: error: a subcommand is required"), std::string::npos) << none.err;
 }
 
+TEST_F(AuditCli, OutputNamingAnInputIsRefused) {
+  // Before: exit 0, and the poses file (or the mesh) was replaced by the result CSV.
+  const std::string pairs = "0,0,0,1,0,0,0,1,2,2,1,0,0,0\n";
+  writeFile(dir / "p.csv", pairs);
+  std::filesystem::create_symlink("p.csv", dir / "link.csv");
+  std::filesystem::create_hard_link(dir / "p.csv", dir / "hard.csv");
+  for (const auto& [output, option] : std::vector<std::pair<std::string, std::string>>{
+           {"p.csv", "--poses p.csv"}, {"link.csv", "--poses p.csv"}, {"hard.csv", "--poses p.csv"},
+           {"tet.obj", "--mesh tet.obj"}}) {
+    SCOPED_TRACE(output);
+    expectOneError(run({"disp", "--mesh", "tet.obj", "--poses", "p.csv", "--output", output}),
+                   {output + ": --output names the same file as " + option});
+  }
+  EXPECT_EQ(readFile(dir / "p.csv"), pairs);
+  EXPECT_EQ(readFile(dir / "tet.obj").substr(0, 8), "v 0 0 0\n");
+  EXPECT_TRUE(std::filesystem::is_symlink(dir / "link.csv"));
+}
+
+TEST_F(AuditCli, OutputThroughALoopOfSymlinksIsAnError) {
+  // Before: exit 0, and l1 was replaced by a regular file (the loop was given up after 40 hops).
+  std::filesystem::create_symlink("l2", dir / "l1");
+  std::filesystem::create_symlink("l1", dir / "l2");
+  expectOneError(disp("0,0,0,1,0,0,0,1,2,2,1,0,0,0\n", {"--output", "l1"}), {"l1: ", "symbolic links"});
+  EXPECT_TRUE(std::filesystem::is_symlink(dir / "l1"));
+  EXPECT_EQ(files(), (std::set<std::string>{"tet.obj", "p.csv", "l1", "l2"}));
+}
+
+TEST_F(AuditCli, TimingLineThatCannotBeWrittenIsAnError) {
+  // Before: exit 0 although the --timing line was lost.
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  writeFile(dir / "p.csv", "0,0,0,1,0,0,0,1,2,2,1,0,0,0\n");
+  const int status = std::system(("cd " + shellQuote(dir.string()) + " && " + shellQuote(binary()) +
+                                  " disp --mesh tet.obj --poses p.csv --timing --output o.csv 2>/dev/full")
+                                     .c_str());
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2);
+  EXPECT_EQ(readFile(dir / "o.csv"), disp("0,0,0,1,0,0,0,1,2,2,1,0,0,0\n").out);  // the results are complete
+}
+
+TEST_F(AuditCli, ModelRangeErrorsNameTheMeshFile) {
+  // Before: "rigid model: vertex 1 has a coordinate beyond 1e150 ..." without the file.
+  writeFile(dir / "far.off", "OFF\n2 0 0\n0 0 0\n1e200 0 0\n");
+  writeFile(dir / "p.csv", "0,0,0,1,0,0,0,1,2,2,1,0,0,0\n");
+  expectOneError(run({"disp", "--mesh", "far.off", "--poses", "p.csv"}), {"far.off: ", "vertex 1", "beyond 1e150"});
+  expectOneError(run({"demo", "--mesh", "far.off", "--min-time", "0", "--pairs", "1"}),
+                 {"far.off: ", "vertex 1", "beyond 1e150"});
+}
+
+// ---- the robot subcommands, when the build has them ----
+
+// A continuous joint, then a fixed joint 1e200 away from a box: DISP overflows (R08).
+const char* kHugeChainUrdf = R"(<robot name="r"><link name="base"/><link name="L1"/>
+<link name="L2"><collision><geometry><box size="0.2 0.2 0.2"/></geometry></collision></link>
+<joint name="j" type="continuous"><parent link="base"/><child link="L1"/><axis xyz="0 0 1"/></joint>
+<joint name="k" type="fixed"><parent link="L1"/><child link="L2"/><origin xyz="1e200 0 0"/></joint></robot>
+)";
+
+// Two revolute joints (limits ±2) and a post in their sweep.
+const char* kArmUrdf = R"(<robot name="arm">
+  <link name="base"><collision><origin xyz="0 0 0.05"/><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link>
+  <link name="upper"><collision><origin xyz="0.25 0 0"/><geometry><box size="0.5 0.05 0.05"/></geometry></collision></link>
+  <link name="fore"><collision><origin xyz="0.25 0 0"/><geometry><box size="0.5 0.05 0.05"/></geometry></collision></link>
+  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/><origin xyz="0 0 0.1"/>
+    <axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/><origin xyz="0.5 0 0"/>
+    <axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+</robot>
+)";
+const char* kPostEnv = R"({"b": {"box": [0.1, 0.1, 0.4], "pose": [0.55, 0.55, 0.1, 1, 0, 0, 0]}})";
+
+class RobotAuditCli : public AuditCli {
+ protected:
+  void SetUp() override {
+    AuditCli::SetUp();
+    if (HasFatalFailure()) return;
+    writeFile(dir / "arm.urdf", kArmUrdf);
+    writeFile(dir / "env.json", kPostEnv);
+  }
+  // Whether the executable was built with `subcommand` (the robot layers are optional).
+  bool has(const std::string& subcommand) { return run({subcommand, "--help"}).exit_code == 0; }
+  CliRun ccdRobot(const std::string& from, const std::string& to, std::vector<std::string> extra = {}) {
+    std::vector<std::string> args{"ccd-robot", "--urdf", "arm.urdf", "--env", "env.json", "--from", from, "--to", to};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run(args);
+  }
+};
+
+TEST_F(RobotAuditCli, DispRobotOverflowIsAnErrorNotInf) {
+  // Before: "inf,L2" and exit 0 (the true DISP is 2e200 sin(0.5)).
+  if (!has("disp-robot")) GTEST_SKIP() << "built without the robot layer";
+  writeFile(dir / "huge.urdf", kHugeChainUrdf);
+  writeFile(dir / "j.csv", "# q0, q1\n0,1\n");
+  expectOneError(run({"disp-robot", "--urdf", "huge.urdf", "--joints", "j.csv", "--output", "o.csv"}),
+                 {"j.csv:2: ", "overflows"});
+  EXPECT_FALSE(std::filesystem::exists(dir / "o.csv"));
+}
+
+TEST_F(RobotAuditCli, DispRobotOutputNamingAnInputIsRefused) {
+  if (!has("disp-robot")) GTEST_SKIP() << "built without the robot layer";
+  writeFile(dir / "j.csv", "0,0,1,0\n");
+  for (const auto& [output, option] :
+       std::vector<std::pair<std::string, std::string>>{{"j.csv", "--joints j.csv"}, {"arm.urdf", "--urdf arm.urdf"}})
+    expectOneError(run({"disp-robot", "--urdf", "arm.urdf", "--joints", "j.csv", "--output", output}),
+                   {output + ": --output names the same file as " + option});
+  EXPECT_EQ(readFile(dir / "j.csv"), "0,0,1,0\n");
+  EXPECT_EQ(readFile(dir / "arm.urdf"), kArmUrdf);
+}
+
+TEST_F(RobotAuditCli, JointVectorNumbersReadAsInTheCsv) {
+  // Before: --from/--to rejected 1e-320 and 1e-400 as "not finite" and took 0x1 as 1, the
+  // CSV of disp-robot the opposite; a newline in the value went raw into the message.
+  if (!has("ccd-robot")) GTEST_SKIP() << "built without the robot CCD layer";
+  for (const std::string small : {"1e-320", "1e-400", "-4.9e-324"}) {
+    SCOPED_TRACE(small);
+    const CliRun r = ccdRobot(small + ",0", "0," + small);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("\"status\":\"free\""), std::string::npos) << r.out;
+  }
+  expectOneError(ccdRobot("0x1,0", "0,0"), {"--from: value 1 '0x1' is not a number"});
+  expectOneError(ccdRobot("0,0", "0, 1e999"), {"--to: value 2 '1e999' is NaN or infinite"});
+  expectOneError(ccdRobot("0,0", "0,0\n"), {"--to: value 2 '0\\n' is not a number"});
+  expectOneError(ccdRobot("0,\x1b[31m", "0,0"), {"--from: value 2 '\\x1b[31m' is not a number"});
+  if (!has("disp-robot")) return;
+  writeFile(dir / "j.csv", "1e-320,0,1e-400,0\n");
+  EXPECT_EQ(run({"disp-robot", "--urdf", "arm.urdf", "--joints", "j.csv"}).exit_code, 0);
+  writeFile(dir / "j.csv", "0x1,0,0,0\n");
+  expectOneError(run({"disp-robot", "--urdf", "arm.urdf", "--joints", "j.csv"}), {"j.csv:1: field 1 ('0x1') is not a number"});
+}
+
+TEST_F(RobotAuditCli, CcdRobotOutputNamingAnInputIsRefused) {
+  if (!has("ccd-robot")) GTEST_SKIP() << "built without the robot CCD layer";
+  for (const auto& [output, option] : std::vector<std::pair<std::string, std::string>>{
+           {"env.json", "--env env.json"}, {"arm.urdf", "--urdf arm.urdf"}})
+    expectOneError(ccdRobot("0,0", "1,0", {"--output", output}), {output + ": --output names the same file as " + option});
+  EXPECT_EQ(readFile(dir / "env.json"), kPostEnv);
+  EXPECT_EQ(readFile(dir / "arm.urdf"), kArmUrdf);
+}
+
 }  // namespace
 }  // namespace cdist::testing

@@ -7,6 +7,9 @@
 #include "../../src/cli/pose_csv.hpp"
 #include "cli_run.hpp"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 namespace cdist::testing {
 namespace {
 
@@ -75,6 +78,49 @@ TEST_F(CsvTest, GenericRowsKeepLineNumbers) {
   EXPECT_EQ(rows[0].line, 2u);
   EXPECT_EQ(rows[1].line, 4u);
   EXPECT_EQ(rows[1].values, (std::vector<double>{3, 4}));
+}
+
+TEST_F(CsvTest, OneNumberSyntax) {
+  // The rules of docs/cli.md, shared by the CSV reader and --from/--to.
+  using cli::NumberField;
+  double v = -1;
+  EXPECT_EQ(cli::parseNumber("1e-320", v), NumberField::Number);
+  EXPECT_EQ(v, 1e-320);  // a subnormal is itself
+  EXPECT_EQ(cli::parseNumber("-1e-400", v), NumberField::Number);
+  EXPECT_EQ(v, 0.0);     // below the double range: rounded to (negative) zero
+  EXPECT_EQ(cli::parseNumber("+.5", v), NumberField::Number);
+  EXPECT_EQ(v, 0.5);
+  EXPECT_EQ(cli::parseNumber("1.5E+1", v), NumberField::Number);
+  EXPECT_EQ(v, 15.0);
+  for (const char* bad : {"0x1", "", "-", "+-1", "1 2", "1,", "1e", "0,0\n"})
+    EXPECT_EQ(cli::parseNumber(bad, v), NumberField::NotANumber) << bad;
+  for (const char* huge : {"1e999", "-1e999", "inf", "nan", "NaN"})
+    EXPECT_EQ(cli::parseNumber(huge, v), NumberField::NonFinite) << huge;
+  EXPECT_EQ(cli::trimField(" \t1\r "), "1");
+}
+
+TEST_F(CsvTest, WriteProtectedFileIsNotReplaced) {
+  // Before: rename (which needs only the folder's permission) replaced a 0444 file. The
+  // superuser may write any file: run as root, the test drops to "nobody" for the write.
+  writeFile(dir / "ro.csv", "old\n");
+  ::chmod((dir / "ro.csv").c_str(), 0444);
+  const bool root = ::geteuid() == 0;
+  if (root) {
+    ::chmod(dir.c_str(), 0777);
+    ASSERT_EQ(::seteuid(65534), 0);
+  }
+  std::string message;
+  try {
+    cli::writeResult(path("ro.csv"), "new\n");
+  } catch (const std::exception& e) {
+    message = e.what();
+  }
+  if (root) {
+    ASSERT_EQ(::seteuid(0), 0);
+  }
+  EXPECT_NE(message.find("ro.csv: cannot replace the output file: Permission denied"), std::string::npos) << message;
+  EXPECT_EQ(readFile(dir / "ro.csv"), "old\n");
+  EXPECT_EQ(files(), std::set<std::string>{"ro.csv"});
 }
 
 TEST_F(CsvTest, AtomicWriteReplacesOrLeavesNothing) {
