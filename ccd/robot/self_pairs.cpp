@@ -46,9 +46,16 @@ bool movesRelative(const RobotModel& model, int a, int b) {
 }  // namespace
 
 std::vector<std::pair<int, int>> selfCollisionPairs(const RobotModel& model, const SelfCollisionSetup& setup) {
+  // A pair of one link with itself is never checked: naming one is a mistake, not a no-op.
+  auto pairOf = [&](const std::pair<std::string, std::string>& p) {
+    if (p.first == p.second)
+      throw Error(ErrorCode::InvalidArgument,
+                  model.sourceName() + ": self-collision pair names link '" + p.first + "' twice");
+    return ordered(linkNamed(model, p.first), linkNamed(model, p.second));
+  };
   std::set<std::pair<int, int>> skip, check;
-  for (const auto& p : setup.skip) skip.insert(ordered(linkNamed(model, p.first), linkNamed(model, p.second)));
-  for (const auto& p : setup.check) check.insert(ordered(linkNamed(model, p.first), linkNamed(model, p.second)));
+  for (const auto& p : setup.skip) skip.insert(pairOf(p));
+  for (const auto& p : setup.check) check.insert(pairOf(p));
   const int n = int(model.links().size());
   auto hasGeometry = [&](int k) { return !model.links()[k].points.empty(); };
   // Nearest ancestor with geometry (links without geometry are looked through).

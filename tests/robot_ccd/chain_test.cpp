@@ -143,14 +143,20 @@ TEST(RobotCcdChain, SelfCollisionPairsAndOverrides) {
   setup.skip_adjacent = false;
   setup.skip.clear();
   EXPECT_EQ(ccd::selfCollisionPairs(model, setup).size(), 10u);
+  auto expectSetupError = [&](const ccd::SelfCollisionSetup& bad, const std::string& part) {
+    try {
+      ccd::selfCollisionPairs(model, bad);
+      ADD_FAILURE() << "expected an error";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::InvalidArgument);
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  };
   setup.check = {{"link1", "nosuch"}};
-  try {
-    ccd::selfCollisionPairs(model, setup);
-    ADD_FAILURE() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::InvalidArgument);
-    EXPECT_NE(std::string(e.what()).find("'nosuch'"), std::string::npos) << e.what();
-  }
+  expectSetupError(setup, "'nosuch'");
+  setup.check.clear();
+  setup.skip = {{"link2", "link2"}};  // a link with itself: a mistake, not a no-op
+  expectSetupError(setup, "names link 'link2' twice");
 }
 
 TEST(RobotCcdChain, SrdfEntriesSelectThePairs) {
