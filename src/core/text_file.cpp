@@ -2,18 +2,44 @@
 #include <cdist/error.hpp>
 #include <cdist/text_file.hpp>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 namespace cdist {
+namespace {
+
+// "a FIFO", "a character device", ... for a message about a file that is not regular.
+std::string kindOf(std::filesystem::file_type type) {
+  switch (type) {
+    case std::filesystem::file_type::fifo: return "a FIFO";
+    case std::filesystem::file_type::character: return "a character device";
+    case std::filesystem::file_type::block: return "a block device";
+    case std::filesystem::file_type::socket: return "a socket";
+    default: return "neither a file nor a directory";
+  }
+}
+
+}  // namespace
 
 std::string readTextFile(const std::string& path, const std::string& what) {
-  // An ifstream opens a directory without complaint and then reads nothing: say so instead.
+  if (path.empty()) throw Error(ErrorCode::FileNotFound, "empty file name (no " + what + " given)");
+  // An ifstream opens a directory without complaint and then reads nothing, a FIFO blocks
+  // until a writer comes and /dev/zero never ends: say so instead, before opening.
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw Error(ErrorCode::FileNotFound, path + ": is a directory, not a " + what);
+  const auto status = std::filesystem::status(path, ec);
+  if (ec) throw Error(ErrorCode::FileNotFound, path + ": cannot open the " + what + ": " + ec.message());
+  if (std::filesystem::is_directory(status))
+    throw Error(ErrorCode::FileNotFound, path + ": is a directory, not a " + what);
+  if (!std::filesystem::is_regular_file(status))
+    throw Error(ErrorCode::FileNotFound, path + ": not a regular file (" + kindOf(status.type()) + ")");
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(ErrorCode::FileNotFound, path + ": cannot open the " + what + " (does it exist?)");
+  if (!in)
+    throw Error(ErrorCode::FileNotFound,
+                path + ": cannot open the " + what + (errno != 0 ? std::string(": ") + std::strerror(errno) : ""));
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();

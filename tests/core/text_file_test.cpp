@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace cdist {
@@ -27,9 +28,23 @@ TEST(TextFile, ReadsTheWholeFileOrNamesWhyNot) {
   const std::string path = (dir / "a.json").string();
   std::ofstream(path, std::ios::binary) << "{\"a\":\n1}";
   EXPECT_EQ(readTextFile(path, "scene file"), "{\"a\":\n1}");
-  expectNotFound((dir / "missing.json").string(), ": cannot open the scene file (does it exist?)");
+  expectNotFound((dir / "missing.json").string(), ": cannot open the scene file: No such file or directory");
+  expectNotFound(path + "/b.json", ": cannot open the scene file: Not a directory");
   expectNotFound(dir.string(), ": is a directory, not a scene file");
+  expectNotFound("", "empty file name (no scene file given)");
   std::filesystem::remove_all(dir);
+}
+
+TEST(TextFile, FifoIsRefusedBeforeOpening) {
+  // Opening a FIFO blocks until a writer comes; were it opened, SIGALRM ends the test.
+  ::alarm(60);
+  const auto dir = std::filesystem::temp_directory_path() / ("cdist_text_fifo_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string fifo = (dir / "pipe.json").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  expectNotFound(fifo, ": not a regular file (a FIFO)");
+  std::filesystem::remove_all(dir);
+  ::alarm(0);
 }
 
 }  // namespace
