@@ -26,7 +26,7 @@ struct Mesh {
 /// reads them in float and accepts truncated files); the other formats go through assimp,
 /// whose coordinates are single precision.
 /// @param[in] path the file to read
-/// @throws Error FileNotFound (no such file), UnreadableFile (assimp cannot parse it),
+/// @throws Error FileNotFound (no such file, or not a regular file), UnreadableFile (not parsable),
 ///         EmptyModel (no vertices), NonFiniteValue (a NaN or infinite coordinate);
 ///         the message names the file.
 Mesh loadMesh(const std::string& path);

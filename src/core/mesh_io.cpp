@@ -1,13 +1,16 @@
 // Reading models: PLY and OFF with our own strict readers (ply_reader.hpp, off_reader.hpp),
 // every other format with assimp — every mesh of the scene, placed by its scene-graph node,
-// in the file's coordinates.
+// in the file's coordinates. A file is PLY or OFF by its first line (`ply`, `OFF`, `COFF`,
+// ...) whatever its name, else by its extension; only regular files are read (a FIFO or a
+// device would block or never end), and a file is opened once.
 //
 // What assimp 5.2 does that matters here (checked on this version):
 //  - it reads into float (ai_real), so OBJ/STL/DAE/... coordinates carry float precision;
 //  - it keeps PLY and OBJ point sets (vertices, no faces) when no post-processing runs, and
 //    drops OBJ vertices that no face uses; it refuses an OFF file without faces;
-//  - it reads a truncated PLY or OFF file without complaint (hence our readers) and a file
-//    of garbage bytes named .obj as an empty scene (hence the text check below);
+//  - it reads a truncated PLY or OFF file without complaint (hence our readers), and hangs
+//    eating memory on a PLY cut inside its header (hence PLY recognised by its content);
+//  - it reads a file of garbage bytes named .obj as an empty scene (hence the text check);
 //  - it turns a Collada Z_UP file into Y up by rotating the root; we ask it not to, so the
 //    vertices stay in the file's own axes (the unit scale of a Collada file is applied).
 #include <cdist/error.hpp>
@@ -19,9 +22,12 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <string_view>
 #include <system_error>
 
 #include "off_reader.hpp"
@@ -56,15 +62,68 @@ std::string lowerExtension(const std::string& path) {
   return ext;
 }
 
-// A text format (OBJ) holding a NUL or other non-text control byte in its first 64 KiB
-// is not that format; assimp's OBJ reader would silently skip such lines.
-void requireText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
+// How much of a file is read to choose its reader (and to check an OBJ file is text).
+constexpr std::size_t kHeadBytes = 65536;
+
+// ": Permission denied" for errno `err`, or nothing when the library did not set errno.
+std::string because(int err) { return err != 0 ? std::string(": ") + std::strerror(err) : std::string(); }
+
+// "a FIFO", "a character device", ... for a message about a file that is not regular.
+std::string kindOf(std::filesystem::file_type type) {
+  switch (type) {
+    case std::filesystem::file_type::fifo: return "a FIFO";
+    case std::filesystem::file_type::character: return "a character device";
+    case std::filesystem::file_type::block: return "a block device";
+    case std::filesystem::file_type::socket: return "a socket";
+    default: return "neither a file nor a folder";
+  }
+}
+
+// Only a regular file is opened: a FIFO blocks until a writer comes (and gives its bytes
+// once: loadMesh used to open it twice), /dev/zero never ends.
+void requireRegularFile(const std::string& path) {
+  if (path.empty()) throw Error(ErrorCode::FileNotFound, "empty file name (no model file given)");
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec) throw Error(ErrorCode::FileNotFound, path + ": cannot open the file: " + ec.message());
+  if (std::filesystem::is_directory(status))
+    throw Error(ErrorCode::FileNotFound, path + ": is a folder, not a model file");
+  if (!std::filesystem::is_regular_file(status))
+    throw Error(ErrorCode::FileNotFound, path + ": not a regular file (" + kindOf(status.type()) + ")");
+}
+
+// Appends to `data` what is left of `in`, up to `limit` bytes in all.
+void readUpTo(std::ifstream& in, const std::string& path, std::size_t limit, std::string& data) {
   char buffer[65536];
-  in.read(buffer, sizeof buffer);
-  const auto n = static_cast<std::size_t>(in.gcount());
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto c = static_cast<unsigned char>(buffer[i]);
+  errno = 0;
+  while (in && data.size() < limit) {
+    in.read(buffer, static_cast<std::streamsize>(std::min(sizeof buffer, limit - data.size())));
+    data.append(buffer, static_cast<std::size_t>(in.gcount()));
+  }
+  if (in.bad()) throw Error(ErrorCode::UnreadableFile, path + ": reading the file failed" + because(errno));
+}
+
+enum class Reader { Ply, Off, Assimp };
+
+// The reader for a file whose first bytes are `head`: PLY and OFF by their keyword line
+// whatever the extension (assimp would get a PLY named .txt or without extension, and
+// accept it truncated or hang on it), every other file by its extension.
+Reader chooseReader(std::string_view head, const std::string& ext) {
+  if (head.substr(0, 3) == "\xEF\xBB\xBF") head.remove_prefix(3);  // our readers skip a UTF-8 BOM
+  if (head.substr(0, 4) == "ply\n" || head.substr(0, 5) == "ply\r\n") return Reader::Ply;
+  // The OFF keyword, then a blank, a comment or the end (the counts may follow on its line).
+  const std::size_t end = std::min(head.find_first_of(" \t\r\n\f\v#"), head.size());
+  if (detail::isOffKeyword(head.substr(0, end))) return Reader::Off;
+  if (ext == ".ply") return Reader::Ply;  // the reader says why it is not PLY
+  if (ext == ".off") return Reader::Off;  // an OFF file may start with its counts
+  return Reader::Assimp;
+}
+
+// A text format (OBJ) holding a NUL or other non-text control byte in `head`, its first
+// 64 KiB, is not that format; assimp's OBJ reader would silently skip such lines.
+void requireText(const std::string& path, std::string_view head) {
+  for (std::size_t i = 0; i < head.size(); ++i) {
+    const auto c = static_cast<unsigned char>(head[i]);
     if (c < 0x20 && c != '\n' && c != '\r' && c != '\t' && c != '\f' && c != '\v')
       throw Error(ErrorCode::UnreadableFile, path + ": cannot read the model: byte " + std::to_string(i) +
                                                  " is binary data, but the format is text");
@@ -78,7 +137,8 @@ Mesh loadWithAssimp(const std::string& path) {
   const aiScene* scene = importer.ReadFile(path, 0);
   if (scene == nullptr || scene->mRootNode == nullptr) {
     std::string reason = importer.GetErrorString();
-    if (reason.empty()) reason = "assimp returned no scene";
+    // assimp's message may quote bytes of the file.
+    reason = reason.empty() ? "assimp returned no scene" : detail::printable(reason);
     throw Error(ErrorCode::UnreadableFile, path + ": cannot read the model: " + reason);
   }
   if (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)
@@ -105,30 +165,37 @@ void validateMesh(const Mesh& mesh, const std::string& what) {
 }
 
 Mesh loadMesh(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw Error(ErrorCode::FileNotFound, path + ": is a folder, not a model file");
-  {
-    std::ifstream probe(path, std::ios::binary);
-    if (!probe) throw Error(ErrorCode::FileNotFound, path + ": cannot open the file (does it exist?)");
-    if (probe.peek() == std::ifstream::traits_type::eof())
-      throw Error(ErrorCode::UnreadableFile, path + ": cannot read the model: the file is empty");
-  }
+  requireRegularFile(path);
   const std::string ext = lowerExtension(path);
+  Reader reader = Reader::Assimp;
+  std::string data;
+  {
+    errno = 0;
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(ErrorCode::FileNotFound, path + ": cannot open the file" + because(errno));
+    readUpTo(in, path, kHeadBytes, data);
+    if (data.empty()) throw Error(ErrorCode::UnreadableFile, path + ": cannot read the model: the file is empty");
+    reader = chooseReader(data, ext);
+    if (reader != Reader::Assimp) {
+      std::error_code ec;
+      if (const auto size = std::filesystem::file_size(path, ec); !ec) data.reserve(static_cast<std::size_t>(size));
+      readUpTo(in, path, std::string::npos, data);
+    }
+  }
   Mesh mesh;
-  if (ext == ".ply") {
-    mesh = detail::readPly(path);
-  } else if (ext == ".off") {
-    mesh = detail::readOff(path);
+  if (reader == Reader::Ply) {
+    mesh = detail::readPly(path, data);
+  } else if (reader == Reader::Off) {
+    mesh = detail::readOff(path, std::move(data));
   } else {
-    if (ext == ".obj") requireText(path);
+    if (ext == ".obj") requireText(path, data);
     mesh = loadWithAssimp(path);
   }
   try {
     validateMesh(mesh, path);
   } catch (const Error& e) {
     // assimp reads in single precision: a finite coordinate above 3.4e38 arrives as infinite.
-    if (e.code() == ErrorCode::NonFiniteValue && ext != ".ply" && ext != ".off")
+    if (e.code() == ErrorCode::NonFiniteValue && reader == Reader::Assimp)
       throw Error(e.code(), std::string(e.what()) + " (this format is read in single precision: coordinates beyond "
                                                     "±3.4e38 are infinite)");
     throw;

@@ -4,12 +4,11 @@
 #include <cdist/error.hpp>
 
 #include <algorithm>
-#include <fstream>
-#include <iterator>
 #include <string_view>
 #include <vector>
 
 #include "parse_number.hpp"
+#include "ply_reader.hpp"  // quoted
 
 namespace cdist::detail {
 namespace {
@@ -46,16 +45,26 @@ class Lines {
   bool cut_ = false;
 };
 
+// "the 3 faces", "the 1 face" (or the vertices when there are no faces), for a message.
+std::string declared(std::uint32_t vertex_count, std::uint32_t face_count) {
+  auto count = [](std::uint32_t n, const char* one, const char* many) {
+    return std::to_string(n) + " " + (n == 1 ? one : many);
+  };
+  if (face_count == 0) return "the " + count(vertex_count, "vertex", "vertices") + " and no faces";
+  return "the " + count(face_count, "face", "faces");
+}
+
 }  // namespace
 
-Mesh readOff(const std::string& path) {
-  std::string text;
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(ErrorCode::FileNotFound, path + ": cannot open the file (does it exist?)");
-    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    if (in.bad()) fail(path, "reading the file failed");
-  }
+bool isOffKeyword(std::string_view word) {
+  if (word.size() < 3 || word.substr(word.size() - 3) != "OFF") return false;
+  std::string_view prefix = word.substr(0, word.size() - 3);
+  for (const std::string_view part : {"ST", "C", "N"})
+    if (prefix.substr(0, part.size()) == part) prefix.remove_prefix(part.size());
+  return prefix.empty();
+}
+
+Mesh readOff(const std::string& path, std::string text) {
   if (text.empty()) fail(path, "the file is empty");
   // A UTF-8 byte-order mark (Windows editors write one) is not part of the "OFF" keyword.
   if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
@@ -66,13 +75,10 @@ Mesh readOff(const std::string& path) {
   if (!lines.next(words)) fail(path, "the file holds no data");
   // The keyword [ST][C][N]OFF; optional (some writers start with the counts), and the
   // counts may follow it on the same line.
-  const std::string key(words[0]);
-  if (key.size() >= 3 && key.compare(key.size() - 3, 3, "OFF") == 0) {
-    std::string prefix = key.substr(0, key.size() - 3);
-    for (const std::string part : {"ST", "C", "N"})
-      if (prefix.compare(0, part.size(), part) == 0) prefix.erase(0, part.size());
-    if (!prefix.empty())
-      fail(path, lines.where() + ": '" + key + "' is not a supported OFF variant (only 3-D [ST][C][N]OFF)");
+  const std::string_view key = words[0];
+  if (key.size() >= 3 && key.substr(key.size() - 3) == "OFF") {
+    if (!isOffKeyword(key))
+      fail(path, lines.where() + ": " + quoted(key) + " is not a supported OFF variant (only 3-D [ST][C][N]OFF)");
     if (words.size() > 1 && words[1] == "BINARY") fail(path, lines.where() + ": binary OFF is not supported");
     words.erase(words.begin());
     if (words.empty() && !lines.next(words)) fail(path, "the file ends before the 'vertices faces edges' line");
@@ -93,8 +99,8 @@ Mesh readOff(const std::string& path) {
     Vec3 p;
     for (int c = 0; c < 3; ++c)
       if (!parseNumber(words[static_cast<std::size_t>(c)], p[c]))
-        fail(path, lines.where() + " (vertex " + std::to_string(i) + "): '" +
-                       std::string(words[static_cast<std::size_t>(c)]) + "' is not a number" + lines.cutHint());
+        fail(path, lines.where() + " (vertex " + std::to_string(i) + "): " +
+                       quoted(words[static_cast<std::size_t>(c)]) + " is not a number" + lines.cutHint());
     mesh.vertices.push_back(p);
   }
   std::vector<std::uint32_t> polygon;
@@ -105,21 +111,27 @@ Mesh readOff(const std::string& path) {
     // Built only for a message (not per line).
     auto where = [&]() { return lines.where() + " (face " + std::to_string(f) + ")"; };
     std::uint32_t n = 0;
-    if (!parseIndex(words[0], n)) fail(path, where() + ": '" + std::string(words[0]) + "' is not a vertex count");
+    if (!parseIndex(words[0], n)) fail(path, where() + ": " + quoted(words[0]) + " is not a vertex count");
+    if (n < 3)
+      fail(path, where() + ": a face of " + std::to_string(n) +
+                     " vertices (a face needs at least 3: is the header's vertex count too small?)");
     if (words.size() < 1 + static_cast<std::size_t>(n))
       fail(path, where() + ": " + std::to_string(words.size() - 1) + " indices for a face of " + std::to_string(n) +
                      lines.cutHint());
     polygon.resize(n);
     for (std::uint32_t k = 0; k < n; ++k) {
       if (!parseIndex(words[1 + k], polygon[k]))
-        fail(path, where() + ": '" + std::string(words[1 + k]) + "' is not a vertex index");
+        fail(path, where() + ": " + quoted(words[1 + k]) + " is not a vertex index");
       if (polygon[k] >= vertex_count)
         fail(path, where() + ": refers to vertex " + std::string(words[1 + k]) + ", but there are " +
                        std::to_string(vertex_count) + " vertices");
     }
-    // Polygons are fanned; faces of one or two indices add no triangle.
+    // Polygons are fanned.
     for (std::size_t j = 2; j < polygon.size(); ++j) mesh.triangles.push_back({polygon[0], polygon[j - 1], polygon[j]});
   }
+  // More data means counts smaller than the data: what was read is not what the file holds.
+  if (lines.next(words))
+    fail(path, lines.where() + ": data after " + declared(vertex_count, face_count) + " the header declares");
   return mesh;
 }
 

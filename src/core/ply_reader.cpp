@@ -8,9 +8,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <limits>
 #include <string_view>
 #include <vector>
@@ -51,6 +50,13 @@ std::size_t sizeOf(Scalar s) {
 }
 
 bool isInteger(Scalar s) { return s != Scalar::F32 && s != Scalar::F64; }
+
+// The fewest bytes one binary instance of `element` takes (a list at least its length).
+std::uint64_t minimumSize(const Element& element) {
+  std::uint64_t size = 0;
+  for (const Property& prop : element.properties) size += sizeOf(prop.list ? prop.count_type : prop.type);
+  return size;
+}
 
 bool parseScalar(const std::string& word, Scalar& out) {
   static const std::pair<const char*, Scalar> names[] = {
@@ -123,22 +129,26 @@ void readAscii(const std::string& path, const std::string& data, std::size_t pos
   };
   for (std::size_t e = 0; e < elements.size(); ++e) {
     const Element& element = elements[e];
+    // An element without properties has empty lines, which are skipped like any blank line;
+    // counting to its count (up to 2^64 - 1) would read nothing.
+    if (element.properties.empty()) continue;
     for (std::uint64_t i = 0; i < element.count; ++i) {
       if (!nextWords())
-        fail(path, "the file ends after " + std::to_string(i) + " of the " + std::to_string(element.count) + " '" +
-                       element.name + "' lines the header promises (truncated?)");
+        fail(path, "the file ends after " + std::to_string(i) + " of the " + std::to_string(element.count) + " " +
+                       quoted(element.name) + " lines the header promises (truncated?)");
       // Built only for a message (not per line: this loop reads millions of lines).
       auto where = [&]() {
-        return "line " + std::to_string(line_number) + " ('" + element.name + "' " + std::to_string(i) + ")";
+        return "line " + std::to_string(line_number) + " (" + quoted(element.name) + " " + std::to_string(i) + ")";
       };
       std::size_t w = 0;
       values.clear();
       for (std::size_t p = 0; p < element.properties.size(); ++p) {
         const Property& prop = element.properties[p];
         auto take = [&](const char* what) {
-          if (w >= words.size()) fail(path, where() + ": too few values (missing " + what + " '" + prop.name + "')");
+          if (w >= words.size())
+            fail(path, where() + ": too few values (missing " + what + " " + quoted(prop.name) + ")");
           double v = 0;
-          if (!parseNumber(words[w], v)) fail(path, where() + ": '" + std::string(words[w]) + "' is not a number");
+          if (!parseNumber(words[w], v)) fail(path, where() + ": " + quoted(words[w]) + " is not a number");
           ++w;
           return v;
         };
@@ -147,7 +157,7 @@ void readAscii(const std::string& path, const std::string& data, std::size_t pos
           continue;
         }
         std::uint32_t n = 0;
-        if (!asIndex(take("the length of list"), n)) fail(path, where() + ": bad list length for '" + prop.name + "'");
+        if (!asIndex(take("the length of list"), n)) fail(path, where() + ": bad list length for " + quoted(prop.name));
         values.push_back(0);  // a list takes a slot too, so property p stays values[p]
         const bool indices =
             static_cast<int>(e) == sink.layout.face_element && static_cast<int>(p) == sink.layout.indices;
@@ -157,7 +167,7 @@ void readAscii(const std::string& path, const std::string& data, std::size_t pos
           if (!indices) continue;
           std::uint32_t index = 0;
           if (!asIndex(v, index))
-            fail(path, where() + ": vertex index " + std::string(words[w - 1]) + " is not a non-negative integer");
+            fail(path, where() + ": vertex index " + quoted(words[w - 1]) + " is not a non-negative integer");
           sink.polygon.push_back(index);
         }
         if (indices) sink.face(static_cast<std::size_t>(i));
@@ -236,9 +246,19 @@ void readBinary(const std::string& path, const std::string& data, std::size_t po
   std::vector<double> values;
   for (std::size_t e = 0; e < elements.size(); ++e) {
     const Element& element = elements[e];
+    // Checked before the loop, which would otherwise run to a count of up to 2^64 - 1 for an
+    // element of no bytes (no properties: skipped) or fail only at the end of the file.
+    const std::uint64_t size = minimumSize(element);
+    if (size == 0) continue;
+    if (element.count > (data.size() - pos) / size)
+      fail(path, "the header promises " + std::to_string(element.count) + " " + quoted(element.name) +
+                     " elements of at least " + std::to_string(size) + (size == 1 ? " byte" : " bytes") +
+                     " each, but the file has " +
+                     std::to_string(data.size() - pos) + " bytes left after byte " + std::to_string(pos) +
+                     " (truncated?)");
     for (std::uint64_t i = 0; i < element.count; ++i) {
       auto truncated = [&]() {
-        fail(path, "the file ends at byte " + std::to_string(data.size()) + " inside '" + element.name + "' " +
+        fail(path, "the file ends at byte " + std::to_string(data.size()) + " inside " + quoted(element.name) + " " +
                        std::to_string(i) + " of the " + std::to_string(element.count) +
                        " the header promises (truncated?)");
       };
@@ -258,8 +278,8 @@ void readBinary(const std::string& path, const std::string& data, std::size_t po
         const std::size_t at = pos;
         std::uint32_t n = 0;
         if (!asIndex(take(prop.count_type), n))
-          fail(path, "byte " + std::to_string(at) + " ('" + element.name + "' " + std::to_string(i) +
-                         "): bad list length for '" + prop.name + "'");
+          fail(path, "byte " + std::to_string(at) + " (" + quoted(element.name) + " " + std::to_string(i) +
+                         "): bad list length for " + quoted(prop.name));
         values.push_back(0);
         const bool indices =
             static_cast<int>(e) == sink.layout.face_element && static_cast<int>(p) == sink.layout.indices;
@@ -289,14 +309,29 @@ void readBinary(const std::string& path, const std::string& data, std::size_t po
 
 }  // namespace
 
-Mesh readPly(const std::string& path) {
-  std::string data;
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(ErrorCode::FileNotFound, path + ": cannot open the file (does it exist?)");
-    data.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    if (in.bad()) fail(path, "reading the file failed");
+std::string printable(std::string_view bytes) {
+  std::string out;
+  out.reserve(bytes.size());
+  for (const char byte : bytes) {
+    const auto c = static_cast<unsigned char>(byte);
+    if (c >= 0x20 && c < 0x7f) {
+      out += byte;
+    } else {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      out += hex;
+    }
   }
+  return out;
+}
+
+std::string quoted(std::string_view word) {
+  constexpr std::size_t kMax = 80;
+  if (word.size() <= kMax) return "'" + printable(word) + "'";
+  return "'" + printable(word.substr(0, kMax)) + "...' (" + std::to_string(word.size()) + " bytes)";
+}
+
+Mesh readPly(const std::string& path, const std::string& data) {
   if (data.empty()) fail(path, "the file is empty");
 
   // Header: one declaration per line, up to `end_header`.
@@ -330,7 +365,9 @@ Mesh readPly(const std::string& path) {
       else if (words[1] == "binary_big_endian")
         format = Format::BinaryBig;
       else
-        fail(path, where + "unknown format '" + words[1] + "'");
+        fail(path, where + "unknown format " + quoted(words[1]));
+      // 1.0 is the only version there is; another is a format this reader does not know.
+      if (words[2] != "1.0") fail(path, where + "PLY version " + quoted(words[2]) + " is not supported (only 1.0)");
       have_format = true;
     } else if (words[0] == "element") {
       Element element;
@@ -354,12 +391,17 @@ Mesh readPly(const std::string& path) {
         ok = words.size() == 3 && parseScalar(words[1], prop.type);
         prop.name = words.size() == 3 ? words[2] : "";
       }
-      if (!ok) fail(path, where + "malformed 'property' line '" + line + "'");
+      if (!ok) fail(path, where + "malformed 'property' line " + quoted(line));
+      // A second x would be read and ignored (the first one found is used).
+      for (const Property& other : elements.back().properties)
+        if (other.name == prop.name)
+          fail(path, where + "property " + quoted(prop.name) + " is declared twice in element " +
+                         quoted(elements.back().name));
       elements.back().properties.push_back(prop);
     } else if (words[0] == "end_header") {
       ended = true;
     } else {
-      fail(path, where + "unknown header keyword '" + words[0] + "'");
+      fail(path, where + "unknown header keyword " + quoted(words[0]));
     }
   }
   if (!ended) fail(path, "the header has no 'end_header' line (truncated?)");

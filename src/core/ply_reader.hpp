@@ -5,16 +5,28 @@
 // count against the data, keeps double precision, and names the file and line (ASCII) or
 // byte offset (binary) of what is wrong.
 #include <string>
+#include <string_view>
 
 #include <cdist/mesh.hpp>
 
 namespace cdist::detail {
 
-/// Reads the `vertex` element's x, y, z (any numeric type) and the `face` element's
-/// `vertex_indices` (or `vertex_index`) lists, fanning polygons into triangles and ignoring
-/// faces of fewer than three indices. Other elements and properties are skipped. A file with
-/// no `face` element (or an empty one) gives a point set.
-/// @throws Error FileNotFound or UnreadableFile, naming `path`.
-Mesh readPly(const std::string& path);
+/// Parses `data`, the whole of the PLY file `path` (loadMesh reads the file once, so that
+/// it is opened once). Reads the `vertex` element's x, y, z (any numeric type) and the
+/// `face` element's `vertex_indices` (or `vertex_index`) lists, fanning polygons into
+/// triangles and ignoring faces of fewer than three indices. Other elements and properties
+/// are skipped (an element without properties holds no data). A file with no `face` element
+/// (or an empty one) gives a point set. The header must say `format ... 1.0`, and an element
+/// must not declare a property name twice.
+/// @throws Error UnreadableFile or EmptyModel, naming `path`.
+Mesh readPly(const std::string& path, const std::string& data);
+
+/// `bytes` with every byte outside printable ASCII written \xNN, so that bytes of a file
+/// (escape sequences) do not reach the terminal through a message. Shared with the OFF
+/// reader and loadMesh.
+std::string printable(std::string_view bytes);
+
+/// A word of a file for a message: printable(word) in single quotes, cut after 80 bytes.
+std::string quoted(std::string_view word);
 
 }  // namespace cdist::detail

@@ -1,16 +1,19 @@
 // Mesh input (cdist::loadMesh): every project model loads with the counts meshes/README.md
 // states; scenes are merged in file coordinates (node transforms applied, nothing else);
 // point sets (PLY and OBJ with no faces) are accepted; PLY is read exactly (double, any
-// endianness, extra properties and elements skipped); and each way a file can be bad gives
-// one typed cdist::Error whose message names the file.
+// endianness, extra properties and elements skipped); PLY and OFF are recognised by their
+// content; and each way a file can be bad gives one typed cdist::Error whose message names
+// the file (and no raw bytes of it), without hanging.
 #include <gtest/gtest.h>
 
 #include <cdist/error.hpp>
 #include <cdist/mesh.hpp>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -30,7 +33,8 @@ using testing::findRealMesh;
 using testing::missingMeshMessage;
 using testing::projectMesh;
 
-// A fresh folder for bad files, removed afterwards.
+// A fresh folder for bad files, removed afterwards. A bad file must not hang the reader: a
+// test still running after 60 s is killed (SIGALRM) instead of blocking the suite.
 class MeshIoTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -38,8 +42,12 @@ class MeshIoTest : public ::testing::Test {
                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
+    ::alarm(60);
   }
-  void TearDown() override { fs::remove_all(dir_); }
+  void TearDown() override {
+    ::alarm(0);
+    fs::remove_all(dir_);
+  }
 
   std::string write(const std::string& name, const std::string& bytes) const {
     const std::string path = (dir_ / name).string();
@@ -62,6 +70,17 @@ void expectError(const std::string& path, ErrorCode code, const std::string& fra
     EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos)
         << "expected '" << fragment << "' in: " << e.what();
   }
+}
+
+// The message of the error loading `path` throws ("" and a failure if it loads).
+std::string errorMessage(const std::string& path) {
+  try {
+    loadMesh(path);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << path << ": loaded, expected an error";
+  return "";
 }
 
 std::string readBytes(const std::string& path) {
@@ -384,6 +403,100 @@ TEST_F(MeshIoTest, PlusThenSignIsNotANumber) {
                               "property float z\nend_header\n0 ++1 0\n"),
               ErrorCode::UnreadableFile, "'++1'");
   EXPECT_EQ(loadMesh(write("plus.off", "OFF\n1 0 0\n+1 -2 +3e+0\n")).vertices[0], Vec3(1, -2, 3));
+}
+
+TEST_F(MeshIoTest, PropertylessElementsAreSkipped) {
+  // An element without properties holds no data; with a count of 2^64 - 1 the ASCII reader
+  // wanted that many lines and the binary one counted through them (forever).
+  const std::string junk = "element junk 18446744073709551615\n";
+  const std::string xyz = "element vertex 1\nproperty float x\nproperty float y\nproperty float z\n";
+  EXPECT_EQ(loadMesh(write("ascii.ply", "ply\nformat ascii 1.0\n" + junk + xyz + "end_header\n1 2 3\n")).vertices[0],
+            Vec3(1, 2, 3));
+  const float values[3] = {1, 2, 3};
+  const std::string data(reinterpret_cast<const char*>(values), sizeof values);
+  const std::string binary = "ply\nformat binary_little_endian 1.0\n" + xyz + junk;
+  EXPECT_EQ(loadMesh(write("binary.ply", binary + "end_header\n" + data)).vertices[0], Vec3(1, 2, 3));
+  // With a property, the elements must fit in the bytes left.
+  expectError(write("junk_bytes.ply", binary + "property uchar a\nend_header\n" + data), ErrorCode::UnreadableFile,
+              "18446744073709551615 'junk' elements of at least 1 byte each, but the file has 0 bytes left");
+}
+
+TEST_F(MeshIoTest, FifosAndDevicesAreRefusedBeforeOpening) {
+  // Opening a FIFO blocks until a writer comes (and loadMesh opened it twice); /dev/zero
+  // never ends.
+  const std::string fifo = (dir_ / "pipe.ply").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0) << std::strerror(errno);
+  expectError(fifo, ErrorCode::FileNotFound, "not a regular file (a FIFO)");
+  if (fs::exists("/dev/zero")) {
+    fs::create_symlink("/dev/zero", dir_ / "zero.ply");
+    expectError((dir_ / "zero.ply").string(), ErrorCode::FileNotFound, "not a regular file (a character device)");
+  }
+}
+
+TEST_F(MeshIoTest, PlyAndOffAreRecognisedByTheirContent) {
+  // Whatever the name: assimp read a truncated PLY named without .ply, and hung on one cut
+  // inside its header.
+  const std::string ply =
+      "ply\r\nformat ascii 1.0\r\nelement vertex 2\r\nproperty float x\r\nproperty float y\r\n"
+      "property float z\r\nend_header\r\n0 0 0\r\n";
+  EXPECT_EQ(loadMesh(write("whole.txt", ply + "1 2 3\r\n")).vertices.size(), 2u);
+  expectError(write("cut_data", ply), ErrorCode::UnreadableFile, "truncated");
+  EXPECT_EQ(loadMesh(write("model.obj", "COFF 1 0 0\n1 2 3 0 0 0 1\n")).vertices[0], Vec3(1, 2, 3));
+  expectError(write("cut.stl", "OFF\n2 0 0\n0 0 0\n"), ErrorCode::UnreadableFile, "truncated");
+  expectError(write("cut_header", ply.substr(0, 40)), ErrorCode::UnreadableFile, "end_header");
+}
+
+TEST_F(MeshIoTest, OffCountsSmallerThanTheData) {
+  // A vertex line used to be read as a face of 0 vertices, and the real faces ignored.
+  expectError(write("few_vertices.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 5\n3 0 1 2\n3 0 1 3\n"),
+              ErrorCode::UnreadableFile, "line 6 (face 0): a face of 0 vertices");
+  expectError(write("two_vertices.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n"), ErrorCode::UnreadableFile,
+              "line 6 (face 0): a face of 2 vertices");
+  expectError(write("few_faces.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 5\n3 0 1 2\n3 0 1 3\n"),
+              ErrorCode::UnreadableFile, "line 8: data after the 1 face the header declares");
+  expectError(write("few_points.off", "OFF\n1 0 0\n0 0 0\n1 0 0\n"), ErrorCode::UnreadableFile,
+              "line 4: data after the 1 vertex and no faces the header declares");
+  // Blank lines and comments may follow.
+  EXPECT_EQ(loadMesh(write("tail.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n\n# end\n \n")).triangles.size(), 1u);
+}
+
+TEST_F(MeshIoTest, OpenFailuresSayWhy) {
+  const std::string file = write("a.ply", "ply\n");
+  expectError(file + "/model.ply", ErrorCode::FileNotFound, "cannot open the file: Not a directory");
+  expectError((dir_ / "missing.obj").string(), ErrorCode::FileNotFound, "cannot open the file: No such file");
+  // Without read permission (root reads anyway: then there is nothing to check).
+  fs::permissions(file, fs::perms::none);
+  if (::access(file.c_str(), R_OK) != 0)
+    expectError(file, ErrorCode::FileNotFound, "cannot open the file: Permission denied");
+  expectError("", ErrorCode::FileNotFound, "empty file name");
+}
+
+TEST_F(MeshIoTest, FileBytesInMessagesAreEscaped) {
+  // An ANSI escape sequence in a bad number must not reach the terminal raw.
+  const std::string ply = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                          "property float z\nend_header\n0 0 1\x1b[31mRED\x1b[0m\n";
+  std::string message = errorMessage(write("ansi.ply", ply));
+  EXPECT_NE(message.find("line 8 ('vertex' 0): '1\\x1b[31mRED\\x1b[0m' is not a number"), std::string::npos) << message;
+  EXPECT_EQ(message.find('\x1b'), std::string::npos) << message;
+  message = errorMessage(write("ansi.off", "\x1b]0;title\x07OFF\n"));
+  EXPECT_NE(message.find("'\\x1b]0;title\\x07OFF'"), std::string::npos) << message;
+  // A long word is cut.
+  message = errorMessage(write("long.off", "OFF\n1 0 0\n0 0 " + std::string(100000, 'x') + "\n"));
+  EXPECT_NE(message.find("...' (100000 bytes)"), std::string::npos) << message;
+  EXPECT_LT(message.size(), 300u);
+}
+
+TEST_F(MeshIoTest, PlyVersionAndDuplicateProperties) {
+  const std::string xyz = "element vertex 1\nproperty float x\nproperty float y\nproperty float z\n";
+  expectError(write("v2.ply", "ply\nformat ascii 2.0\n" + xyz + "end_header\n1 2 3\n"), ErrorCode::UnreadableFile,
+              "line 2: PLY version '2.0' is not supported");
+  expectError(write("twice.ply", "ply\nformat ascii 1.0\n" + xyz + "property float x\nend_header\n1 2 3 4\n"),
+              ErrorCode::UnreadableFile, "line 7: property 'x' is declared twice in element 'vertex'");
+  // The same name in two elements is fine.
+  EXPECT_EQ(loadMesh(write("two_x.ply", "ply\nformat ascii 1.0\n" + xyz +
+                                            "element extra 1\nproperty float x\nend_header\n1 2 3\n4\n"))
+                .vertices.size(),
+            1u);
 }
 
 TEST_F(MeshIoTest, UppercaseExtensionUsesThePlyReader) {
