@@ -2,11 +2,14 @@
 #include "pose_csv.hpp"
 
 #include <cdist/error.hpp>
+#include <cdist/text_file.hpp>
 
 #include <algorithm>
 #include <charconv>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -59,11 +62,12 @@ NumberField parseNumber(const std::string& field, double& value) {
 }
 
 std::vector<CsvRow> readNumericCsv(const std::string& path, std::size_t fields, const std::string& what) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw Error(ErrorCode::FileNotFound, path + ": is a directory, not a file");
+  requireReadableFile(path, "file", true);  // a pipe streams line by line; a device is refused
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(ErrorCode::FileNotFound, path + ": cannot open the file (does it exist?)");
+  if (!in)
+    throw Error(ErrorCode::FileNotFound,
+                path + ": cannot open the file" + (errno ? std::string(": ") + std::strerror(errno) : ""));
 
   std::vector<CsvRow> rows;
   std::string raw;

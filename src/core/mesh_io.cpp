@@ -15,6 +15,7 @@
 //    vertices stay in the file's own axes (the unit scale of a Collada file is applied).
 #include <cdist/error.hpp>
 #include <cdist/mesh.hpp>
+#include <cdist/text_file.hpp>
 
 #include <assimp/Importer.hpp>
 #include <assimp/config.h>
@@ -67,30 +68,6 @@ constexpr std::size_t kHeadBytes = 65536;
 
 // ": Permission denied" for errno `err`, or nothing when the library did not set errno.
 std::string because(int err) { return err != 0 ? std::string(": ") + std::strerror(err) : std::string(); }
-
-// "a FIFO", "a character device", ... for a message about a file that is not regular.
-std::string kindOf(std::filesystem::file_type type) {
-  switch (type) {
-    case std::filesystem::file_type::fifo: return "a FIFO";
-    case std::filesystem::file_type::character: return "a character device";
-    case std::filesystem::file_type::block: return "a block device";
-    case std::filesystem::file_type::socket: return "a socket";
-    default: return "neither a file nor a folder";
-  }
-}
-
-// Only a regular file is opened: a FIFO blocks until a writer comes (and gives its bytes
-// once: loadMesh used to open it twice), /dev/zero never ends.
-void requireRegularFile(const std::string& path) {
-  if (path.empty()) throw Error(ErrorCode::FileNotFound, "empty file name (no model file given)");
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (ec) throw Error(ErrorCode::FileNotFound, path + ": cannot open the file: " + ec.message());
-  if (std::filesystem::is_directory(status))
-    throw Error(ErrorCode::FileNotFound, path + ": is a folder, not a model file");
-  if (!std::filesystem::is_regular_file(status))
-    throw Error(ErrorCode::FileNotFound, path + ": not a regular file (" + kindOf(status.type()) + ")");
-}
 
 // Appends to `data` what is left of `in`, up to `limit` bytes in all.
 void readUpTo(std::ifstream& in, const std::string& path, std::size_t limit, std::string& data) {
@@ -165,7 +142,9 @@ void validateMesh(const Mesh& mesh, const std::string& what) {
 }
 
 Mesh loadMesh(const std::string& path) {
-  requireRegularFile(path);
+  // Only a regular file: assimp opens the file by its name again, so a pipe's bytes would be
+  // gone (and a FIFO without a writer blocks).
+  requireReadableFile(path, "model file", false);
   const std::string ext = lowerExtension(path);
   Reader reader = Reader::Assimp;
   std::string data;

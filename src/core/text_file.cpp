@@ -24,17 +24,22 @@ std::string kindOf(std::filesystem::file_type type) {
 
 }  // namespace
 
-std::string readTextFile(const std::string& path, const std::string& what) {
+void requireReadableFile(const std::string& path, const std::string& what, bool allow_pipe) {
   if (path.empty()) throw Error(ErrorCode::FileNotFound, "empty file name (no " + what + " given)");
-  // An ifstream opens a directory without complaint and then reads nothing, a FIFO blocks
-  // until a writer comes and /dev/zero never ends: say so instead, before opening.
+  // An ifstream opens a directory without complaint and then reads nothing, and /dev/zero
+  // never ends: say so instead, before opening.
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (ec) throw Error(ErrorCode::FileNotFound, path + ": cannot open the " + what + ": " + ec.message());
   if (std::filesystem::is_directory(status))
-    throw Error(ErrorCode::FileNotFound, path + ": is a directory, not a " + what);
-  if (!std::filesystem::is_regular_file(status))
+    throw Error(ErrorCode::FileNotFound, path + ": is a directory (the " + what + " must be a file)");
+  const bool pipe = status.type() == std::filesystem::file_type::fifo;
+  if (!std::filesystem::is_regular_file(status) && !(pipe && allow_pipe))
     throw Error(ErrorCode::FileNotFound, path + ": not a regular file (" + kindOf(status.type()) + ")");
+}
+
+std::string readTextFile(const std::string& path, const std::string& what) {
+  requireReadableFile(path, what, true);
   errno = 0;
   std::ifstream in(path, std::ios::binary);
   if (!in)

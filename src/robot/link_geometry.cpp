@@ -4,13 +4,16 @@
 
 #include <cdist/error.hpp>
 #include <cdist/mesh.hpp>
+#include <cdist/text_file.hpp>
 
 #include <assimp/Importer.hpp>
 #include <assimp/config.h>
 #include <assimp/scene.h>
 
 #include <array>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <map>
 
@@ -129,9 +132,13 @@ void appendNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& par
 }  // namespace
 
 ElementPoints loadMeshPoints(const std::string& path, const Vec3& scale) {
+  requireReadableFile(path, "mesh file", false);  // assimp opens it by name: a regular file
   {
+    errno = 0;
     std::ifstream probe(path, std::ios::binary);
-    if (!probe) throw Error(ErrorCode::FileNotFound, path + ": cannot open the mesh file");
+    if (!probe)
+      throw Error(ErrorCode::FileNotFound,
+                  path + ": cannot open the mesh file" + (errno ? std::string(": ") + std::strerror(errno) : ""));
   }
   Assimp::Importer importer;
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);

@@ -236,7 +236,7 @@ TEST_F(MeshIoTest, AsciiPlyIsReadInDoublePrecision) {
 TEST_F(MeshIoTest, MissingFileAndFolder) {
   expectError((dir_ / "no_such_model.obj").string(), ErrorCode::FileNotFound, "cannot open");
   expectError((dir_ / "no_such_model.ply").string(), ErrorCode::FileNotFound, "cannot open");
-  expectError(dir_.string(), ErrorCode::FileNotFound, "folder");
+  expectError(dir_.string(), ErrorCode::FileNotFound, "is a directory (the model file must be a file)");
 }
 
 TEST_F(MeshIoTest, EmptyFiles) {
@@ -462,12 +462,12 @@ TEST_F(MeshIoTest, OffCountsSmallerThanTheData) {
 
 TEST_F(MeshIoTest, OpenFailuresSayWhy) {
   const std::string file = write("a.ply", "ply\n");
-  expectError(file + "/model.ply", ErrorCode::FileNotFound, "cannot open the file: Not a directory");
-  expectError((dir_ / "missing.obj").string(), ErrorCode::FileNotFound, "cannot open the file: No such file");
+  expectError(file + "/model.ply", ErrorCode::FileNotFound, "cannot open the model file: Not a directory");
+  expectError((dir_ / "missing.obj").string(), ErrorCode::FileNotFound, "cannot open the model file: No such file");
   // Without read permission (root reads anyway: then there is nothing to check).
   fs::permissions(file, fs::perms::none);
   if (::access(file.c_str(), R_OK) != 0)
-    expectError(file, ErrorCode::FileNotFound, "cannot open the file: Permission denied");
+    expectError(file, ErrorCode::FileNotFound, "cannot open the model file: Permission denied");
   expectError("", ErrorCode::FileNotFound, "empty file name");
 }
 

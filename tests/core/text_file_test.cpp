@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -30,19 +31,24 @@ TEST(TextFile, ReadsTheWholeFileOrNamesWhyNot) {
   EXPECT_EQ(readTextFile(path, "scene file"), "{\"a\":\n1}");
   expectNotFound((dir / "missing.json").string(), ": cannot open the scene file: No such file or directory");
   expectNotFound(path + "/b.json", ": cannot open the scene file: Not a directory");
-  expectNotFound(dir.string(), ": is a directory, not a scene file");
+  expectNotFound(dir.string(), ": is a directory (the scene file must be a file)");
   expectNotFound("", "empty file name (no scene file given)");
   std::filesystem::remove_all(dir);
 }
 
-TEST(TextFile, FifoIsRefusedBeforeOpening) {
-  // Opening a FIFO blocks until a writer comes; were it opened, SIGALRM ends the test.
+// A pipe (`--scene <(generate)`) is read once, as it streams; a device is refused before
+// opening (/dev/zero never ends). Were the test to block, SIGALRM would end it.
+TEST(TextFile, PipesAreReadDevicesAreRefused) {
   ::alarm(60);
   const auto dir = std::filesystem::temp_directory_path() / ("cdist_text_fifo_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string fifo = (dir / "pipe.json").string();
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  expectNotFound(fifo, ": not a regular file (a FIFO)");
+  std::thread writer([&] { std::ofstream(fifo, std::ios::binary) << "{\"streamed\": 1}"; });
+  EXPECT_EQ(readTextFile(fifo, "scene file"), "{\"streamed\": 1}");
+  writer.join();
+  expectNotFound("/dev/zero", ": not a regular file (a character device)");
+  EXPECT_THROW(requireReadableFile(fifo, "model file", false), Error);  // where a pipe cannot serve
   std::filesystem::remove_all(dir);
   ::alarm(0);
 }
