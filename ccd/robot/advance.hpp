@@ -14,6 +14,7 @@
 #include "distance.hpp"   // ccd/src: pointToBody
 #include "hull_gap.hpp"   // ccd/src: the hulls' certified slab bound (GJK-chosen direction)
 #include "impl.hpp"
+#include "warm_start.hpp"  // ccd/src: CcdWarmStart in and out
 
 namespace cdist::ccd::detail::robot_loop {
 
@@ -50,10 +51,12 @@ struct Counters {
 /// real distance, otherwise `exact(qa, qb, check_containment)` — the pair's distance with a
 /// certified lower bound (the query passes unit.distance; the tests also pass a distance
 /// whose lower bound is loose, to reach the "cannot step" path).
+/// `warm` (optional, in/out): where the hull level's searches start, and where they ended
+/// (the unit's state from the workspace's previous query, CcdWarmStart).
 template <class ExactDistance>
 LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const double* q0, const double* q1,
                 robot::JointSegmentBound& bound, const RobotCcdOptions& options, double end, Counters& count,
-                Witness& closest, const ExactDistance& exact_distance) {
+                Witness& closest, const ExactDistance& exact_distance, CcdWarmStart* warm = nullptr) {
   const double delta = options.tolerance;
   const CcdChecker& checker = unit.checker;
   const Body& body_a = checker.a();
@@ -68,6 +71,16 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
   const Body::Impl& impl_b = body_b.impl();
   std::uint32_t hint_a = 0, hint_b = 0;  // support vertices of the previous turn
   detail::GjkSimplex simplex;            // GJK's simplex of the previous turn
+  if (warm) detail::loadWarmStart(*warm, impl_a.hull_points, impl_b.hull_points, hint_a, hint_b, simplex);
+  // Whichever way the loop ends, the state it ended with goes back to `warm`.
+  struct SaveOnExit {
+    CcdWarmStart* warm;
+    const std::uint32_t &a, &b;
+    const detail::GjkSimplex& simplex;
+    ~SaveOnExit() {
+      if (warm) detail::saveWarmStart(a, b, simplex, *warm);
+    }
+  } save_on_exit{warm, hint_a, hint_b, simplex};
   bool have_witness = false;
   Vec3 witness_a = Vec3::Zero(), witness_b = Vec3::Zero();  // last closest points, body coordinates
   Vec3 gjk_start = Vec3::Zero();  // a point of A − B for GJK's first turn

@@ -32,6 +32,8 @@ void setWitness(RobotCcdResult& r, const Witness& w) {
 
 }  // namespace
 
+RobotCcd::Workspace RobotCcd::makeWorkspace() const { return Workspace(*robot_, impl_->units.size()); }
+
 RobotCcdResult RobotCcd::query(const double* q0, const double* q1, Workspace& ws, const RobotCcdOptions& options) const {
   if (!std::isfinite(options.tolerance) || !(options.tolerance > 0))
     throw Error(ErrorCode::InvalidArgument,
@@ -44,13 +46,17 @@ RobotCcdResult RobotCcd::query(const double* q0, const double* q1, Workspace& ws
   Counters count;
   Witness closest;
   LoopEnd earliest;  // Free with time 1: nothing found yet
-  for (const Impl::Unit& unit : impl_->units) {
-    detail::DistanceHint closest_triangles;  // of the unit's previous exact distance
+  if (ws.warm.size() != impl_->units.size()) ws.warm.assign(impl_->units.size(), CcdWarmStart{});
+  for (std::size_t u = 0; u < impl_->units.size(); ++u) {
+    const Impl::Unit& unit = impl_->units[u];
+    CcdWarmStart& warm = ws.warm[u];
+    detail::DistanceHint closest_triangles{warm.triangle_a, warm.triangle_b};  // of the unit's last exact distance
     const auto exact = [&](const Pose& qa, const Pose& qb, bool check_containment) {
       return unit.distance(qa, qb, check_containment, &closest_triangles);
     };
-    const LoopEnd end =
-        detail::robot_loop::advance(*this, unit, q0, q1, ws.bound, options, earliest.time, count, closest, exact);
+    const LoopEnd end = detail::robot_loop::advance(*this, unit, q0, q1, ws.bound, options, earliest.time, count,
+                                                    closest, exact, &warm);
+    warm.triangle_a = closest_triangles.triangle_a, warm.triangle_b = closest_triangles.triangle_b;
     if (end.status == CcdStatus::Free) continue;
     // A contact at the same time as an unresolved loop's last safe time is the better answer.
     if (earliest.status == CcdStatus::Free || end.time < earliest.time ||

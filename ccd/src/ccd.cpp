@@ -16,6 +16,7 @@
 #include "hull_gap.hpp"
 #include "slab_bound.hpp"
 #include "swept_core.hpp"
+#include "warm_start.hpp"
 
 namespace cdist::ccd {
 
@@ -122,18 +123,10 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
   Vec3 gjk_start = motion_a.start() * ca - motion_b.start() * cb;
   // Where the searches start: the previous turn's state, at the first turn the previous
   // query's (CcdWarmStart), its indices checked against these hulls.
-  std::uint32_t hint_a = warm.support_a, hint_b = warm.support_b;  // support vertices
-  detail::GjkSimplex simplex;                                        // GJK's simplex
+  std::uint32_t hint_a = 0, hint_b = 0;  // support vertices
+  detail::GjkSimplex simplex;            // GJK's simplex
+  detail::loadWarmStart(warm, ia.hull_points, ib.hull_points, hint_a, hint_b, simplex);
   detail::DistanceHint closest_triangles{warm.triangle_a, warm.triangle_b};  // of the exact distance
-  {
-    const std::size_t na = ia.hull_points.x.size(), nb = ib.hull_points.x.size();
-    bool valid = warm.simplex_size >= 0 && warm.simplex_size <= 4;
-    for (int i = 0; valid && i < warm.simplex_size; ++i) valid = warm.simplex_a[i] < na && warm.simplex_b[i] < nb;
-    if (valid) {
-      simplex.n = warm.simplex_size;
-      for (int i = 0; i < simplex.n; ++i) simplex.a[i] = warm.simplex_a[i], simplex.b[i] = warm.simplex_b[i];
-    }
-  }
   for (;;) {
     if (r.iterations >= options.max_iterations) {
       r.status = CcdStatus::Unresolved;
@@ -283,9 +276,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
     }
     t += step;
   }
-  warm.support_a = hint_a, warm.support_b = hint_b;
-  warm.simplex_size = simplex.n;
-  for (int i = 0; i < simplex.n; ++i) warm.simplex_a[i] = simplex.a[i], warm.simplex_b[i] = simplex.b[i];
+  detail::saveWarmStart(hint_a, hint_b, simplex, warm);
   warm.triangle_a = closest_triangles.triangle_a, warm.triangle_b = closest_triangles.triangle_b;
   if (r.status == CcdStatus::Free) {
     r.collides = false;

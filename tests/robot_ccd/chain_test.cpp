@@ -121,6 +121,37 @@ TEST(RobotCcdChain, ThinPlateBetweenTwoSamplesOfADiscreteChecker) {
   }
 }
 
+// A planner's path: consecutive edges checked with one workspace, so every pair starts its
+// searches where its loop ended on the previous edge (CcdWarmStart). Each answer against the
+// truth, obstacles and self-collision; the warm state is then used on an unrelated edge.
+TEST(RobotCcdChain, ConsecutiveEdgesWithOneWorkspaceAgreeWithGroundTruth) {
+  const robot::RobotModel model = planarChain({0.4, 0.4, 0.4, 0.4});
+  const auto boxes = chainObstacles();
+  ccd::SelfCollisionSetup self;
+  self.enabled = true;
+  const RobotCcd ccd(model, ccdObstacles(boxes), self);
+  const TruthScene truth(model, truthObstacles(boxes));
+  auto ws = ccd.makeWorkspace();
+  ASSERT_GT(ws.warm.size(), ccd.selfPairs().size());  // one state per pair: obstacle and self pairs
+  std::mt19937_64 rng(12);
+  std::normal_distribution<double> step(0.0, 0.15);
+  Tally tally;
+  std::vector<double> q = randomWithinLimits(model, rng);
+  int warm_used = 0;
+  for (int i = 0; i < 40; ++i) {
+    std::vector<double> next = q;
+    for (double& v : next) v = std::clamp(v + step(rng), -kPi, kPi);
+    if (i == 30) next = randomWithinLimits(model, rng);  // a jump: the state no longer fits
+    RobotCcdOptions options;
+    for (const auto& w : ws.warm) warm_used += w.simplex_size > 0;
+    const auto r = ccd.query(q.data(), next.data(), ws, options);
+    expectAgrees(r, truth, q, next, options.tolerance, ccd.selfPairs(), tally, "path edge " + std::to_string(i));
+    q = r.collides ? randomWithinLimits(model, rng) : next;  // after a contact the planner goes elsewhere
+  }
+  EXPECT_GT(warm_used, 40);  // the pairs carried their simplices over
+  EXPECT_GE(tally.free, 10);
+}
+
 // "linkA-linkB" for each pair.
 std::vector<std::string> pairNames(const robot::RobotModel& model, const std::vector<std::pair<int, int>>& pairs) {
   std::vector<std::string> out;

@@ -169,13 +169,18 @@ class RobotCcd {
   ///         triangles), InvalidArgument (an unknown link name in `self`), naming the link.
   RobotCcd(robot::RobotModel model, std::vector<Obstacle> environment, const SelfCollisionSetup& self = {});
 
-  /// Per-thread scratch memory (the joint-space bound and its poses): queries do not allocate.
+  /// Per-thread scratch memory (the joint-space bound and its poses) and per-pair search
+  /// state: queries do not allocate. Each (element, obstacle) and (element, element) pair
+  /// starts its searches where that pair's loop ended in the workspace's previous query
+  /// (CcdWarmStart, ccd.hpp): consecutive edges of a path are cheaper, unrelated ones are
+  /// not slower, and no answer depends on it being certified.
   struct Workspace {
-    explicit Workspace(const robot::RobotDisp& robot) : bound(robot) {}
+    explicit Workspace(const robot::RobotDisp& robot, std::size_t pairs = 0) : bound(robot), warm(pairs) {}
     robot::JointSegmentBound bound;  ///< prepared per loop turn
+    std::vector<CcdWarmStart> warm;  ///< per pair (sized by the first query if empty)
   };
   /// A workspace for this robot.
-  Workspace makeWorkspace() const { return Workspace(*robot_); }
+  Workspace makeWorkspace() const;
 
   /// CCD of the segment from q0 to q1, without checking the joint vectors.
   /// @param[in] q0, q1  model().jointVectorSize() values each
