@@ -357,6 +357,7 @@ Mesh readPly(const std::string& path, const std::string& data) {
     const auto words = headerWords(line);
     if (words.empty() || words[0] == "comment" || words[0] == "obj_info") continue;
     if (words[0] == "format") {
+      if (have_format) fail(path, where + "a second 'format' line");
       if (words.size() != 3) fail(path, where + "malformed 'format' line");
       if (words[1] == "ascii")
         format = Format::Ascii;
@@ -378,6 +379,10 @@ Mesh readPly(const std::string& path, const std::string& data) {
         ok = r.ec == std::errc() && r.ptr == words[2].data() + words[2].size();
       }
       if (!ok) fail(path, where + "malformed 'element' line (want: element NAME COUNT)");
+      // A second 'vertex' or 'face' element would be read past and ignored.
+      for (const Element& other : elements)
+        if (other.name == element.name && (element.name == "vertex" || element.name == "face"))
+          fail(path, where + "a second " + quoted(element.name) + " element");
       elements.push_back(element);
     } else if (words[0] == "property") {
       if (elements.empty()) fail(path, where + "'property' before any 'element'");

@@ -492,6 +492,10 @@ TEST_F(MeshIoTest, PlyVersionAndDuplicateProperties) {
               "line 2: PLY version '2.0' is not supported");
   expectError(write("twice.ply", "ply\nformat ascii 1.0\n" + xyz + "property float x\nend_header\n1 2 3 4\n"),
               ErrorCode::UnreadableFile, "line 7: property 'x' is declared twice in element 'vertex'");
+  expectError(write("two_formats.ply", "ply\nformat ascii 1.0\nformat binary_little_endian 1.0\n" + xyz + "end_header\n1 2 3\n"),
+              ErrorCode::UnreadableFile, "line 3: a second 'format' line");
+  expectError(write("two_vertex.ply", "ply\nformat ascii 1.0\n" + xyz + xyz + "end_header\n1 2 3\n4 5 6\n"),
+              ErrorCode::UnreadableFile, "line 7: a second 'vertex' element");
   // The same name in two elements is fine.
   EXPECT_EQ(loadMesh(write("two_x.ply", "ply\nformat ascii 1.0\n" + xyz +
                                             "element extra 1\nproperty float x\nend_header\n1 2 3\n4\n"))
