@@ -62,6 +62,7 @@ struct RoundQuery {
   bool segment;
   double best_sq = 1e300;
   Vec3 on_mesh = Vec3::Zero(), on_core = Vec3::Zero();
+  int best_triangle = -1;
 
   void leaf(int tri) {
     const fcl::Triangle& t = bvh->tri_indices[tri];
@@ -77,7 +78,7 @@ struct RoundQuery {
       ct = closestOnTriangle(p, a, b, c);
       d = (p - ct).squaredNorm();
     }
-    if (d < best_sq) best_sq = d, on_mesh = ct, on_core = cs;
+    if (d < best_sq) best_sq = d, on_mesh = ct, on_core = cs, best_triangle = tri;
   }
 
   double bound(int node) const { return nodeLowerBound(bvh->getBV(node).bv.rss, p, q, segment); }
@@ -167,7 +168,7 @@ Separation PairDistance::operator()(const Pose& qa, const Pose& qb, bool check_c
   Separation s;
   switch (path_) {
     case DistancePath::TrianglesFcl: s = trianglesFcl(qa, qb, check_containment, hint); break;
-    case DistancePath::MeshRound: s = meshRound(qa, qb); break;
+    case DistancePath::MeshRound: s = meshRound(qa, qb, hint); break;
     case DistancePath::MeshShapeFcl:
     case DistancePath::ShapeShapeFcl: s = shapesFcl(qa, qb); break;
   }
@@ -231,7 +232,7 @@ Separation PairDistance::trianglesFcl(const Pose& qa, const Pose& qb, bool check
   return s;
 }
 
-Separation PairDistance::meshRound(const Pose& qa, const Pose& qb) const {
+Separation PairDistance::meshRound(const Pose& qa, const Pose& qb, DistanceHint* hint) const {
   const Body::Impl& mesh = swapped_ ? *b_ : *a_;
   const Body::Impl& round = swapped_ ? *a_ : *b_;
   const Pose& q_mesh = swapped_ ? qb : qa;
@@ -244,7 +245,12 @@ Separation PairDistance::meshRound(const Pose& qa, const Pose& qb) const {
   } else {
     query.p = query.q = to_mesh.translation();
   }
+  // The hinted triangle first (the mesh's, whichever body the mesh is): its distance prunes
+  // the descent from the start, as in trianglesFcl.
+  int& hinted = hint ? (swapped_ ? hint->triangle_b : hint->triangle_a) : query.best_triangle;
+  if (hint && hinted >= 0 && hinted < mesh.triangles->num_tris) query.leaf(hinted);
   query.visit(0, query.bound(0));
+  if (hint) hinted = query.best_triangle;
   const double core = std::sqrt(query.best_sq);
   Separation s;
   s.upper = std::max(0.0, core - round.radius);

@@ -40,7 +40,8 @@ class PairDistance {
   /// The distance of A at qa and B at qb. `check_containment`: also detect a mesh lying
   /// inside a box (solid) with no triangle touching it — needed only at τ = 0 (later, by
   /// continuity, the surfaces would have to touch first).
-  /// `hint` (in/out, optional): see DistanceHint; used by the mesh–mesh and mesh–box path.
+  /// `hint` (in/out, optional): see DistanceHint; used by the mesh–mesh, mesh–box,
+  /// mesh–sphere and mesh–capsule paths.
   /// The answer is the same with or without it.
   Separation operator()(const Pose& qa, const Pose& qb, bool check_containment, DistanceHint* hint = nullptr) const;
 
@@ -51,7 +52,7 @@ class PairDistance {
 
  private:
   Separation trianglesFcl(const Pose& qa, const Pose& qb, bool check_containment, DistanceHint* hint) const;
-  Separation meshRound(const Pose& qa, const Pose& qb) const;
+  Separation meshRound(const Pose& qa, const Pose& qb, DistanceHint* hint) const;
   Separation shapesFcl(const Pose& qa, const Pose& qb) const;
 
   const Body::Impl* a_;

@@ -77,7 +77,7 @@ TEST(Distance, MeshMesh) {
 void checkHintKeepsAnswers(const Body& a, const Body& b, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   const detail::PairDistance distance(a, b);
-  ASSERT_EQ(distance.path(), detail::DistancePath::TrianglesFcl);
+  ASSERT_TRUE(distance.path() == detail::DistancePath::TrianglesFcl || distance.path() == detail::DistancePath::MeshRound);
   int hinted = 0, touching = 0;
   for (int path = 0; path < 12; ++path) {
     const Motion ma = testing::randomMotion(rng, 6.0, path), mb = testing::randomMotion(rng, 3.0, path + 1);
@@ -86,7 +86,7 @@ void checkHintKeepsAnswers(const Body& a, const Body& b, std::uint64_t seed) {
     for (int k = 0; k <= 40; ++k) {
       const Pose qa = ma.poseAt(k / 40.0), qb = mb.poseAt(k / 40.0);
       const Separation cold = distance(qa, qb, false);
-      const bool had_hint = hint.triangle_a >= 0;
+      const bool had_hint = hint.triangle_a >= 0 || hint.triangle_b >= 0;
       const Separation warm = distance(qa, qb, false, &hint);
       hinted += had_hint;
       touching += cold.upper == 0;
@@ -95,8 +95,11 @@ void checkHintKeepsAnswers(const Body& a, const Body& b, std::uint64_t seed) {
       if (warm.upper > 0) {
         ASSERT_NEAR((warm.point_a - warm.point_b).norm(), warm.upper, 1e-9 * (1 + warm.upper));
       }
-      ASSERT_GE(hint.triangle_a, 0);  // the answer's triangles, for the next call
-      ASSERT_GE(hint.triangle_b, 0);
+      // The answer's triangles (of each mesh: a sphere or capsule has none), for the next call.
+      const bool triangles_a = a.kind() == ShapeKind::Mesh || a.kind() == ShapeKind::Box;
+      const bool triangles_b = b.kind() == ShapeKind::Mesh || b.kind() == ShapeKind::Box;
+      ASSERT_TRUE(!triangles_a || hint.triangle_a >= 0);
+      ASSERT_TRUE(!triangles_b || hint.triangle_b >= 0);
     }
   }
   EXPECT_GT(hinted, 400);
@@ -108,6 +111,10 @@ TEST(Distance, HintOfClosestTrianglesKeepsMeshMeshAnswers) {
 }
 TEST(Distance, HintOfClosestTrianglesKeepsMeshBoxAnswers) {
   checkHintKeepsAnswers(Body::mesh(knot()), Body::box(Vec3(1, 2, 0.5)), 33);
+}
+TEST(Distance, HintOfClosestTriangleKeepsMeshRoundAnswers) {
+  checkHintKeepsAnswers(Body::mesh(knot()), Body::capsule(0.3, 2.0), 34);
+  checkHintKeepsAnswers(Body::sphere(0.5), Body::mesh(knot()), 35);  // the mesh as body B
 }
 TEST(Distance, PrimitivePairs) {
   const std::vector<Body> shapes = {Body::box(Vec3(1, 0.3, 2)), Body::sphere(0.5), Body::capsule(0.2, 1.0),
