@@ -37,7 +37,7 @@ RobotCcd::Workspace RobotCcd::makeWorkspace() const { return Workspace(*robot_, 
 RobotCcdResult RobotCcd::query(const double* q0, const double* q1, Workspace& ws, const RobotCcdOptions& options) const {
   if (!std::isfinite(options.tolerance) || !(options.tolerance > 0))
     throw Error(ErrorCode::InvalidArgument,
-                "robot CCD tolerance must be positive and finite, got " + std::to_string(options.tolerance));
+                "robot CCD tolerance must be positive and finite, got " + formatNumber(options.tolerance));
   if (options.max_iterations < 1)
     throw Error(ErrorCode::InvalidArgument,
                 "robot CCD max_iterations must be at least 1, got " + std::to_string(options.max_iterations));

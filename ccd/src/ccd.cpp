@@ -71,7 +71,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
                             CcdWarmStart& warm) const {
   if (!std::isfinite(options.tolerance) || !(options.tolerance > 0))
     throw Error(ErrorCode::InvalidArgument, "CCD tolerance must be positive and finite, got " +
-                                                std::to_string(options.tolerance));
+                                                formatNumber(options.tolerance));
   if (options.max_iterations < 1)
     throw Error(ErrorCode::InvalidArgument, "CCD max_iterations must be at least 1, got " +
                                                 std::to_string(options.max_iterations));
