@@ -12,6 +12,7 @@
 #include <cmath>
 
 #include "cli_run.hpp"
+#include "support/two_link_arm.hpp"
 
 namespace cdist::testing {
 namespace {
@@ -210,18 +211,9 @@ const char* kHugeChainUrdf = R"(<robot name="r"><link name="base"/><link name="L
 <joint name="k" type="fixed"><parent link="L1"/><child link="L2"/><origin xyz="1e200 0 0"/></joint></robot>
 )";
 
-// Two revolute joints (limits ±2) and a post in their sweep.
-const char* kArmUrdf = R"(<robot name="arm">
-  <link name="base"><collision><origin xyz="0 0 0.05"/><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link>
-  <link name="upper"><collision><origin xyz="0.25 0 0"/><geometry><box size="0.5 0.05 0.05"/></geometry></collision></link>
-  <link name="fore"><collision><origin xyz="0.25 0 0"/><geometry><box size="0.5 0.05 0.05"/></geometry></collision></link>
-  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/><origin xyz="0 0 0.1"/>
-    <axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
-  <joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/><origin xyz="0.5 0 0"/>
-    <axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
-</robot>
-)";
-const char* kPostEnv = R"({"b": {"box": [0.1, 0.1, 0.4], "pose": [0.55, 0.55, 0.1, 1, 0, 0, 0]}})";
+// The two-link arm and the post in its sweep (support/two_link_arm.hpp).
+const char* const kArmUrdf = kTwoLinkArmUrdf;
+const char* const kPostEnv = R"({"b": {"box": [0.1, 0.1, 0.4], "pose": [0.55, 0.55, 0.1, 1, 0, 0, 0]}})";
 
 class RobotAuditCli : public AuditCli {
  protected:

@@ -10,22 +10,12 @@
 #include <algorithm>
 
 #include "cli/cli_run.hpp"
+#include "support/two_link_arm.hpp"
 
 namespace cdist::testing {
 namespace {
 
-// A planar arm of two 0.5 m links (revolute about z, limits ±2) on a base box.
-const char* kArmUrdf = R"(<?xml version="1.0"?>
-<robot name="arm">
-  <link name="base"><collision><origin xyz="0 0 0.05"/><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link>
-  <link name="upper"><collision><origin xyz="0.25 0 0"/><geometry><box size="0.5 0.05 0.05"/></geometry></collision></link>
-  <link name="fore"><collision><origin xyz="0.25 0 0"/><geometry><box size="0.5 0.05 0.05"/></geometry></collision></link>
-  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/><origin xyz="0 0 0.1"/>
-    <axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
-  <joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/><origin xyz="0.5 0 0"/>
-    <axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
-</robot>
-)";
+const char* const kArmUrdf = kTwoLinkArmUrdf;  // support/two_link_arm.hpp
 
 // A post in the arm's sweep at angle ~0.8 rad, and a far sphere.
 const char* kEnv = R"({"b": {"box": [0.1, 0.1, 0.4], "pose": [0.55, 0.55, 0.1, 1, 0, 0, 0]},
