@@ -6,11 +6,8 @@
 
 #include <algorithm>
 #include <charconv>
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <cstring>
-#include <filesystem>
 #include <fstream>
 
 #include "quote.hpp"
@@ -62,12 +59,7 @@ NumberField parseNumber(const std::string& field, double& value) {
 }
 
 std::vector<CsvRow> readNumericCsv(const std::string& path, std::size_t fields, const std::string& what) {
-  requireReadableFile(path, "file", true);  // a pipe streams line by line; a device is refused
-  errno = 0;
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw Error(ErrorCode::FileNotFound,
-                path + ": cannot open the file" + (errno ? std::string(": ") + std::strerror(errno) : ""));
+  std::ifstream in = openInputFile(path, "file", true);  // a pipe streams line by line; a device is refused
 
   std::vector<CsvRow> rows;
   std::string raw;

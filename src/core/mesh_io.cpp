@@ -144,14 +144,11 @@ void validateMesh(const Mesh& mesh, const std::string& what) {
 Mesh loadMesh(const std::string& path) {
   // Only a regular file: assimp opens the file by its name again, so a pipe's bytes would be
   // gone (and a FIFO without a writer blocks).
-  requireReadableFile(path, "model file", false);
   const std::string ext = lowerExtension(path);
   Reader reader = Reader::Assimp;
   std::string data;
   {
-    errno = 0;
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(ErrorCode::FileNotFound, path + ": cannot open the file" + because(errno));
+    std::ifstream in = openInputFile(path, "model file", false);
     readUpTo(in, path, kHeadBytes, data);
     if (data.empty()) throw Error(ErrorCode::UnreadableFile, path + ": cannot read the model: the file is empty");
     reader = chooseReader(data, ext);

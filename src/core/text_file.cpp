@@ -38,13 +38,18 @@ void requireReadableFile(const std::string& path, const std::string& what, bool 
     throw Error(ErrorCode::FileNotFound, path + ": not a regular file (" + kindOf(status.type()) + ")");
 }
 
-std::string readTextFile(const std::string& path, const std::string& what) {
-  requireReadableFile(path, what, true);
+std::ifstream openInputFile(const std::string& path, const std::string& what, bool allow_pipe) {
+  requireReadableFile(path, what, allow_pipe);
   errno = 0;
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw Error(ErrorCode::FileNotFound,
                 path + ": cannot open the " + what + (errno != 0 ? std::string(": ") + std::strerror(errno) : ""));
+  return in;
+}
+
+std::string readTextFile(const std::string& path, const std::string& what) {
+  std::ifstream in = openInputFile(path, what, true);
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();

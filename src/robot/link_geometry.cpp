@@ -11,10 +11,7 @@
 #include <assimp/scene.h>
 
 #include <array>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <fstream>
 #include <map>
 
 namespace cdist::robot::detail {
@@ -132,14 +129,7 @@ void appendNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& par
 }  // namespace
 
 ElementPoints loadMeshPoints(const std::string& path, const Vec3& scale) {
-  requireReadableFile(path, "mesh file", false);  // assimp opens it by name: a regular file
-  {
-    errno = 0;
-    std::ifstream probe(path, std::ios::binary);
-    if (!probe)
-      throw Error(ErrorCode::FileNotFound,
-                  path + ": cannot open the mesh file" + (errno ? std::string(": ") + std::strerror(errno) : ""));
-  }
+  openInputFile(path, "mesh file", false);  // the clear error first; assimp opens it by name (a regular file)
   Assimp::Importer importer;
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   const aiScene* scene = importer.ReadFile(path, 0);
