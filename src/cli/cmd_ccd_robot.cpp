@@ -43,24 +43,9 @@ struct CcdRobotOptions {
 std::vector<double> parseJointVector(const std::string& text, const std::string& option) {
   if (trimField(text).empty() || text.back() == ',')
     throw Error(ErrorCode::InvalidArgument, option + ": expected comma-separated joint values, got " + quoted(text));
-  std::vector<double> q;
-  std::size_t start = 0;
-  for (std::size_t index = 1;; ++index) {
-    const std::size_t comma = text.find(',', start);
-    const std::string field = trimField(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-    double v = 0.0;
-    const NumberField kind = parseNumber(field, v);
-    if (kind == NumberField::NotANumber)
-      throw Error(ErrorCode::InvalidArgument,
-                  option + ": value " + std::to_string(index) + " " + quoted(field) + " is not a number");
-    if (kind == NumberField::NonFinite)
-      throw Error(ErrorCode::NonFiniteValue,
-                  option + ": value " + std::to_string(index) + " " + quoted(field) + " is NaN or infinite");
-    q.push_back(v);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return q;
+  return parseNumberList(text, ErrorCode::InvalidArgument, [&](std::size_t index, const std::string& field) {
+    return option + ": value " + std::to_string(index) + " " + field;
+  });
 }
 
 std::vector<std::pair<std::string, std::string>> parsePairs(const std::vector<std::string>& items,

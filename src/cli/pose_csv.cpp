@@ -58,6 +58,24 @@ NumberField parseNumber(const std::string& field, double& value) {
   return std::isfinite(value) ? NumberField::Number : NumberField::NonFinite;
 }
 
+std::vector<double> parseNumberList(const std::string& text, ErrorCode not_a_number,
+                                    const std::function<std::string(std::size_t, const std::string&)>& describe) {
+  std::vector<double> values;
+  std::size_t start = 0;
+  for (std::size_t index = 1;; ++index) {
+    const std::size_t comma = text.find(',', start);
+    const std::string field = trimField(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    double value = 0.0;
+    const NumberField kind = parseNumber(field, value);
+    if (kind == NumberField::NotANumber) throw Error(not_a_number, describe(index, quoted(field)) + " is not a number");
+    if (kind == NumberField::NonFinite)
+      throw Error(ErrorCode::NonFiniteValue, describe(index, quoted(field)) + " is NaN or infinite");
+    values.push_back(value);
+    if (comma == std::string::npos) return values;
+    start = comma + 1;
+  }
+}
+
 std::vector<CsvRow> readNumericCsv(const std::string& path, std::size_t fields, const std::string& what) {
   std::ifstream in = openInputFile(path, "file", true);  // a pipe streams line by line; a device is refused
 
@@ -74,24 +92,9 @@ std::vector<CsvRow> readNumericCsv(const std::string& path, std::size_t fields, 
 
     CsvRow row;
     row.line = line;
-    std::size_t start = 0;
-    while (true) {
-      const std::size_t comma = text.find(',', start);
-      const std::string field =
-          trimField(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-      double value = 0.0;
-      const std::size_t index = row.values.size() + 1;
-      const NumberField kind = parseNumber(field, value);
-      if (kind == NumberField::NotANumber)
-        throw Error(ErrorCode::UnreadableFile, location(path, line) + "field " + std::to_string(index) + " (" + quoted(field) +
-                                                   ") is not a number");
-      if (kind == NumberField::NonFinite)
-        throw Error(ErrorCode::NonFiniteValue, location(path, line) + "field " + std::to_string(index) + " (" +
-                                                   quoted(field) + ") is NaN or infinite");
-      row.values.push_back(value);
-      if (comma == std::string::npos) break;
-      start = comma + 1;
-    }
+    row.values = parseNumberList(text, ErrorCode::UnreadableFile, [&](std::size_t index, const std::string& field) {
+      return location(path, line) + "field " + std::to_string(index) + " (" + field + ")";
+    });
     if (row.values.size() != fields)
       throw Error(ErrorCode::UnreadableFile, location(path, line) + "expected " + std::to_string(fields) +
                                                  " comma-separated numbers (" + what + "), found " +

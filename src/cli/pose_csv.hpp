@@ -5,9 +5,11 @@
 /// ends (CRLF) tolerated. Every error names the file and the line.
 
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
+#include <cdist/error.hpp>
 #include <cdist/pose.hpp>
 
 namespace cdist::cli {
@@ -31,6 +33,14 @@ NumberField parseNumber(const std::string& field, double& value);
 
 /// `s` without the spaces, tabs, carriage returns, vertical tabs and form feeds around it.
 std::string trimField(const std::string& s);
+
+/// The comma-separated numbers of `text`, each field trimmed and read by parseNumber (the one
+/// loop of the CSV reader and of `--from`/`--to`). A field that is not a number throws
+/// `not_a_number`, one that is NaN or infinite NonFiniteValue; the message is
+/// `describe(index, quoted field)` (1-based index) followed by "is not a number" resp. "is NaN
+/// or infinite".
+std::vector<double> parseNumberList(const std::string& text, ErrorCode not_a_number,
+                                    const std::function<std::string(std::size_t, const std::string&)>& describe);
 
 /// One data line of a numeric CSV file.
 struct CsvRow {
