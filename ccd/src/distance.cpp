@@ -247,10 +247,10 @@ Separation PairDistance::meshRound(const Pose& qa, const Pose& qb, DistanceHint*
   }
   // The hinted triangle first (the mesh's, whichever body the mesh is): its distance prunes
   // the descent from the start, as in trianglesFcl.
-  int& hinted = hint ? (swapped_ ? hint->triangle_b : hint->triangle_a) : query.best_triangle;
-  if (hint && hinted >= 0 && hinted < mesh.triangles->num_tris) query.leaf(hinted);
+  int* hinted = hint ? &(swapped_ ? hint->triangle_b : hint->triangle_a) : nullptr;
+  if (hinted && *hinted >= 0 && *hinted < mesh.triangles->num_tris) query.leaf(*hinted);
   query.visit(0, query.bound(0));
-  if (hint) hinted = query.best_triangle;
+  if (hinted) *hinted = query.best_triangle;
   const double core = std::sqrt(query.best_sq);
   Separation s;
   s.upper = std::max(0.0, core - round.radius);

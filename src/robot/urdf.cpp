@@ -92,10 +92,12 @@ Scan scanXml(const std::string& xml, const std::string& where) {
       j.line = e->Row();
       j.parent = attribute(e->FirstChildElement("parent"), "link");
       j.child = attribute(e->FirstChildElement("child"), "link");
-      for (const char* only : {"parent", "child", "limit"})
-        if (const TiXmlElement* first = e->FirstChildElement(only); first && first->NextSiblingElement(only))
-          fail(ErrorCode::InvalidModel, where + ":" + std::to_string(first->NextSiblingElement(only)->Row()) + ": joint '" +
-                                            j.name + "' has a second <" + only + ">");
+      for (const char* only : {"parent", "child", "limit"}) {
+        const TiXmlElement* first = e->FirstChildElement(only);
+        if (const TiXmlElement* second = first ? first->NextSiblingElement(only) : nullptr)
+          fail(ErrorCode::InvalidModel, where + ":" + std::to_string(second->Row()) + ": joint '" + j.name +
+                                            "' has a second <" + only + ">");
+      }
       if (const TiXmlElement* limit = e->FirstChildElement("limit")) {
         j.limit_line = limit->Row();
         j.explicit_limits = limit->Attribute("lower") && limit->Attribute("upper");
