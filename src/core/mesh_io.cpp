@@ -31,6 +31,7 @@
 #include <string_view>
 #include <system_error>
 
+#include "message_text.hpp"
 #include "off_reader.hpp"
 #include "ply_reader.hpp"
 

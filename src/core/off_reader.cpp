@@ -7,8 +7,8 @@
 #include <string_view>
 #include <vector>
 
+#include "message_text.hpp"
 #include "parse_number.hpp"
-#include "ply_reader.hpp"  // quoted
 
 namespace cdist::detail {
 namespace {

@@ -8,12 +8,12 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
-#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <string_view>
 #include <vector>
 
+#include "message_text.hpp"
 #include "parse_number.hpp"
 
 namespace cdist::detail {
@@ -308,28 +308,6 @@ void readBinary(const std::string& path, const std::string& data, std::size_t po
 }
 
 }  // namespace
-
-std::string printable(std::string_view bytes) {
-  std::string out;
-  out.reserve(bytes.size());
-  for (const char byte : bytes) {
-    const auto c = static_cast<unsigned char>(byte);
-    if (c >= 0x20 && c < 0x7f) {
-      out += byte;
-    } else {
-      char hex[8];
-      std::snprintf(hex, sizeof hex, "\\x%02x", c);
-      out += hex;
-    }
-  }
-  return out;
-}
-
-std::string quoted(std::string_view word) {
-  constexpr std::size_t kMax = 80;
-  if (word.size() <= kMax) return "'" + printable(word) + "'";
-  return "'" + printable(word.substr(0, kMax)) + "...' (" + std::to_string(word.size()) + " bytes)";
-}
 
 Mesh readPly(const std::string& path, const std::string& data) {
   if (data.empty()) fail(path, "the file is empty");

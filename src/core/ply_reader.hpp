@@ -5,7 +5,6 @@
 // count against the data, keeps double precision, and names the file and line (ASCII) or
 // byte offset (binary) of what is wrong.
 #include <string>
-#include <string_view>
 
 #include <cdist/mesh.hpp>
 
@@ -20,13 +19,5 @@ namespace cdist::detail {
 /// must not declare a property name twice.
 /// @throws Error UnreadableFile or EmptyModel, naming `path`.
 Mesh readPly(const std::string& path, const std::string& data);
-
-/// `bytes` with every byte outside printable ASCII written \xNN, so that bytes of a file
-/// (escape sequences) do not reach the terminal through a message. Shared with the OFF
-/// reader and loadMesh.
-std::string printable(std::string_view bytes);
-
-/// A word of a file for a message: printable(word) in single quotes, cut after 80 bytes.
-std::string quoted(std::string_view word);
 
 }  // namespace cdist::detail
