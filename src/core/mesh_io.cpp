@@ -143,12 +143,12 @@ void validateMesh(const Mesh& mesh, const std::string& what) {
 }
 
 Mesh loadMesh(const std::string& path) {
-  // Only a regular file: assimp opens the file by its name again, so a pipe's bytes would be
-  // gone (and a FIFO without a writer blocks).
   const std::string ext = lowerExtension(path);
   Reader reader = Reader::Assimp;
   std::string data;
   {
+    // Only a regular file: assimp opens the file by its name again, so a pipe's bytes would
+    // be gone (and a FIFO without a writer blocks).
     std::ifstream in = openInputFile(path, "model file", false);
     readUpTo(in, path, kHeadBytes, data);
     if (data.empty()) throw Error(ErrorCode::UnreadableFile, path + ": cannot read the model: the file is empty");
