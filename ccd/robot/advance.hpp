@@ -40,7 +40,7 @@ struct LoopEnd {
 
 /// The work counters of a query (RobotCcdResult's).
 struct Counters {
-  int iterations = 0, distance_calls = 0, ball_checks = 0, slab_checks = 0;
+  int iterations = 0, distance_calls = 0, ball_checks = 0, slab_checks = 0, cover_checks = 0;
 };
 
 /// Runs the conservative-advancement loop of one unit (one element of a link against one
@@ -91,6 +91,9 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
   const bool hull_exact = (impl_a.convex || impl_a.convex_surface) && (impl_b.convex || impl_b.convex_surface);
   const bool solid = impl_a.convex && impl_b.convex;
   bool hulls_apart = false;
+  // The cover level: see the rigid loop (ccd.cpp).
+  const bool has_cover = !hull_exact && (impl_a.cover.partCount() > 1 || impl_b.cover.partCount() > 1);
+  const bool vertices_are_points = impl_a.kind != ShapeKind::Cylinder && impl_b.kind != ShapeKind::Cylinder;
   double t = 0.0;
   for (int turn = 0;; ++turn) {
     if (turn >= options.max_iterations) {
@@ -165,6 +168,23 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
         exact = false;
         lower = std::max(lower, slab_lower);
         ++count.slab_checks;
+      }
+    }
+    // The convex covers (convex_cover.hpp) of a non-convex mesh, under the slab's rule: a
+    // real distance is the last closest points moved, or the closest vertex pair met.
+    if (exact && has_cover) {
+      double upper = have_witness ? (qb * witness_b - qa * witness_a).norm() : kInf;
+      const double slack = inflation + margin;
+      const detail::CoverGap cover =
+          detail::coverGap(impl_a.cover, qa, impl_b.cover, qb, std::max(delta, detail::kCoverShare * upper) + slack);
+      ++count.cover_checks;
+      if (cover.complete) {
+        const double cover_lower = cover.lower - slack;
+        if (vertices_are_points) upper = std::min(upper, cover.vertex_pair - inflation);
+        if (cover_lower > delta && cover_lower >= detail::kCoverShare * upper) {
+          exact = false;
+          lower = std::max({lower, slab_lower, cover_lower});
+        }
       }
     }
     if (exact) {

@@ -80,6 +80,7 @@ RobotCcdResult RobotCcd::query(const double* q0, const double* q1, Workspace& ws
   r.distance_calls = count.distance_calls;
   r.ball_checks = count.ball_checks;
   r.slab_checks = count.slab_checks;
+  r.cover_checks = count.cover_checks;
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }

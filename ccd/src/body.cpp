@@ -58,7 +58,9 @@ void finish(Body::Impl& impl, std::vector<Vec3> points) {
   impl.model.emplace(std::move(points), options);
   impl.hull_points = detail::SupportPoints(impl.model->hull());
   impl.bounding_center = 0.5 * (lo + hi);
-  impl.bounding_radius = impl.model->maxDistanceToPoint(impl.bounding_center) + impl.inflation;
+  const double core_radius = impl.model->maxDistanceToPoint(impl.bounding_center);
+  impl.bounding_radius = core_radius + impl.inflation;
+  impl.cover = detail::ConvexCover(impl.hull_points, impl.bounding_center, core_radius * (1 + 1e-12));
 }
 
 }  // namespace
@@ -91,6 +93,9 @@ Body Body::mesh(const Mesh& mesh, double scale) {
   impl->triangles = buildBvh(impl->mesh.vertices, impl->mesh.triangles);
   impl->geometry = impl->triangles;
   impl->convex_surface = detail::coversHullBoundary(impl->mesh, impl->model->hull());
+  // Parts of at least 16 triangles: smaller ones would be culled by their balls anyway.
+  if (const int parts = detail::coverPartsFor(impl->mesh.triangles.size()); !impl->convex_surface && parts > 1)
+    impl->cover = detail::ConvexCover(impl->mesh, parts, 16);
   return Body(std::move(impl));
 }
 

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 
+#include "convex_cover.hpp"
 #include "hull_gap.hpp"
 
 namespace cdist::ccd {
@@ -20,6 +21,9 @@ struct Body::Impl {
   Mesh mesh;                          // scaled mesh (Mesh bodies only)
   std::optional<RigidModel> model;    // DISP model of P
   detail::SupportPoints hull_points;  // hull vertices of P, for the hull lower bound
+  // Convex parts covering P, for the cover lower bound: several for a non-convex mesh (the
+  // cover's tree), otherwise one part, the hull (convex_cover.hpp).
+  detail::ConvexCover cover;
   bool convex = false;                // the body IS conv(P) ⊕ ball(r) (box, sphere, capsule)
   // A mesh whose triangles cover the whole boundary of conv(P) (a closed convex mesh, e.g. a
   // convex hull): once the hulls of the two bodies are apart, the mesh's (surface) distance

@@ -22,6 +22,10 @@ namespace cdist::ccd {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+// The hull slab steps alone when it is at least this share of a real distance of two points
+// of the bodies (then a step is at least about that share of the step an exact distance would
+// allow, at a fraction of its cost). The cover's share is detail::kCoverShare.
+constexpr double kHullShare = 0.5;
 }  // namespace
 
 const char* toString(CcdStatus status) noexcept {
@@ -127,6 +131,13 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
   detail::GjkSimplex simplex;            // GJK's simplex
   detail::loadWarmStart(warm, ia.hull_points, ib.hull_points, hint_a, hint_b, simplex);
   detail::DistanceHint closest_triangles{warm.triangle_a, warm.triangle_b};  // of the exact distance
+  // The cover level serves pairs with a non-convex mesh (covers of several parts) whose hulls
+  // do not give their distance. Its vertex pairs are points of the bodies unless a body is a
+  // cylinder (whose hull is a circumscribed prism); inflation moves them to the surfaces.
+  const bool has_cover = !hull_exact && (ia.cover.partCount() > 1 || ib.cover.partCount() > 1);
+  const bool vertices_are_points = ia.kind != ShapeKind::Cylinder && ib.kind != ShapeKind::Cylinder;
+  bool have_witness = false;
+  Vec3 witness_a = Vec3::Zero(), witness_b = Vec3::Zero();  // last exact closest points, body frames
   for (;;) {
     if (r.iterations >= options.max_iterations) {
       r.status = CcdStatus::Unresolved;
@@ -236,9 +247,9 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
       // (A cylinder's support vertices are corners of its circumscribed prism, not its points.)
       double upper = std::numeric_limits<double>::infinity();
       if (ia.kind != ShapeKind::Cylinder) upper = detail::pointToBody(ib, qb, hull.point_a) - ia.inflation;
-      if (!(hull_lower >= 0.5 * upper) && ib.kind != ShapeKind::Cylinder)
+      if (!(hull_lower >= kHullShare * upper) && ib.kind != ShapeKind::Cylinder)
         upper = std::min(upper, detail::pointToBody(ia, qa, hull.point_b) - ib.inflation);
-      use_hull = hull_lower >= 0.5 * upper;
+      use_hull = hull_lower >= kHullShare * upper;
     }
     if (use_hull) {
       if (hull_len - inflation < best_distance) {
@@ -252,7 +263,39 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
       t += hull_step;
       continue;
     }
-    // Third level: the exact distance with its certified lower bound.
+    // Third level, for a non-convex mesh: its convex cover (convex_cover.hpp). It steps alone
+    // under the same rule as the slab, the real distance being the last exact distance's
+    // closest points moved with the bodies, or the closest vertex pair the cover met.
+    double cover_lower = 0.0;
+    if (has_cover) {
+      double upper = std::numeric_limits<double>::infinity();
+      if (have_witness) upper = (qb * witness_b - qa * witness_a).norm();
+      const double slack = inflation + margin;
+      const detail::CoverGap cover =
+          detail::coverGap(ia.cover, qa, ib.cover, qb, std::max(delta, detail::kCoverShare * upper) + slack);
+      ++r.cover_calls;
+      if (cover.complete) {
+        cover_lower = cover.lower - slack;
+        if (vertices_are_points) {
+          upper = std::min(upper, cover.vertex_pair - inflation);
+          if (inflation == 0 && cover.vertex_pair < best_distance) {
+            best_distance = cover.vertex_pair;
+            setWitness(r, cover.point_a, cover.point_b, wa, wb);
+          }
+        }
+      }
+      if (cover_lower > delta && cover_lower >= detail::kCoverShare * upper) {
+        const double lower = std::max({cover_lower, ball_gap, hull_lower});
+        const double step = std::max(hull_step, maxStep(bound_a, bound_b, options.bound, lower - 0.5 * delta, remaining));
+        if (step >= remaining) {
+          r.status = CcdStatus::Free;
+          break;
+        }
+        t += step;
+        continue;
+      }
+    }
+    // Fourth level: the exact distance with its certified lower bound.
     if (!(margin < 0.25 * delta)) throw detail::toleranceTooSmall("CCD", delta, margin);
     const Separation s = impl.distance(qa, qb, t == 0.0, &closest_triangles);
     ++r.distance_calls;
@@ -267,8 +310,11 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
       best_distance = s.upper;
       setWitness(r, s.point_a, s.point_b, wa, wb);
     }
+    witness_a = qa.inverse(Eigen::Isometry) * s.point_a;
+    witness_b = qb.inverse(Eigen::Isometry) * s.point_b;
+    have_witness = true;
     // Every point of the step keeps the bodies at least δ/2 apart.
-    const double lower = std::max({s.lower, ball_gap, hull_lower});
+    const double lower = std::max({s.lower, ball_gap, hull_lower, cover_lower});
     const double step = std::max(hull_step, maxStep(bound_a, bound_b, options.bound, lower - 0.5 * delta, remaining));
     if (step >= remaining) {
       r.status = CcdStatus::Free;

@@ -50,6 +50,7 @@ int runCcd(const CcdCliOptions& cli) {
   out["bound"] = ccd::toString(options.bound);
   out["hull_calls"] = r.hull_calls;
   out["swept_checks"] = r.swept_checks;
+  out["cover_calls"] = r.cover_calls;
   std::cout << out.dump() << std::endl;
   if (!std::cout) throw Error(ErrorCode::UnreadableFile, "cannot write the result to stdout");
   return kExitOk;

@@ -10,3 +10,4 @@ endforeach()
 # The convex fast paths are checked against the ground truth (tests/ccd_truth, added after
 # this folder; the target is resolved when the build files are generated).
 target_link_libraries(ccd_convex_test PRIVATE cdist_ccd_truth)
+target_link_libraries(ccd_cover_test PRIVATE cdist_ccd_truth)

@@ -178,14 +178,22 @@ TEST_P(RealRobot, SelfCollisionAgreesWithGroundTruth) {
   Tally tally;
   // Both bound forms: most link pairs of an arm share their first joints, which the pair
   // bound leaves out (JointSegmentBound::pairBound).
+  int cover_checks = 0;
   for (int i = 0; i < 6; ++i) {
     const auto q0 = randomWithinLimits(model, rng), q1 = randomWithinLimits(model, rng);
     const auto [chord, trajectory] =
         expectBothFormsAgree(ccd, truth, q0, q1, tally, std::string(GetParam()) + " self edge " + std::to_string(i));
-    for (const auto& r : {chord, trajectory})
+    for (const auto& r : {chord, trajectory}) {
+      cover_checks += r.cover_checks;
       if (r.collides) {
         EXPECT_GE(r.other_link, 0);
       }
+    }
+  }
+  // The Puma's and the UR5's links are non-convex meshes whose hulls overlap their neighbours':
+  // the convex covers take part (the IRB 2400's links are convex and need none).
+  if (std::string(GetParam()).rfind("irb2400", 0) != 0) {
+    EXPECT_GT(cover_checks, 0) << GetParam();
   }
   std::printf("%s self-collision: %d contact, %d free, %d ambiguous edges\n", GetParam(), tally.contact, tally.free,
               tally.ambiguous);

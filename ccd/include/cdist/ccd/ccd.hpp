@@ -28,7 +28,9 @@
 /// closest vertex pair found (far apart) or when it is the bodies' distance — both bodies
 /// convex primitives or closed convex meshes (a mesh whose triangles provably cover its
 /// hull's boundary, e.g. a convex hull; then GJK's iterate also decides contact, with no
-/// exact distance at all); then the exact distance —
+/// exact distance at all); for a non-convex mesh, the distance of its convex parts (hulls of
+/// groups of neighbouring triangles, built with the Body) to the other body's, used when it
+/// is at least a fifth of a real distance of two body points; then the exact distance —
 /// FCL's BVH distance (exact triangle-pair distances, `rel_err = abs_err = 0`) for
 /// mesh–mesh and mesh–box (the box as its 12 triangles), cdist's own traversal of the mesh's
 /// BVH with exact point/segment–triangle distances for mesh–sphere and mesh–capsule, and
@@ -93,6 +95,10 @@ struct CcdResult {
   /// Convex-hull evaluations (second cascade level): a lower bound, and for two convex
   /// bodies (primitives or closed convex meshes) their distance to GJK's 0.1 %.
   int hull_calls = 0;
+  /// Convex-cover evaluations (third level, for a non-convex mesh whose hull is too close to
+  /// the other body): the distance of convex parts that together contain the mesh, a lower
+  /// bound that spares the exact distance while the parts are well apart.
+  int cover_calls = 0;
   /// Swept-set certificates tried (CcdOptions::swept_sets): one GJK on 48 points each.
   int swept_checks = 0;
   /// Closest points of A and B (world): at toc for Contact and InitialContact; otherwise

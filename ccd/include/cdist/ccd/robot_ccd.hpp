@@ -38,7 +38,10 @@
 ///    are convex (box, sphere, capsule, or a mesh recognised as a closed convex surface,
 ///    Body::isClosedConvexMesh) the hulls' distance is the pair's distance: GJK's iterate then
 ///    decides contact and the slab carries every step, with no exact distance at all;
-/// 3. the exact distance of the rigid layer (the FCL path of CcdChecker::separation, its test
+/// 3. for a non-convex link mesh, the distance of its convex parts (hulls of groups of
+///    neighbouring triangles, built with the link's Body) to the other body's parts, under the
+///    same rule; two neighbouring links whose hulls overlap are usually apart part by part;
+/// 4. the exact distance of the rigid layer (the FCL path of CcdChecker::separation, its test
 ///    for a mesh inside a solid box at τ = 0 only: later the surfaces would have had to come
 ///    within δ/2 first) and its certified lower bound; its closest points feed the next turn's
 ///    share test.
@@ -136,6 +139,10 @@ struct RobotCcdResult {
   int distance_calls = 0;              ///< exact distance evaluations (the rigid layer's, as CcdChecker::separation)
   int ball_checks = 0;                 ///< bounding-ball tests that settled a pair for the rest of the segment
   int slab_checks = 0;                 ///< loop turns that stepped on the hulls' slab bound instead of a distance call
+  /// Convex-cover evaluations: pairs with a non-convex link mesh whose hulls could not decide,
+  /// measured part by part (convex parts that together contain each mesh) before an exact
+  /// distance; a turn that steps on them needs no distance call.
+  int cover_checks = 0;
   /// The link in contact (index into the model's links()); −1 when Free.
   int link = -1;
   int other_link = -1;  ///< self-collision: the other link; −1 otherwise
