@@ -163,11 +163,20 @@ TEST(ConvexCover, DegenerateMeshes) {
   Mesh line;
   for (int i = 0; i < 300; ++i) line.vertices.emplace_back(0.01 * i, 0.0, 0.0);
   for (std::uint32_t i = 0; i + 2 < 300; ++i) line.triangles.push_back({i, i + 1, i + 2});
-  const Body soup_body = Body::mesh(soup), line_body = Body::mesh(line);
+  // Every triangle collapsed onto one point, far from the origin (parts of dimension 0).
+  Mesh point;
+  for (int i = 0; i < 200; ++i) point.vertices.emplace_back(1e6, -2e6, 3e6);
+  for (std::uint32_t i = 0; i + 2 < 200; ++i) point.triangles.push_back({i, i + 1, i + 2});
+  const Body soup_body = Body::mesh(soup), line_body = Body::mesh(line), point_body = Body::mesh(point);
   EXPECT_EQ(coverOf(soup_body).partCount(), 32);
   EXPECT_EQ(coverOf(line_body).partCount(), 8);
   expectLowerBound(soup_body, Body::box(Vec3(1, 2, 0.5)), 2.5, 17);
   expectLowerBound(line_body, Body::mesh(ring(0.5, 0.1)), 1.0, 18);
+  const Pose far = Pose(Eigen::Translation3d(Vec3(1e6 + 0.5, -2e6, 3e6)));
+  const detail::CoverGap g = detail::coverGap(coverOf(point_body), Pose::Identity(), coverOf(Body::sphere(0.1)), far, -1.0);
+  ASSERT_TRUE(g.complete);
+  EXPECT_NEAR(g.lower, 0.5, 1e-6);
+  EXPECT_NEAR(g.vertex_pair, 0.5, 1e-6);
 }
 
 // The rigid loop against the ground truth on pairs whose hulls overlap while the surfaces are
