@@ -1,6 +1,7 @@
 // Distances of placed bodies with certified lower bounds (distance.hpp).
 #include "distance.hpp"
 
+#include <fcl/narrowphase/detail/gjk_solver_indep.h>
 #include <fcl/narrowphase/detail/primitive_shape_algorithm/triangle_distance.h>
 #include <fcl/narrowphase/distance.h>
 
@@ -17,8 +18,8 @@ namespace {
 // Relative rounding allowance of a distance computed in double from coordinates of size E
 // (a few hundred ulps of E, far above what the closed-form triangle distances lose).
 constexpr double kRoundingMargin = 1e-10;
-// FCL's GJK (mesh–cylinder) stops at a distance tolerance; we ask for kGjkTolerance × E and
-// allow kGjkMargin × E. This margin is stated, not proven (see docs/ccd.md).
+// FCL's GJK (cylinder–triangle, primitive pairs) stops at a distance tolerance; we ask for
+// kGjkTolerance × E and allow kGjkMargin × E. This margin is stated, not proven (docs/ccd.md).
 constexpr double kGjkTolerance = 1e-9;
 constexpr double kGjkMargin = 1e-7;
 
@@ -94,6 +95,51 @@ struct RoundQuery {
   }
 };
 
+// Depth-first traversal of the mesh BVH for the distance of a solid cylinder to the
+// triangles (mesh frame). The capsule of the same axis segment and radius contains the
+// cylinder, so its distances — to an RSS node, to a triangle (closed forms) — are lower bounds:
+// they prune nodes and triangles, and only the triangles that survive get FCL's GJK on the
+// cylinder itself. (FCL's own mesh–shape distance runs GJK on every triangle it reaches.)
+struct CylinderQuery {
+  const BvhModel* bvh;
+  const fcl::Cylinder<double>* cylinder;
+  Pose pose;    // cylinder frame → mesh frame
+  Vec3 p, q;    // the axis segment's ends, mesh frame
+  double radius;
+  fcl::detail::GJKSolver_indep<double> solver;
+  double best = 1e300;
+  Vec3 on_mesh = Vec3::Zero(), on_cylinder = Vec3::Zero();
+  int best_triangle = -1;
+
+  void leaf(int tri) {
+    const fcl::Triangle& t = bvh->tri_indices[tri];
+    const Vec3& a = bvh->vertices[t[0]];
+    const Vec3& b = bvh->vertices[t[1]];
+    const Vec3& c = bvh->vertices[t[2]];
+    Vec3 cs, ct;
+    if (std::sqrt(segmentTriangle(p, q, a, b, c, cs, ct)) - radius >= best) return;
+    double d = -1;
+    Vec3 on_c, on_t;
+    // Not separated (or GJK gave up): distance 0 there, as FCL's mesh–shape distance takes it.
+    if (!solver.shapeTriangleDistance(*cylinder, pose, a, b, c, &d, &on_c, &on_t) || !(d > 0)) {
+      d = 0, on_c = on_t = ct;
+    }
+    if (d < best) best = d, on_mesh = on_t, on_cylinder = on_c, best_triangle = tri;
+  }
+
+  double bound(int node) const { return nodeLowerBound(bvh->getBV(node).bv.rss, p, q, true) - radius; }
+
+  void visit(int node, double node_bound) {
+    if (best <= 0 || node_bound >= best) return;
+    const auto& n = bvh->getBV(node);
+    if (n.isLeaf()) return leaf(n.primitiveId());
+    const int l = n.leftChild(), r = n.rightChild();
+    const double bl = bound(l), br = bound(r);
+    if (bl <= br) visit(l, bl), visit(r, br);
+    else visit(r, br), visit(l, bl);
+  }
+};
+
 Separation fromFcl(const fcl::DistanceResult<double>& result, const Pose& qa, const Pose& qb, const Body::Impl& a,
                    const Body::Impl& b) {
   Separation s;
@@ -150,7 +196,7 @@ PairDistance::PairDistance(const Body& a, const Body& b) : a_(&a.impl()), b_(&b.
     const ShapeKind other = mesh_a ? kb : ka;
     if (other == ShapeKind::Box) path_ = DistancePath::TrianglesFcl;
     else if (isRound(other)) path_ = DistancePath::MeshRound;
-    else path_ = DistancePath::MeshShapeFcl;
+    else path_ = DistancePath::MeshCylinder;
   } else {
     path_ = DistancePath::ShapeShapeFcl;
   }
@@ -160,7 +206,7 @@ double PairDistance::margin(const Pose& qa, const Pose& qb) const {
   const double extent = qa.translation().norm() + qb.translation().norm() + a_->bounding_center.norm() +
                         b_->bounding_center.norm() + a_->bounding_radius + b_->bounding_radius;
   double m = kRoundingMargin * extent;
-  if (path_ == DistancePath::MeshShapeFcl) m += kGjkMargin * extent;
+  if (path_ == DistancePath::MeshCylinder) m += kGjkMargin * extent;
   return m;
 }
 
@@ -169,7 +215,7 @@ Separation PairDistance::operator()(const Pose& qa, const Pose& qb, bool check_c
   switch (path_) {
     case DistancePath::TrianglesFcl: s = trianglesFcl(qa, qb, check_containment, hint); break;
     case DistancePath::MeshRound: s = meshRound(qa, qb, hint); break;
-    case DistancePath::MeshShapeFcl:
+    case DistancePath::MeshCylinder: s = meshCylinder(qa, qb, hint); break;
     case DistancePath::ShapeShapeFcl: s = shapesFcl(qa, qb); break;
   }
   s.lower = std::max(0.0, std::min(s.lower, s.upper - margin(qa, qb)));
@@ -260,6 +306,30 @@ Separation PairDistance::meshRound(const Pose& qa, const Pose& qb, DistanceHint*
   const Vec3 pm = q_mesh * query.on_mesh, pr = q_mesh * on_round;
   s.point_a = swapped_ ? pr : pm;
   s.point_b = swapped_ ? pm : pr;
+  return s;
+}
+
+Separation PairDistance::meshCylinder(const Pose& qa, const Pose& qb, DistanceHint* hint) const {
+  const Body::Impl& mesh = swapped_ ? *b_ : *a_;
+  const Body::Impl& cylinder = swapped_ ? *a_ : *b_;
+  const Pose& q_mesh = swapped_ ? qb : qa;
+  const Pose& q_cylinder = swapped_ ? qa : qb;
+  CylinderQuery query{mesh.triangles.get(), static_cast<const fcl::Cylinder<double>*>(cylinder.geometry.get()),
+                      q_mesh.inverse(Eigen::Isometry) * q_cylinder, Vec3::Zero(), Vec3::Zero(), cylinder.radius, {}};
+  query.p = query.pose * Vec3(0, 0, -cylinder.half_length);
+  query.q = query.pose * Vec3(0, 0, cylinder.half_length);
+  const double extent = qa.translation().norm() + qb.translation().norm() + a_->bounding_radius + b_->bounding_radius;
+  query.solver.gjk_tolerance = kGjkTolerance * std::max(extent, 1e-300);
+  // The hinted triangle first, as in meshRound.
+  int* hinted = hint ? &(swapped_ ? hint->triangle_b : hint->triangle_a) : nullptr;
+  if (hinted && *hinted >= 0 && *hinted < mesh.triangles->num_tris) query.leaf(*hinted);
+  query.visit(0, query.bound(0));
+  if (hinted) *hinted = query.best_triangle;
+  Separation s;
+  s.upper = s.lower = std::max(0.0, query.best);
+  const Vec3 pm = q_mesh * query.on_mesh, pc = q_mesh * query.on_cylinder;
+  s.point_a = swapped_ ? pc : pm;
+  s.point_b = swapped_ ? pm : pc;
   return s;
 }
 

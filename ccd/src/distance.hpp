@@ -11,7 +11,7 @@ namespace cdist::ccd::detail {
 enum class DistancePath {
   TrianglesFcl,    // mesh–mesh, mesh–box: FCL's BVH distance over both triangle sets
   MeshRound,       // mesh–sphere, mesh–capsule: own BVH traversal, point/segment–triangle
-  MeshShapeFcl,    // mesh–cylinder: FCL's per-triangle GJK
+  MeshCylinder,    // mesh–cylinder: own BVH traversal, capsule bounds prune, GJK per surviving triangle
   ShapeShapeFcl,   // two primitives: FCL (GJK or closed form), certified by a support gap
 };
 
@@ -40,8 +40,7 @@ class PairDistance {
   /// The distance of A at qa and B at qb. `check_containment`: also detect a mesh lying
   /// inside a box (solid) with no triangle touching it — needed only at τ = 0 (later, by
   /// continuity, the surfaces would have to touch first).
-  /// `hint` (in/out, optional): see DistanceHint; used by the mesh–mesh, mesh–box,
-  /// mesh–sphere and mesh–capsule paths.
+  /// `hint` (in/out, optional): see DistanceHint; used by every path with a mesh.
   /// The answer is the same with or without it.
   Separation operator()(const Pose& qa, const Pose& qb, bool check_containment, DistanceHint* hint = nullptr) const;
 
@@ -53,12 +52,13 @@ class PairDistance {
  private:
   Separation trianglesFcl(const Pose& qa, const Pose& qb, bool check_containment, DistanceHint* hint) const;
   Separation meshRound(const Pose& qa, const Pose& qb, DistanceHint* hint) const;
+  Separation meshCylinder(const Pose& qa, const Pose& qb, DistanceHint* hint) const;
   Separation shapesFcl(const Pose& qa, const Pose& qb) const;
 
   const Body::Impl* a_;
   const Body::Impl* b_;
   DistancePath path_;
-  bool swapped_ = false;  // the mesh of a MeshRound / MeshShapeFcl / TrianglesFcl path is B
+  bool swapped_ = false;  // the mesh of a MeshRound / MeshCylinder / TrianglesFcl path is B
 };
 
 }  // namespace cdist::ccd::detail

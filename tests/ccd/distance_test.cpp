@@ -66,7 +66,7 @@ void checkPair(const Body& a, const Body& b, int trials, double spread, std::uin
 TEST(Distance, MeshSphereByOwnTraversal) { checkPair(Body::mesh(knot()), Body::sphere(0.4), 30, 2.0, 21); }
 TEST(Distance, MeshCapsuleByOwnTraversal) { checkPair(Body::mesh(knot()), Body::capsule(0.3, 2.5), 30, 2.0, 22); }
 TEST(Distance, MeshBoxAsTriangles) { checkPair(Body::mesh(knot()), Body::box(Vec3(1, 2, 0.5)), 50, 2.5, 23); }
-TEST(Distance, MeshCylinderByGjk) { checkPair(Body::mesh(knot()), Body::cylinder(0.5, 1.5), 60, 2.5, 24); }
+TEST(Distance, MeshCylinderByOwnTraversal) { checkPair(Body::mesh(knot()), Body::cylinder(0.5, 1.5), 60, 2.5, 24); }
 TEST(Distance, MeshMesh) {
   std::mt19937_64 rng(5);
   checkPair(Body::mesh(knot()), Body::mesh(testing::jaggedOctahedron(rng, 1.0)), 50, 2.5, 25);
@@ -77,7 +77,8 @@ TEST(Distance, MeshMesh) {
 void checkHintKeepsAnswers(const Body& a, const Body& b, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   const detail::PairDistance distance(a, b);
-  ASSERT_TRUE(distance.path() == detail::DistancePath::TrianglesFcl || distance.path() == detail::DistancePath::MeshRound);
+  ASSERT_TRUE(distance.path() == detail::DistancePath::TrianglesFcl || distance.path() == detail::DistancePath::MeshRound ||
+              distance.path() == detail::DistancePath::MeshCylinder);
   int hinted = 0, touching = 0;
   for (int path = 0; path < 12; ++path) {
     const Motion ma = testing::randomMotion(rng, 6.0, path), mb = testing::randomMotion(rng, 3.0, path + 1);
@@ -115,6 +116,30 @@ TEST(Distance, HintOfClosestTrianglesKeepsMeshBoxAnswers) {
 TEST(Distance, HintOfClosestTriangleKeepsMeshRoundAnswers) {
   checkHintKeepsAnswers(Body::mesh(knot()), Body::capsule(0.3, 2.0), 34);
   checkHintKeepsAnswers(Body::sphere(0.5), Body::mesh(knot()), 35);  // the mesh as body B
+}
+TEST(Distance, HintOfClosestTriangleKeepsMeshCylinderAnswers) {
+  checkHintKeepsAnswers(Body::mesh(knot()), Body::cylinder(0.3, 2.0), 36);
+  checkHintKeepsAnswers(Body::cylinder(0.5, 0.4), Body::mesh(knot()), 37);  // the mesh as body B
+}
+// The mesh–cylinder traversal against FCL's own mesh–shape distance (every triangle GJK'd),
+// including a flat cylinder (a disc) and poses where they intersect.
+TEST(Distance, MeshCylinderAgreesWithFclMeshShapeDistance) {
+  for (const Body& cylinder : {Body::cylinder(0.5, 1.5), Body::cylinder(0.8, 0.0), Body::cylinder(0.05, 4.0)}) {
+    const Body mesh = Body::mesh(knot());
+    const detail::PairDistance distance(mesh, cylinder);
+    ASSERT_EQ(distance.path(), detail::DistancePath::MeshCylinder);
+    std::mt19937_64 rng(41);
+    int intersecting = 0;
+    for (int i = 0; i < 60; ++i) {
+      const Pose qa = randomPose(rng, 1.5), qb = randomPose(rng, 1.5);
+      const double reference = testing::fclReferenceDistance(mesh, qa, cylinder, qb);
+      const Separation s = distance(qa, qb, false);
+      EXPECT_NEAR(s.upper, reference, 1e-7 * (1 + reference)) << i;
+      EXPECT_LE(s.lower, reference + 1e-12) << i;
+      intersecting += reference == 0;
+    }
+    EXPECT_GT(intersecting, 0);
+  }
 }
 TEST(Distance, PrimitivePairs) {
   const std::vector<Body> shapes = {Body::box(Vec3(1, 0.3, 2)), Body::sphere(0.5), Body::capsule(0.2, 1.0),
