@@ -22,6 +22,11 @@ target_include_directories(ccd_warm_start_bench PRIVATE ${PROJECT_SOURCE_DIR}/te
 target_compile_definitions(ccd_warm_start_bench PRIVATE CDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(ccd_warm_start_bench PRIVATE cdist::ccd cdist_warnings)
 
+add_executable(ccd_mesh_shape_bench mesh_shape_bench.cpp)
+target_include_directories(ccd_mesh_shape_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/ccd/src)
+target_compile_definitions(ccd_mesh_shape_bench PRIVATE CDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(ccd_mesh_shape_bench PRIVATE cdist::ccd cdist_warnings)
+
 # Bullet (Debian libbullet-dev) is an optional, benchmark-only dependency.
 find_package(Bullet QUIET)
 if(BULLET_FOUND)

@@ -1,0 +1,119 @@
+// The exact distance of a mesh to a primitive: cdist's paths (ccd/src/distance.hpp — the box as
+// its 12 triangles in FCL's BVH–BVH distance, cdist's own BVH traversals for sphere, capsule and
+// cylinder) against FCL's own mesh–shape distance (`fcl::distance` on BVHModel<OBBRSS> and the
+// primitive, FCL's GJK solver, which runs GJK on every triangle its traversal reaches), in one
+// run, on the same poses.
+//
+// For each real model (scaled to bounding radius 1) and primitive (about a tenth of its size),
+// random poses place the primitive 0.2–0.5 outside the model's bounding centre's unit ball to
+// 0.2 inside it, randomly turned: near the surface, where a CCD loop asks for exact distances.
+// Each call is cold (no hint from a previous call). Times are medians and p90 over the poses;
+// the answers are compared (largest difference of the distances). Where they differ by more
+// than 1e-6 for a sphere or capsule, brute force over every triangle says which one is right.
+// Usage: ccd_mesh_shape_bench [poses=200]
+#include <cdist/ccd/ccd.hpp>
+#include <cdist/mesh.hpp>
+
+#include <fcl/narrowphase/distance.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "closest_points.hpp"  // ccd/src: segment–triangle distance, for the brute-force referee
+#include "query_runs.hpp"
+#include "support/mesh_paths.hpp"
+
+using namespace cdist;
+using namespace cdist::ccd;
+
+namespace {
+
+double fclMeshShapeDistance(const Body& mesh, const Pose& qa, const Body& shape, const Pose& qb) {
+  fcl::DistanceRequest<double> request(true);
+  request.gjk_solver_type = fcl::GST_INDEP;
+  fcl::DistanceResult<double> result;
+  fcl::distance(mesh.fclGeometry().get(), qa, shape.fclGeometry().get(), qb, request, result);
+  return std::max(0.0, result.min_distance);
+}
+
+// The distance of a sphere or capsule to every triangle of the mesh (both placed).
+double bruteRound(const Body& mesh, const Pose& qm, const Body& round, const Pose& qr) {
+  const Mesh& m = mesh.triangleMesh();
+  const double h = round.kind() == ShapeKind::Capsule ? 0.5 * round.parameters().y() : 0.0;
+  const Vec3 p = qr * Vec3(0, 0, -h), q = qr * Vec3(0, 0, h);
+  double best = 1e300;
+  for (const auto& t : m.triangles) {
+    Vec3 u, v;
+    best = std::min(best, detail::segmentTriangle(p, q, qm * m.vertices[t[0]], qm * m.vertices[t[1]],
+                                                  qm * m.vertices[t[2]], u, v));
+  }
+  return std::max(0.0, std::sqrt(best) - round.parameters().x());
+}
+
+template <class Distance>
+double timeMicros(const Distance& distance, double& value) {
+  const auto t0 = std::chrono::steady_clock::now();
+  value = distance();
+  const auto t1 = std::chrono::steady_clock::now();
+  return std::chrono::duration<double, std::micro>(t1 - t0).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int poses = argc > 1 ? std::max(10, std::atoi(argv[1])) : 200;
+  std::printf("Mesh–primitive exact distance, %d poses per row, cold calls; times in µs\n\n", poses);
+  std::printf("| model (triangles) | primitive | cdist median | cdist p90 | FCL median | FCL p90 | FCL / cdist (medians) | "
+              "largest difference | poses where FCL is off by > 1e-6 (brute force) | poses where cdist is |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const char* name : {"bunny_lowres.ply", "bunny00.off", "dragon_res3.ply", "dragon.ply"}) {
+    const std::string path = cdist::testing::findRealMesh(name);
+    if (path.empty()) {
+      std::printf("| %s | skipped: %s |\n", name, cdist::testing::missingMeshMessage(name).c_str());
+      continue;
+    }
+    const Mesh raw = loadMesh(path);
+    const Body mesh = Body::mesh(raw, 1.0 / Body::mesh(raw).boundingRadius());
+    const std::vector<std::pair<const char*, Body>> shapes = {{"box 0.1 × 0.2 × 0.6", Body::box(Vec3(0.1, 0.2, 0.6))},
+                                                              {"sphere r 0.15", Body::sphere(0.15)},
+                                                              {"capsule r 0.1, l 0.6", Body::capsule(0.1, 0.6)},
+                                                              {"cylinder r 0.1, l 0.6", Body::cylinder(0.1, 0.6)}};
+    for (const auto& [label, shape] : shapes) {
+      const CcdChecker checker(mesh, shape);
+      std::mt19937_64 rng(7);
+      std::normal_distribution<double> n;
+      std::uniform_real_distribution<double> u(0.8, 1.5);
+      std::vector<double> ours, theirs;
+      double worst = 0;
+      int fcl_off = 0, cdist_off = 0;
+      const bool round = shape.kind() == ShapeKind::Sphere || shape.kind() == ShapeKind::Capsule;
+      for (int k = 0; k < poses; ++k) {
+        const Vec3 d = Vec3(n(rng), n(rng), n(rng)).normalized();
+        const Pose qa = Pose::Identity();
+        const Pose qb = makePose(mesh.boundingCenter() + d * u(rng), n(rng), n(rng), n(rng), n(rng));
+        double a = 0, b = 0;
+        ours.push_back(timeMicros([&] { return checker.separation(qa, qb).upper; }, a));
+        theirs.push_back(timeMicros([&] { return fclMeshShapeDistance(mesh, qa, shape, qb); }, b));
+        worst = std::max(worst, std::abs(a - b));
+        if (round && std::abs(a - b) > 1e-6) {
+          const double truth = bruteRound(mesh, qa, shape, qb);
+          fcl_off += std::abs(b - truth) > 1e-6;
+          cdist_off += std::abs(a - truth) > 1e-6;
+        }
+      }
+      const double mo = bench::percentile(ours, 0.5), mt = bench::percentile(theirs, 0.5);
+      const std::string off_fcl = round ? std::to_string(fcl_off) : "–", off_cdist = round ? std::to_string(cdist_off) : "–";
+      std::printf("| %s (%zu) | %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.1e | %s | %s |\n", name, raw.triangles.size(),
+                  label, mo, bench::percentile(ours, 0.9), mt, bench::percentile(theirs, 0.9), mt / mo, worst,
+                  off_fcl.c_str(), off_cdist.c_str());
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
