@@ -1,7 +1,6 @@
 // Distances of placed bodies with certified lower bounds (distance.hpp).
 #include "distance.hpp"
 
-#include <fcl/narrowphase/detail/gjk_solver_indep.h>
 #include <fcl/narrowphase/detail/primitive_shape_algorithm/triangle_distance.h>
 #include <fcl/narrowphase/distance.h>
 
@@ -9,7 +8,7 @@
 #include <cmath>
 
 #include "body_impl.hpp"
-#include "closest_points.hpp"
+#include "mesh_traversal.hpp"
 
 namespace cdist::ccd::detail {
 
@@ -39,106 +38,6 @@ double support(const Body::Impl& body, const Pose& q, const Vec3& n) {
   }
   return 1e300;  // not used for meshes
 }
-
-// Lower bound of the distance of a point / segment (mesh frame) to an RSS node: the
-// distance to its rectangle minus its radius.
-double nodeLowerBound(const fcl::RSS<double>& rss, const Vec3& p, const Vec3& q, bool segment) {
-  const Vec3 lp = rss.axis.transpose() * (p - rss.To);
-  if (!segment) {
-    const double cx = std::clamp(lp.x(), 0.0, rss.l[0]), cy = std::clamp(lp.y(), 0.0, rss.l[1]);
-    return std::sqrt((lp.x() - cx) * (lp.x() - cx) + (lp.y() - cy) * (lp.y() - cy) + lp.z() * lp.z()) - rss.r;
-  }
-  const Vec3 lq = rss.axis.transpose() * (q - rss.To);
-  const Vec3 c0(0, 0, 0), c1(rss.l[0], 0, 0), c2(rss.l[0], rss.l[1], 0), c3(0, rss.l[1], 0);
-  Vec3 u, v;
-  const double d = std::min(segmentTriangle(lp, lq, c0, c1, c2, u, v), segmentTriangle(lp, lq, c0, c2, c3, u, v));
-  return std::sqrt(d) - rss.r;
-}
-
-// Depth-first traversal of the mesh BVH for the squared distance of a point (p) or a
-// segment (p, q) to the triangles; nearer child first, pruned by the RSS bounds.
-struct RoundQuery {
-  const BvhModel* bvh;
-  Vec3 p, q;
-  bool segment;
-  double best_sq = 1e300;
-  Vec3 on_mesh = Vec3::Zero(), on_core = Vec3::Zero();
-  int best_triangle = -1;
-
-  void leaf(int tri) {
-    const fcl::Triangle& t = bvh->tri_indices[tri];
-    const Vec3& a = bvh->vertices[t[0]];
-    const Vec3& b = bvh->vertices[t[1]];
-    const Vec3& c = bvh->vertices[t[2]];
-    Vec3 cs, ct;
-    double d;
-    if (segment) {
-      d = segmentTriangle(p, q, a, b, c, cs, ct);
-    } else {
-      cs = p;
-      ct = closestOnTriangle(p, a, b, c);
-      d = (p - ct).squaredNorm();
-    }
-    if (d < best_sq) best_sq = d, on_mesh = ct, on_core = cs, best_triangle = tri;
-  }
-
-  double bound(int node) const { return nodeLowerBound(bvh->getBV(node).bv.rss, p, q, segment); }
-
-  void visit(int node, double node_bound) {
-    if (node_bound > 0 && node_bound * node_bound >= best_sq) return;
-    const auto& n = bvh->getBV(node);
-    if (n.isLeaf()) return leaf(n.primitiveId());
-    const int l = n.leftChild(), r = n.rightChild();
-    const double bl = bound(l), br = bound(r);
-    if (bl <= br) visit(l, bl), visit(r, br);
-    else visit(r, br), visit(l, bl);
-  }
-};
-
-// Depth-first traversal of the mesh BVH for the distance of a solid cylinder to the
-// triangles (mesh frame). The capsule of the same axis segment and radius contains the
-// cylinder, so its distances — to an RSS node, to a triangle (closed forms) — are lower bounds:
-// they prune nodes and triangles, and only the triangles that survive get FCL's GJK on the
-// cylinder itself. (FCL's own mesh–shape distance runs GJK on every triangle it reaches.)
-struct CylinderQuery {
-  const BvhModel* bvh;
-  const fcl::Cylinder<double>* cylinder;
-  Pose pose;    // cylinder frame → mesh frame
-  Vec3 p, q;    // the axis segment's ends, mesh frame
-  double radius;
-  fcl::detail::GJKSolver_indep<double> solver;
-  double best = 1e300;
-  Vec3 on_mesh = Vec3::Zero(), on_cylinder = Vec3::Zero();
-  int best_triangle = -1;
-
-  void leaf(int tri) {
-    const fcl::Triangle& t = bvh->tri_indices[tri];
-    const Vec3& a = bvh->vertices[t[0]];
-    const Vec3& b = bvh->vertices[t[1]];
-    const Vec3& c = bvh->vertices[t[2]];
-    Vec3 cs, ct;
-    if (std::sqrt(segmentTriangle(p, q, a, b, c, cs, ct)) - radius >= best) return;
-    double d = -1;
-    Vec3 on_c, on_t;
-    // Not separated (or GJK gave up): distance 0 there, as FCL's mesh–shape distance takes it.
-    if (!solver.shapeTriangleDistance(*cylinder, pose, a, b, c, &d, &on_c, &on_t) || !(d > 0)) {
-      d = 0, on_c = on_t = ct;
-    }
-    if (d < best) best = d, on_mesh = on_t, on_cylinder = on_c, best_triangle = tri;
-  }
-
-  double bound(int node) const { return nodeLowerBound(bvh->getBV(node).bv.rss, p, q, true) - radius; }
-
-  void visit(int node, double node_bound) {
-    if (best <= 0 || node_bound >= best) return;
-    const auto& n = bvh->getBV(node);
-    if (n.isLeaf()) return leaf(n.primitiveId());
-    const int l = n.leftChild(), r = n.rightChild();
-    const double bl = bound(l), br = bound(r);
-    if (bl <= br) visit(l, bl), visit(r, br);
-    else visit(r, br), visit(l, bl);
-  }
-};
 
 Separation fromFcl(const fcl::DistanceResult<double>& result, const Pose& qa, const Pose& qb, const Body::Impl& a,
                    const Body::Impl& b) {
@@ -194,7 +93,7 @@ PairDistance::PairDistance(const Body& a, const Body& b) : a_(&a.impl()), b_(&b.
   } else if (mesh_a || mesh_b) {
     swapped_ = mesh_b;
     const ShapeKind other = mesh_a ? kb : ka;
-    if (other == ShapeKind::Box) path_ = DistancePath::TrianglesFcl;
+    if (other == ShapeKind::Box) path_ = DistancePath::MeshBox;
     else if (isRound(other)) path_ = DistancePath::MeshRound;
     else path_ = DistancePath::MeshCylinder;
   } else {
@@ -213,7 +112,8 @@ double PairDistance::margin(const Pose& qa, const Pose& qb) const {
 Separation PairDistance::operator()(const Pose& qa, const Pose& qb, bool check_containment, DistanceHint* hint) const {
   Separation s;
   switch (path_) {
-    case DistancePath::TrianglesFcl: s = trianglesFcl(qa, qb, check_containment, hint); break;
+    case DistancePath::TrianglesFcl: s = trianglesFcl(qa, qb, hint); break;
+    case DistancePath::MeshBox: s = meshBox(qa, qb, check_containment, hint); break;
     case DistancePath::MeshRound: s = meshRound(qa, qb, hint); break;
     case DistancePath::MeshCylinder: s = meshCylinder(qa, qb, hint); break;
     case DistancePath::ShapeShapeFcl: s = shapesFcl(qa, qb); break;
@@ -222,8 +122,7 @@ Separation PairDistance::operator()(const Pose& qa, const Pose& qb, bool check_c
   return s;
 }
 
-Separation PairDistance::trianglesFcl(const Pose& qa, const Pose& qb, bool check_containment,
-                                      DistanceHint* hint) const {
+Separation PairDistance::trianglesFcl(const Pose& qa, const Pose& qb, DistanceHint* hint) const {
   const BvhModel* bvh_a = a_->triangles.get();
   const BvhModel* bvh_b = b_->triangles.get();
   fcl::DistanceRequest<double> request(true);
@@ -259,22 +158,37 @@ Separation PairDistance::trianglesFcl(const Pose& qa, const Pose& qb, bool check
     if (hint && result.o1 == bvh_a && result.o2 == bvh_b) hint->triangle_a = result.b1, hint->triangle_b = result.b2;
   }
   s.lower = s.upper;
-  if (check_containment && s.upper > 0 && (a_->kind == ShapeKind::Box) != (b_->kind == ShapeKind::Box)) {
+  return s;
+}
+
+Separation PairDistance::meshBox(const Pose& qa, const Pose& qb, bool check_containment, DistanceHint* hint) const {
+  const Body::Impl& mesh = swapped_ ? *b_ : *a_;
+  const Body::Impl& box = swapped_ ? *a_ : *b_;
+  const Pose& q_mesh = swapped_ ? qb : qa;
+  const Pose& q_box = swapped_ ? qa : qb;
+  BoxQuery query(mesh.triangles.get(), q_mesh.inverse(Eigen::Isometry) * q_box, box.half_extents);
+  // The hinted triangle first, as in meshRound (the box's own index, unused, is left as it is).
+  int* hinted = hint ? &(swapped_ ? hint->triangle_b : hint->triangle_a) : nullptr;
+  if (hinted && *hinted >= 0 && *hinted < mesh.triangles->num_tris) query.leaf(*hinted);
+  query.visit(0, query.bound(0));
+  if (hinted) *hinted = query.best_triangle;
+  Separation s;
+  s.upper = s.lower = std::sqrt(query.best_sq);
+  Vec3 pm = q_box * query.on_mesh, pb = q_box * query.on_box;
+  if (check_containment && s.upper > 0) {
     // A mesh inside the solid box without touching its faces: some vertex is inside.
-    const Body::Impl& box = a_->kind == ShapeKind::Box ? *a_ : *b_;
-    const Body::Impl& mesh = a_->kind == ShapeKind::Box ? *b_ : *a_;
-    const Pose& q_box = a_->kind == ShapeKind::Box ? qa : qb;
-    const Pose& q_mesh = a_->kind == ShapeKind::Box ? qb : qa;
-    const Pose to_box = q_box.inverse() * q_mesh;
+    const Pose to_box = q_box.inverse(Eigen::Isometry) * q_mesh;
     for (const Vec3& v : mesh.mesh.vertices) {
       const Vec3 x = to_box * v;
       if ((x.cwiseAbs() - box.half_extents).maxCoeff() <= 0) {
         s.upper = s.lower = 0;
-        s.point_a = s.point_b = q_box * x;
+        pm = pb = q_box * x;
         break;
       }
     }
   }
+  s.point_a = swapped_ ? pb : pm;
+  s.point_b = swapped_ ? pm : pb;
   return s;
 }
 

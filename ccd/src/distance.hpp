@@ -9,7 +9,8 @@ namespace cdist::ccd::detail {
 
 /// How the exact distance of a pair is computed.
 enum class DistancePath {
-  TrianglesFcl,    // mesh–mesh, mesh–box: FCL's BVH distance over both triangle sets
+  TrianglesFcl,    // mesh–mesh: FCL's BVH distance over both triangle sets
+  MeshBox,         // mesh–box: own BVH traversal, exact triangle–box distances
   MeshRound,       // mesh–sphere, mesh–capsule: own BVH traversal, point/segment–triangle
   MeshCylinder,    // mesh–cylinder: own BVH traversal, capsule bounds prune, GJK per surviving triangle
   ShapeShapeFcl,   // two primitives: FCL (GJK or closed form), certified by a support gap
@@ -20,10 +21,10 @@ enum class DistancePath {
 double pointToBody(const Body::Impl& body, const Pose& q, const Vec3& point);
 
 /// What a loop carries from one exact distance of a pair to the next: the closest triangles
-/// found (indices into the bodies' triangle BVHs; −1: none yet). The next call starts from
-/// their distance at the new poses — a real distance of two surface points, so an upper
-/// bound of the answer — and FCL's traversal then prunes every pair of bounding volumes
-/// that cannot beat it. Near contact, where the loop's steps are small and the closest pair
+/// found (indices into the meshes' triangle BVHs; −1: none yet, or the body is a primitive).
+/// The next call starts from their distance at the new poses — a real distance of two surface
+/// points, so an upper bound of the answer — and the traversal (FCL's for two meshes, cdist's
+/// for a mesh and a primitive) then prunes every bounding volume that cannot beat it. Near contact, where the loop's steps are small and the closest pair
 /// changes little, that is most of the traversal. One per loop (per query and pair).
 struct DistanceHint {
   int triangle_a = -1, triangle_b = -1;
@@ -50,7 +51,8 @@ class PairDistance {
   DistancePath path() const { return path_; }
 
  private:
-  Separation trianglesFcl(const Pose& qa, const Pose& qb, bool check_containment, DistanceHint* hint) const;
+  Separation trianglesFcl(const Pose& qa, const Pose& qb, DistanceHint* hint) const;
+  Separation meshBox(const Pose& qa, const Pose& qb, bool check_containment, DistanceHint* hint) const;
   Separation meshRound(const Pose& qa, const Pose& qb, DistanceHint* hint) const;
   Separation meshCylinder(const Pose& qa, const Pose& qb, DistanceHint* hint) const;
   Separation shapesFcl(const Pose& qa, const Pose& qb) const;
@@ -58,7 +60,7 @@ class PairDistance {
   const Body::Impl* a_;
   const Body::Impl* b_;
   DistancePath path_;
-  bool swapped_ = false;  // the mesh of a MeshRound / MeshCylinder / TrianglesFcl path is B
+  bool swapped_ = false;  // the mesh of a MeshBox / MeshRound / MeshCylinder path is B
 };
 
 }  // namespace cdist::ccd::detail

@@ -65,7 +65,7 @@ void checkPair(const Body& a, const Body& b, int trials, double spread, std::uin
 
 TEST(Distance, MeshSphereByOwnTraversal) { checkPair(Body::mesh(knot()), Body::sphere(0.4), 30, 2.0, 21); }
 TEST(Distance, MeshCapsuleByOwnTraversal) { checkPair(Body::mesh(knot()), Body::capsule(0.3, 2.5), 30, 2.0, 22); }
-TEST(Distance, MeshBoxAsTriangles) { checkPair(Body::mesh(knot()), Body::box(Vec3(1, 2, 0.5)), 50, 2.5, 23); }
+TEST(Distance, MeshBoxByOwnTraversal) { checkPair(Body::mesh(knot()), Body::box(Vec3(1, 2, 0.5)), 50, 2.5, 23); }
 TEST(Distance, MeshCylinderByOwnTraversal) { checkPair(Body::mesh(knot()), Body::cylinder(0.5, 1.5), 60, 2.5, 24); }
 TEST(Distance, MeshMesh) {
   std::mt19937_64 rng(5);
@@ -77,8 +77,7 @@ TEST(Distance, MeshMesh) {
 void checkHintKeepsAnswers(const Body& a, const Body& b, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   const detail::PairDistance distance(a, b);
-  ASSERT_TRUE(distance.path() == detail::DistancePath::TrianglesFcl || distance.path() == detail::DistancePath::MeshRound ||
-              distance.path() == detail::DistancePath::MeshCylinder);
+  ASSERT_TRUE(distance.path() != detail::DistancePath::ShapeShapeFcl);
   int hinted = 0, touching = 0;
   for (int path = 0; path < 12; ++path) {
     const Motion ma = testing::randomMotion(rng, 6.0, path), mb = testing::randomMotion(rng, 3.0, path + 1);
@@ -96,9 +95,9 @@ void checkHintKeepsAnswers(const Body& a, const Body& b, std::uint64_t seed) {
       if (warm.upper > 0) {
         ASSERT_NEAR((warm.point_a - warm.point_b).norm(), warm.upper, 1e-9 * (1 + warm.upper));
       }
-      // The answer's triangles (of each mesh: a sphere or capsule has none), for the next call.
-      const bool triangles_a = a.kind() == ShapeKind::Mesh || a.kind() == ShapeKind::Box;
-      const bool triangles_b = b.kind() == ShapeKind::Mesh || b.kind() == ShapeKind::Box;
+      // The answer's triangles (of each mesh: a primitive has none), for the next call.
+      const bool triangles_a = a.kind() == ShapeKind::Mesh;
+      const bool triangles_b = b.kind() == ShapeKind::Mesh;
       ASSERT_TRUE(!triangles_a || hint.triangle_a >= 0);
       ASSERT_TRUE(!triangles_b || hint.triangle_b >= 0);
     }

@@ -1,0 +1,165 @@
+#pragma once
+// Cheap exact distances of a mesh to a primitive: depth-first traversals of the mesh's OBBRSS
+// tree (FCL's BVH, built with the Body) with closed-form bounds, for the paths of distance.hpp
+// that do not go through FCL's own mesh–shape distance.
+#include <fcl/narrowphase/detail/gjk_solver_indep.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "body_impl.hpp"
+#include "closest_points.hpp"
+#include "triangle_box.hpp"
+
+namespace cdist::ccd::detail {
+
+/// The corners of a triangle of the mesh BVH (mesh frame).
+inline std::array<Vec3, 3> corners(const BvhModel& bvh, int tri) {
+  const fcl::Triangle& t = bvh.tri_indices[tri];
+  return {bvh.vertices[t[0]], bvh.vertices[t[1]], bvh.vertices[t[2]]};
+}
+
+/// Depth-first descent of the mesh BVH from `node`, nearer child first. `query` supplies
+/// bound(node) (a lower bound of the distance to everything under the node), prunes(bound)
+/// and leaf(triangle).
+template <class Query>
+void descend(Query& query, const BvhModel& bvh, int node, double node_bound) {
+  if (query.prunes(node_bound)) return;
+  const auto& n = bvh.getBV(node);
+  if (n.isLeaf()) return query.leaf(n.primitiveId());
+  const int l = n.leftChild(), r = n.rightChild();
+  const double bl = query.bound(l), br = query.bound(r);
+  if (bl <= br) descend(query, bvh, l, bl), descend(query, bvh, r, br);
+  else descend(query, bvh, r, br), descend(query, bvh, l, bl);
+}
+
+// Lower bound of the distance of a point / segment (mesh frame) to an RSS node: the
+// distance to its rectangle minus its radius.
+inline double nodeLowerBound(const fcl::RSS<double>& rss, const Vec3& p, const Vec3& q, bool segment) {
+  const Vec3 lp = rss.axis.transpose() * (p - rss.To);
+  if (!segment) {
+    const double cx = std::clamp(lp.x(), 0.0, rss.l[0]), cy = std::clamp(lp.y(), 0.0, rss.l[1]);
+    return std::sqrt((lp.x() - cx) * (lp.x() - cx) + (lp.y() - cy) * (lp.y() - cy) + lp.z() * lp.z()) - rss.r;
+  }
+  const Vec3 lq = rss.axis.transpose() * (q - rss.To);
+  const Vec3 c0(0, 0, 0), c1(rss.l[0], 0, 0), c2(rss.l[0], rss.l[1], 0), c3(0, rss.l[1], 0);
+  Vec3 u, v;
+  const double d = std::min(segmentTriangle(lp, lq, c0, c1, c2, u, v), segmentTriangle(lp, lq, c0, c2, c3, u, v));
+  return std::sqrt(d) - rss.r;
+}
+
+// Depth-first traversal of the mesh BVH for the squared distance of a point (p) or a
+// segment (p, q) to the triangles; nearer child first, pruned by the RSS bounds.
+struct RoundQuery {
+  const BvhModel* bvh;
+  Vec3 p, q;
+  bool segment;
+  double best_sq = 1e300;
+  Vec3 on_mesh = Vec3::Zero(), on_core = Vec3::Zero();
+  int best_triangle = -1;
+
+  void leaf(int tri) {
+    const auto [a, b, c] = corners(*bvh, tri);
+    Vec3 cs, ct;
+    double d;
+    if (segment) {
+      d = segmentTriangle(p, q, a, b, c, cs, ct);
+    } else {
+      cs = p;
+      ct = closestOnTriangle(p, a, b, c);
+      d = (p - ct).squaredNorm();
+    }
+    if (d < best_sq) best_sq = d, on_mesh = ct, on_core = cs, best_triangle = tri;
+  }
+
+  double bound(int node) const { return nodeLowerBound(bvh->getBV(node).bv.rss, p, q, segment); }
+
+  // Whether nothing under a node of this lower bound can beat the best found.
+  bool prunes(double b) const { return b > 0 && b * b >= best_sq; }
+  void visit(int node, double node_bound) { descend(*this, *bvh, node, node_bound); }
+};
+
+// Depth-first traversal of the mesh BVH for the distance of a solid cylinder to the
+// triangles (mesh frame). The capsule of the same axis segment and radius contains the
+// cylinder, so its distances — to an RSS node, to a triangle (closed forms) — are lower bounds:
+// they prune nodes and triangles, and only the triangles that survive get FCL's GJK on the
+// cylinder itself. (FCL's own mesh–shape distance runs GJK on every triangle it reaches.)
+struct CylinderQuery {
+  const BvhModel* bvh;
+  const fcl::Cylinder<double>* cylinder;
+  Pose pose;    // cylinder frame → mesh frame
+  Vec3 p, q;    // the axis segment's ends, mesh frame
+  double radius;
+  fcl::detail::GJKSolver_indep<double> solver;
+  double best = 1e300;
+  Vec3 on_mesh = Vec3::Zero(), on_cylinder = Vec3::Zero();
+  int best_triangle = -1;
+
+  void leaf(int tri) {
+    const auto [a, b, c] = corners(*bvh, tri);
+    Vec3 cs, ct;
+    if (std::sqrt(segmentTriangle(p, q, a, b, c, cs, ct)) - radius >= best) return;
+    double d = -1;
+    Vec3 on_c, on_t;
+    // Not separated (or GJK gave up): distance 0 there, as FCL's mesh–shape distance takes it.
+    if (!solver.shapeTriangleDistance(*cylinder, pose, a, b, c, &d, &on_c, &on_t) || !(d > 0)) {
+      d = 0, on_c = on_t = ct;
+    }
+    if (d < best) best = d, on_mesh = on_t, on_cylinder = on_c, best_triangle = tri;
+  }
+
+  double bound(int node) const { return nodeLowerBound(bvh->getBV(node).bv.rss, p, q, true) - radius; }
+
+  // Whether nothing under a node of this lower bound can beat the best found.
+  bool prunes(double b) const { return best <= 0 || b >= best; }
+  void visit(int node, double node_bound) { descend(*this, *bvh, node, node_bound); }
+};
+
+// Depth-first traversal of the mesh BVH for the distance of a solid box to the triangles.
+// Nodes are pruned by FCL's RSS–RSS distance to an RSS holding the box (its two longest
+// sides as the rectangle, half the shortest as the radius); triangles are measured exactly in
+// the box's frame (triangle_box.hpp). Exact, like the triangle–triangle distances of FCL's
+// BVH–BVH path it replaces, with one tree and closed forms instead of two trees.
+struct BoxQuery {
+  const BvhModel* bvh;
+  Pose to_box;  // mesh frame → box frame
+  Vec3 h;       // half extents
+  fcl::RSS<double> box_rss;  // mesh frame
+  double best_sq = 1e300;
+  Vec3 on_mesh = Vec3::Zero(), on_box = Vec3::Zero();  // box frame
+  int best_triangle = -1;
+
+  BoxQuery(const BvhModel* mesh_bvh, const Pose& box_in_mesh, const Vec3& half_extents)
+      : bvh(mesh_bvh), to_box(box_in_mesh.inverse(Eigen::Isometry)), h(half_extents) {
+    int k = 0;  // the thinnest axis is the RSS's normal
+    h.minCoeff(&k);
+    const int i = (k + 1) % 3, j = (k + 2) % 3;
+    const Eigen::Matrix3d r = box_in_mesh.linear();
+    box_rss.axis.col(0) = r.col(i);
+    box_rss.axis.col(1) = r.col(j);
+    box_rss.axis.col(2) = r.col(i).cross(r.col(j));
+    box_rss.To = box_in_mesh.translation() - h[i] * r.col(i) - h[j] * r.col(j);
+    box_rss.l[0] = 2 * h[i], box_rss.l[1] = 2 * h[j];
+    box_rss.r = h[k];
+  }
+
+  void leaf(int tri) {
+    const auto [ma, mb, mc] = corners(*bvh, tri);
+    const Vec3 a = to_box * ma, b = to_box * mb, c = to_box * mc;
+    // The triangle lies in its bounding box, whose distance to the box is a cheap lower bound.
+    const Vec3 gap = (a.cwiseMin(b).cwiseMin(c) - h).cwiseMax(-h - a.cwiseMax(b).cwiseMax(c)).cwiseMax(0.0);
+    if (gap.squaredNorm() >= best_sq) return;
+    Vec3 on_t, on_x;
+    const double d = triangleBoxDistance(a, b, c, h, on_t, on_x);
+    if (d < best_sq) best_sq = d, on_mesh = on_t, on_box = on_x, best_triangle = tri;
+  }
+
+  double bound(int node) const { return bvh->getBV(node).bv.rss.distance(box_rss); }
+
+  // Whether nothing under a node of this lower bound can beat the best found.
+  bool prunes(double b) const { return best_sq <= 0 || b * b >= best_sq; }
+  void visit(int node, double node_bound) { descend(*this, *bvh, node, node_bound); }
+};
+
+}  // namespace cdist::ccd::detail
