@@ -9,7 +9,9 @@
 // 0.2 inside it, randomly turned: near the surface, where a CCD loop asks for exact distances.
 // Each call is cold (no hint from a previous call). Times are medians and p90 over the poses;
 // the answers are compared (largest difference of the distances). Where they differ by more
-// than 1e-6 for a sphere or capsule, brute force over every triangle says which one is right.
+// than 1e-6, a referee says which one is right: brute force over every triangle for a sphere
+// or capsule; for a box, FCL's exact triangle–triangle BVH distance to the box's 12 boundary
+// triangles (0 if a mesh vertex is inside the box).
 // Usage: ccd_mesh_shape_bench [poses=200]
 #include <cdist/ccd/ccd.hpp>
 #include <cdist/mesh.hpp>
@@ -56,6 +58,26 @@ double bruteRound(const Body& mesh, const Pose& qm, const Body& round, const Pos
   return std::max(0.0, std::sqrt(best) - round.parameters().x());
 }
 
+// The box referee: FCL's BVH–BVH distance (exact PQP triangle distances) of the mesh and the
+// box's boundary triangles, and 0 when a mesh vertex lies inside the solid box.
+double boxReferee(const Body& mesh, const Pose& qm, const Body& box, const Pose& qb) {
+  const Vec3 h = 0.5 * box.parameters();
+  const Pose to_box = qb.inverse(Eigen::Isometry) * qm;
+  for (const Vec3& v : mesh.triangleMesh().vertices)
+    if (((to_box * v).cwiseAbs() - h).maxCoeff() <= 0) return 0.0;
+  std::vector<Vec3> corners;
+  for (int k = 0; k < 8; ++k) corners.emplace_back(k & 1 ? h.x() : -h.x(), k & 2 ? h.y() : -h.y(), k & 4 ? h.z() : -h.z());
+  Mesh faces;
+  faces.vertices = corners;
+  faces.triangles = {{0, 2, 6}, {0, 6, 4}, {1, 5, 7}, {1, 7, 3}, {0, 4, 5}, {0, 5, 1},
+                     {2, 3, 7}, {2, 7, 6}, {0, 1, 3}, {0, 3, 2}, {4, 6, 7}, {4, 7, 5}};
+  const Body shell = Body::mesh(faces);
+  fcl::DistanceRequest<double> request(false);
+  fcl::DistanceResult<double> result;
+  fcl::distance(mesh.fclGeometry().get(), qm, shell.fclGeometry().get(), qb, request, result);
+  return std::max(0.0, result.min_distance);
+}
+
 template <class Distance>
 double timeMicros(const Distance& distance, double& value) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -70,7 +92,7 @@ int main(int argc, char** argv) {
   const int poses = argc > 1 ? std::max(10, std::atoi(argv[1])) : 200;
   std::printf("Mesh–primitive exact distance, %d poses per row, cold calls; times in µs\n\n", poses);
   std::printf("| model (triangles) | primitive | cdist median | cdist p90 | FCL median | FCL p90 | FCL / cdist (medians) | "
-              "largest difference | poses where FCL is off by > 1e-6 (brute force) | poses where cdist is |\n");
+              "largest difference | poses where FCL is off by > 1e-6 (referee) | poses where cdist is |\n");
   std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const char* name : {"bunny_lowres.ply", "bunny00.off", "dragon_res3.ply", "dragon.ply"}) {
     const std::string path = cdist::testing::findRealMesh(name);
@@ -93,6 +115,7 @@ int main(int argc, char** argv) {
       double worst = 0;
       int fcl_off = 0, cdist_off = 0;
       const bool round = shape.kind() == ShapeKind::Sphere || shape.kind() == ShapeKind::Capsule;
+      const bool refereed = round || shape.kind() == ShapeKind::Box;
       for (int k = 0; k < poses; ++k) {
         const Vec3 d = Vec3(n(rng), n(rng), n(rng)).normalized();
         const Pose qa = Pose::Identity();
@@ -101,14 +124,15 @@ int main(int argc, char** argv) {
         ours.push_back(timeMicros([&] { return checker.separation(qa, qb).upper; }, a));
         theirs.push_back(timeMicros([&] { return fclMeshShapeDistance(mesh, qa, shape, qb); }, b));
         worst = std::max(worst, std::abs(a - b));
-        if (round && std::abs(a - b) > 1e-6) {
-          const double truth = bruteRound(mesh, qa, shape, qb);
+        if (refereed && std::abs(a - b) > 1e-6) {
+          const double truth = round ? bruteRound(mesh, qa, shape, qb) : boxReferee(mesh, qa, shape, qb);
           fcl_off += std::abs(b - truth) > 1e-6;
           cdist_off += std::abs(a - truth) > 1e-6;
         }
       }
       const double mo = bench::percentile(ours, 0.5), mt = bench::percentile(theirs, 0.5);
-      const std::string off_fcl = round ? std::to_string(fcl_off) : "–", off_cdist = round ? std::to_string(cdist_off) : "–";
+      const std::string off_fcl = refereed ? std::to_string(fcl_off) : "–";
+      const std::string off_cdist = refereed ? std::to_string(cdist_off) : "–";
       std::printf("| %s (%zu) | %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.1e | %s | %s |\n", name, raw.triangles.size(),
                   label, mo, bench::percentile(ours, 0.9), mt, bench::percentile(theirs, 0.9), mt / mo, worst,
                   off_fcl.c_str(), off_cdist.c_str());

@@ -98,6 +98,12 @@ struct CylinderQuery {
 
   void leaf(int tri) {
     const auto [a, b, c] = corners(*bvh, tri);
+    // Two lower bounds before GJK: the capsule's distance, and beyond an end cap the gap along
+    // the axis (where the capsule's round cap is loose).
+    const Vec3 axis = pose.linear().col(2), centre = pose.translation();
+    const double za = axis.dot(a - centre), zb = axis.dot(b - centre), zc = axis.dot(c - centre);
+    const double half = cylinder->lz / 2;
+    if (std::max({std::min({za, zb, zc}) - half, -half - std::max({za, zb, zc}), 0.0}) >= best) return;
     Vec3 cs, ct;
     if (std::sqrt(segmentTriangle(p, q, a, b, c, cs, ct)) - radius >= best) return;
     double d = -1;
