@@ -32,9 +32,9 @@
 /// groups of neighbouring triangles, built with the Body) to the other body's, used when it
 /// is at least a fifth of a real distance of two body points; then the exact distance —
 /// FCL's BVH distance (exact triangle-pair distances, `rel_err = abs_err = 0`) for
-/// mesh–mesh and mesh–box (the box as its 12 triangles), cdist's own traversal of the mesh's
-/// BVH with exact point/segment–triangle distances for mesh–sphere and mesh–capsule, and
-/// FCL's GJK for the remaining primitive pairs — minus a safety margin that covers
+/// mesh–mesh; cdist's own traversal of the mesh's BVH for a mesh and a primitive, with exact
+/// point/segment/box–triangle distances (sphere, capsule, box) or FCL's GJK on the triangles
+/// its bounds cannot prune (cylinder); FCL's GJK for two primitives — minus a safety margin that covers
 /// floating-point rounding and GJK's tolerance (distanceMargin()).
 ///
 /// Steps: a ball or slab gap is a gap along one direction d, so it steps with the motion
