@@ -18,6 +18,7 @@ typedef std::int32_t Mask4f __attribute__((vector_size(16)));
 typedef std::int32_t Int4 __attribute__((vector_size(16)));
 typedef float Float8 __attribute__((vector_size(32)));
 typedef std::int32_t Mask8f __attribute__((vector_size(32)));
+typedef std::int32_t Int8 __attribute__((vector_size(32)));
 
 /// Views memory as a vector: `lanesAt<Float8>(p)` reads or writes the eight floats at p,
 /// which need be aligned only to a float (the types below carry aligned(4) and may_alias).
@@ -25,6 +26,7 @@ template <class V> struct Unaligned;
 template <> struct Unaligned<Float4> { typedef float type __attribute__((vector_size(16), aligned(4), may_alias)); };
 template <> struct Unaligned<Float8> { typedef float type __attribute__((vector_size(32), aligned(4), may_alias)); };
 template <> struct Unaligned<Int4> { typedef std::int32_t type __attribute__((vector_size(16), aligned(4), may_alias)); };
+template <> struct Unaligned<Int8> { typedef std::int32_t type __attribute__((vector_size(32), aligned(4), may_alias)); };
 template <> struct Unaligned<Double4> { typedef double type __attribute__((vector_size(32), aligned(8), may_alias)); };
 #define CDIST_LANES_AT(V, pointer) (*reinterpret_cast<::cdist::detail::Unaligned<V>::type*>(pointer))
 #define CDIST_CONST_LANES_AT(V, pointer) (*reinterpret_cast<const ::cdist::detail::Unaligned<V>::type*>(pointer))

@@ -7,6 +7,7 @@
 #include <limits>
 #include <numeric>
 
+#include "lane_compaction.hpp"
 #include "simd_lanes.hpp"
 
 namespace cdist::detail {
@@ -264,12 +265,12 @@ CDIST_SIMD_CLONES Candidate SsvTree::sweep(const Vec3& a, const Vec3& w, const V
         const Float8 dc = CDIST_CONST_LANES_AT(Float8, node.cc) - along * along - 2.0f * (ax8 * cx + ay8 * cy + az8 * cz);
         // Cannot beat r ⇔ dist(c) + ρ ≤ r ⇔ (ρ ≤ r and D(c) ≤ L − 2ρ r + ρ²).
         const unsigned bits = laneBits8((rho > r_keep8) | (dc > lowered8 - 2.0f * rho * r8 + rho * rho));
-        std::int32_t* out = node.leaf_children ? leaves : next;
-        std::size_t& n_out = node.leaf_children ? n_leaves : n_next;
-        for (unsigned k = 0; k < kFanout; ++k) {
-          out[n_out] = node.child[k];
-          n_out += (bits >> k) & 1u;
-        }
+        static_assert(kFanout == 8, "a node's children are one eight-lane vector");
+        const Int8 children = CDIST_CONST_LANES_AT(Int8, node.child);
+        if (node.leaf_children)
+          n_leaves += compactLanes(children, bits, leaves + n_leaves);
+        else
+          n_next += compactLanes(children, bits, next + n_next);
       }
       std::swap(frontier, next);
       n_frontier = n_next;
@@ -332,8 +333,9 @@ Candidate SsvTree::search(const Vec3& a_in, const Vec3& w, bool is_line) const {
   const double a2 = as.squaredNorm();
   if (!(a2 < kFarLine * kFarLine)) return scanAll(a, w);
   static thread_local std::vector<std::int32_t> frontier, next, leaves;
-  if (leaves.size() < leaf_points_.size() + 4) leaves.resize(leaf_points_.size() + 4);
-  if (frontier.size() < nodes_.size() + 4) frontier.resize(nodes_.size() + 4), next.resize(nodes_.size() + 4);
+  // Room for every leaf and node, plus the eight slots that compactLanes writes past the end.
+  if (leaves.size() < leaf_points_.size() + kFanout) leaves.resize(leaf_points_.size() + kFanout);
+  if (frontier.size() < nodes_.size() + kFanout) frontier.resize(nodes_.size() + kFanout), next.resize(nodes_.size() + kFanout);
   return sweep(a, w, as, a2, frontier.data(), next.data(), leaves.data());
 }
 
