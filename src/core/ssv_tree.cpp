@@ -112,7 +112,7 @@ void SsvTree::addSeeds(const std::vector<Vec3>& scaled) {
           if (d.dot(scaled[s]) > d.dot(scaled[best])) best = s;
         if (std::find(seeds.begin(), seeds.end(), best) == seeds.end()) seeds.push_back(best);
       }
-  while (seeds.size() % 4 != 0) seeds.push_back(seeds.back());
+  while (seeds.size() % 8 != 0) seeds.push_back(seeds.back());
   for (auto s : seeds) {
     const float x = float(scaled[s].x()), y = float(scaled[s].y()), z = float(scaled[s].z());
     sx_.push_back(x), sy_.push_back(y), sz_.push_back(z);
@@ -223,21 +223,21 @@ CDIST_SIMD_CLONES Candidate SsvTree::sweep(const Vec3& a, const Vec3& w, const V
   const float wx = float(w.x()), wy = float(w.y()), wz = float(w.z());
   const Float8 ax8 = (Float8{} + ax), ay8 = (Float8{} + ay), az8 = (Float8{} + az);
   const Float8 wx8 = (Float8{} + wx), wy8 = (Float8{} + wy), wz8 = (Float8{} + wz);
+  const Float8 lowest = Float8{} - std::numeric_limits<float>::infinity();
 
-  // Seeds: the best float D and its seed.
-  const Float4 ax4 = (Float4{} + ax), ay4 = (Float4{} + ay), az4 = (Float4{} + az);
-  const Float4 wx4 = (Float4{} + wx), wy4 = (Float4{} + wy), wz4 = (Float4{} + wz);
-  Float4 seed_d = (Float4{} + -std::numeric_limits<float>::infinity()), seed_slot = (Float4{} + 0);
-  for (std::size_t s = 0; s < sx_.size(); s += 4) {
-    const Float4 x = CDIST_CONST_LANES_AT(Float4, &sx_[s]), y = CDIST_CONST_LANES_AT(Float4, &sy_[s]), z = CDIST_CONST_LANES_AT(Float4, &sz_[s]);
-    const Float4 along = wx4 * x + wy4 * y + wz4 * z;
-    const Float4 d = CDIST_CONST_LANES_AT(Float4, &sn_[s]) - along * along - 2.0f * (ax4 * x + ay4 * y + az4 * z);
-    const Mask4f better = d > seed_d;
+  // Seeds: the best float D and its seed, eight at a time (the slot of each lane's best
+  // kept in a counter vector, not converted from the loop index).
+  Float8 seed_d = lowest, seed_slot = Float8{}, slot = {0, 1, 2, 3, 4, 5, 6, 7};
+  for (std::size_t s = 0; s < sx_.size(); s += 8, slot += 8.0f) {
+    const Float8 x = CDIST_CONST_LANES_AT(Float8, &sx_[s]), y = CDIST_CONST_LANES_AT(Float8, &sy_[s]), z = CDIST_CONST_LANES_AT(Float8, &sz_[s]);
+    const Float8 along = wx8 * x + wy8 * y + wz8 * z;
+    const Float8 d = CDIST_CONST_LANES_AT(Float8, &sn_[s]) - along * along - 2.0f * (ax8 * x + ay8 * y + az8 * z);
+    const Mask8f better = d > seed_d;
     seed_d = better ? d : seed_d;
-    seed_slot = better ? float(s) + Float4{0, 1, 2, 3} : seed_slot;
+    seed_slot = better ? slot : seed_slot;
   }
   int seed_lane = 0;
-  for (int k = 1; k < 4; ++k)
+  for (int k = 1; k < 8; ++k)
     if (seed_d[k] > seed_d[seed_lane]) seed_lane = k;
   Candidate best;
   best.index = seed_ids_[std::size_t(seed_slot[seed_lane])];
@@ -279,8 +279,7 @@ CDIST_SIMD_CLONES Candidate SsvTree::sweep(const Vec3& a, const Vec3& w, const V
 
   // The surviving leaves, eight points at a time. Per lane: the best float value, the leaf
   // it came from, and the second best (to know whether the best alone can decide).
-  const Float8 lowest = Float8{} - std::numeric_limits<float>::infinity();
-  Float8 top = lowest, second = lowest, top_leaf = Float8{};
+  Float8 top = lowest, second = lowest, top_leaf = Float8{}, position = Float8{};
   static_assert(kLeafSize == 8, "a leaf is one vector of eight floats");
   // D of a leaf's eight points (an output parameter: inlined, it stays in this clone's registers).
   auto leafD = [&](std::size_t position, Float8& d) {
@@ -290,13 +289,13 @@ CDIST_SIMD_CLONES Candidate SsvTree::sweep(const Vec3& a, const Vec3& w, const V
     const Float8 along = wx8 * x + wy8 * y + wz8 * z;
     d = CDIST_CONST_LANES_AT(Float8, leaf.n) - along * along - 2.0f * (ax8 * x + ay8 * y + az8 * z);
   };
-  for (std::size_t l = 0; l < n_leaves; ++l) {
+  for (std::size_t l = 0; l < n_leaves; ++l, position += 1.0f) {
     Float8 d;
     leafD(l, d);
     const Mask8f better = d > top;
     second = better ? top : (d > second ? d : second);
     top = better ? d : top;
-    top_leaf = better ? Float8{} + float(l) : top_leaf;
+    top_leaf = better ? position : top_leaf;  // position = l in every lane
   }
   float best_float = top[0];
   for (int k = 1; k < kLeafSize; ++k) best_float = std::max(best_float, top[k]);

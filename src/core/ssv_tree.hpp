@@ -79,7 +79,7 @@ class SsvTree {
   std::vector<Node> nodes_;
   std::vector<Leaf> leaf_points_;         // float copies of the scaled points, kLeafSize per leaf
   std::vector<std::uint32_t> original_;   // leaf slot → constructor index
-  std::vector<float> sx_, sy_, sz_, sn_;  // seed points, a multiple of four
+  std::vector<float> sx_, sy_, sz_, sn_;  // seed points, a multiple of eight
   std::vector<std::uint32_t> seed_ids_;   // seed → constructor index
   std::vector<Vec3> points_;              // constructor points (the double-precision values)
   std::int32_t root_ = -1;                // < 0: the root itself is the leaf ~root_
