@@ -87,11 +87,14 @@ SsvTree::SsvTree(const std::vector<Vec3>& points) : points_(points) {
   if (points.empty()) return;
   double extent = 0;
   for (const auto& p : points) extent = std::max(extent, p.norm());
-  // The float copies are of the points divided by their extent, so that single precision
-  // neither overflows nor underflows whatever the model's units.
-  scale_ = extent > 0 ? extent : 1.0;
+  // The float copies are of the points divided by their extent, rounded up to a power of
+  // two (so that a query scales its line by an exact multiplication, not a division), so
+  // that single precision neither overflows nor underflows whatever the model's units.
+  int exponent = 0;
+  if (extent > 0) std::frexp(extent, &exponent);  // extent < 2^exponent
+  inv_scale_ = std::ldexp(1.0, -exponent);
   std::vector<Vec3> scaled(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) scaled[i] = points[i] / scale_;
+  for (std::size_t i = 0; i < points.size(); ++i) scaled[i] = points[i] * inv_scale_;
   std::vector<std::uint32_t> ids(points.size());
   std::iota(ids.begin(), ids.end(), 0u);
   nodes_.reserve(points.size() / (kFanout * kLeafSize) * 2 + 4);
@@ -214,7 +217,7 @@ Candidate SsvTree::scanAll(const Vec3& a, const Vec3& w) const {
 // then the double-precision decision among the points that float cannot separate.
 CDIST_SIMD_CLONES Candidate SsvTree::sweep(const Vec3& a, const Vec3& w, const Vec3& as, double a2, std::int32_t* frontier,
                                            std::int32_t* next, std::int32_t* leaves) const {
-  // In the float search everything is in units of the model's extent: as = a / extent, and
+  // In the float search everything is in units of the model's extent: as = a · inv_scale_, and
   // a2 = ‖as‖². Every float value of D below, and every culling threshold, is within E of
   // its exact value: inputs rounded to float (relative 2^-24) and a few float operations on
   // terms of size ≤ 1 + 2‖as‖ (the analysis gives about 30·2^-24 of that).
@@ -328,13 +331,20 @@ Candidate SsvTree::search(const Vec3& a_in, const Vec3& w, bool is_line) const {
   if (points_.empty()) return Candidate{};
   // Use the point of the line closest to the origin: then dist² = ‖a‖² + D(y).
   const Vec3 a = is_line ? Vec3(a_in - w * w.dot(a_in)) : a_in;
-  const Vec3 as = a / scale_;
+  const Vec3 as = a * inv_scale_;
   const double a2 = as.squaredNorm();
   if (!(a2 < kFarLine * kFarLine)) return scanAll(a, w);
+  // Work lists with room for every leaf and node, plus the eight slots that compactLanes
+  // writes past the end: on the stack for trees of up to ~1,800 leaves (no thread-local
+  // look-up per query), else in per-thread vectors.
+  const std::size_t n_leaf_slots = leaf_points_.size() + kFanout, n_node_slots = nodes_.size() + kFanout;
+  if (n_leaf_slots + 2 * n_node_slots <= kStackSlots) {
+    std::int32_t slots[kStackSlots];
+    return sweep(a, w, as, a2, slots, slots + n_node_slots, slots + 2 * n_node_slots);
+  }
   static thread_local std::vector<std::int32_t> frontier, next, leaves;
-  // Room for every leaf and node, plus the eight slots that compactLanes writes past the end.
-  if (leaves.size() < leaf_points_.size() + kFanout) leaves.resize(leaf_points_.size() + kFanout);
-  if (frontier.size() < nodes_.size() + kFanout) frontier.resize(nodes_.size() + kFanout), next.resize(nodes_.size() + kFanout);
+  if (leaves.size() < n_leaf_slots) leaves.resize(n_leaf_slots);
+  if (frontier.size() < n_node_slots) frontier.resize(n_node_slots), next.resize(n_node_slots);
   return sweep(a, w, as, a2, frontier.data(), next.data(), leaves.data());
 }
 

@@ -52,6 +52,7 @@ class SsvTree {
   static constexpr double kFarLine = 1e6;  // ‖a‖ / extent beyond which the scan decides
   static constexpr int kFanout = 8;    // children per node, one 8-float vector
   static constexpr int kLeafSize = 8;  // points per leaf, one 8-float vector (padded with copies)
+  static constexpr std::size_t kStackSlots = 2048;  // work-list entries a query keeps on its stack (8 KB)
 
   struct alignas(32) Node {
     float cx[kFanout], cy[kFanout], cz[kFanout], cc[kFanout], r[kFanout];  // children's spheres; cc = ‖c‖²
@@ -83,7 +84,7 @@ class SsvTree {
   std::vector<std::uint32_t> seed_ids_;   // seed → constructor index
   std::vector<Vec3> points_;              // constructor points (the double-precision values)
   std::int32_t root_ = -1;                // < 0: the root itself is the leaf ~root_
-  double scale_ = 1;                      // largest ‖point‖: the float data are points / scale_
+  double inv_scale_ = 1;                  // 2^-k ≤ 1 / largest ‖point‖: the float data are points · inv_scale_
 };
 
 }  // namespace cdist::detail
