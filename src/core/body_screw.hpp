@@ -31,7 +31,7 @@ struct BodyScrew {
     // Away from θ = π it is (1 + trace, antisymmetric part) = 4 w_unit (w_unit, v_unit) with
     // no square root or division (the query waits for this); near π (1 + trace = 4 w_unit²
     // small) that form loses precision and Eigen's conversion, which works from the largest
-    // diagonal entry there, takes over. One square root and one division on the way to the axis.
+    // diagonal entry there, takes over.
     double w = 1.0 + Rb.trace();
     Vec3 v(Rb(2, 1) - Rb(1, 2), Rb(0, 2) - Rb(2, 0), Rb(1, 0) - Rb(0, 1));
     if (!(w > 0.25)) {  // θ beyond ~151°
@@ -42,11 +42,15 @@ struct BodyScrew {
     const double vv = v.squaredNorm();
     two_sin_half = 2.0 * std::sqrt(vv / (vv + w * w));
     if (!(vv > 0)) return;
-    const double inv_v = 1.0 / std::sqrt(vv);
+    // The axis point from v and 1/‖v‖² alone, so that its chain of dependent operations
+    // (which the query waits for) holds one division and no square root; the unit
+    // direction, which needs the square root, is computed alongside.
+    const double inv_vv = 1.0 / vv, inv_v = std::sqrt(inv_vv);
     axis_direction = v * inv_v;
-    translation = axis_direction.dot(tb);
-    const Vec3 t_perp = tb - translation * axis_direction;
-    axis_point = 0.5 * (t_perp + (w * inv_v) * axis_direction.cross(t_perp));
+    const double v_tb = v.dot(tb);
+    translation = v_tb * inv_v;
+    const Vec3 t_perp = tb - (v_tb * inv_vv) * v;
+    axis_point = 0.5 * (t_perp + (w * inv_vv) * v.cross(t_perp));
     usable_axis = axis_point.allFinite() && axis_point.squaredNorm() < 1e200;
   }
 };
