@@ -282,7 +282,7 @@ CDIST_SIMD_CLONES Candidate SsvTree::sweep(const Vec3& a, const Vec3& w, const V
 
   // The surviving leaves, eight points at a time. Per lane: the best float value, the leaf
   // it came from, and the second best (to know whether the best alone can decide).
-  Float8 top = lowest, second = lowest, top_leaf = Float8{}, position = Float8{};
+  Float8 top = lowest, second = lowest, top_leaf = Float8{}, leaf_number = Float8{};
   static_assert(kLeafSize == 8, "a leaf is one vector of eight floats");
   // D of a leaf's eight points (an output parameter: inlined, it stays in this clone's registers).
   auto leafD = [&](std::size_t position, Float8& d) {
@@ -292,13 +292,13 @@ CDIST_SIMD_CLONES Candidate SsvTree::sweep(const Vec3& a, const Vec3& w, const V
     const Float8 along = wx8 * x + wy8 * y + wz8 * z;
     d = CDIST_CONST_LANES_AT(Float8, leaf.n) - along * along - 2.0f * (ax8 * x + ay8 * y + az8 * z);
   };
-  for (std::size_t l = 0; l < n_leaves; ++l, position += 1.0f) {
+  for (std::size_t l = 0; l < n_leaves; ++l, leaf_number += 1.0f) {
     Float8 d;
     leafD(l, d);
     const Mask8f better = d > top;
     second = better ? top : (d > second ? d : second);
     top = better ? d : top;
-    top_leaf = better ? position : top_leaf;  // position = l in every lane
+    top_leaf = better ? leaf_number : top_leaf;  // leaf_number = l in every lane
   }
   float best_float = top[0];
   for (int k = 1; k < kLeafSize; ++k) best_float = std::max(best_float, top[k]);
