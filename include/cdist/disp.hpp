@@ -61,8 +61,9 @@ struct PreprocessStats {
 
 /// Options of the preprocessing.
 struct RigidModelOptions {
-  /// Time the methods on a few random queries and let Auto use the fastest; when false,
-  /// Auto uses the SSV tree (or the hull scan for hulls of fewer than 64 vertices).
+  /// Time the methods on a few random queries and let Auto use the fastest (the hull scan
+  /// unless another method is at least 10% faster); when false, Auto uses the SSV tree (or
+  /// the hull scan for hulls of fewer than 64 vertices).
   bool select_auto_by_timing = true;
 };
 

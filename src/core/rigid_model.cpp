@@ -169,8 +169,12 @@ RigidModel::RigidModel(std::vector<Vec3> points, const RigidModelOptions& option
         for (std::size_t i = 0; i + 1 < poses.size(); ++i) sink = sink + impl->run(poses[i], poses[i + 1], candidates[k]).value;
         best_time[k] = std::min(best_time[k], secondsSince(t0));
       }
+    // The hull scan stays unless another method is clearly faster: at a near-tie (hand,
+    // 228 hull vertices: ssv within 5% of hull) 64 timed queries cannot tell which is
+    // faster, and the scan's cost does not depend on the pose, so Auto never loses to it.
+    constexpr double kRequiredGain = 0.9;
     const int fastest = int(std::min_element(best_time, best_time + 3) - best_time);
-    impl->auto_method = candidates[fastest];
+    impl->auto_method = best_time[fastest] < kRequiredGain * best_time[0] ? candidates[fastest] : DispMethod::Hull;
   }
   impl->stats.select_seconds = secondsSince(start);
   impl_ = std::move(impl);
