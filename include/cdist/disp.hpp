@@ -30,7 +30,9 @@ namespace cdist {
 
 /// How a DISP query is answered. All methods return the same value (to ~1e-12 relative).
 enum class DispMethod {
-  Auto,   ///< the fastest method for this model, chosen at preprocessing
+  /// The fastest method for this model, timed at preprocessing (the hull scan unless another
+  /// method is at least 10 % faster).
+  Auto,
   Brute,  ///< every model vertex, displacement-vector form ‖(R1 − R0) x + t1 − t0‖
   Hull,   ///< every convex-hull vertex, displacement-vector form (ARCHITECTURE fact 3)
   Axis,   ///< every hull vertex, distance to the screw axis (Eq. 3)
