@@ -11,6 +11,8 @@
 
 namespace cdist::detail {
 
+typedef double Double2 __attribute__((vector_size(16)));
+typedef std::int64_t Mask2d __attribute__((vector_size(16)));
 typedef double Double4 __attribute__((vector_size(32)));
 typedef std::int64_t Mask4d __attribute__((vector_size(32)));
 typedef float Float4 __attribute__((vector_size(16)));
@@ -27,6 +29,7 @@ template <> struct Unaligned<Float4> { typedef float type __attribute__((vector_
 template <> struct Unaligned<Float8> { typedef float type __attribute__((vector_size(32), aligned(4), may_alias)); };
 template <> struct Unaligned<Int4> { typedef std::int32_t type __attribute__((vector_size(16), aligned(4), may_alias)); };
 template <> struct Unaligned<Int8> { typedef std::int32_t type __attribute__((vector_size(32), aligned(4), may_alias)); };
+template <> struct Unaligned<Double2> { typedef double type __attribute__((vector_size(16), aligned(8), may_alias)); };
 template <> struct Unaligned<Double4> { typedef double type __attribute__((vector_size(32), aligned(8), may_alias)); };
 #define CDIST_LANES_AT(V, pointer) (*reinterpret_cast<::cdist::detail::Unaligned<V>::type*>(pointer))
 #define CDIST_CONST_LANES_AT(V, pointer) (*reinterpret_cast<const ::cdist::detail::Unaligned<V>::type*>(pointer))
@@ -37,6 +40,18 @@ template <> struct Unaligned<Double4> { typedef double type __attribute__((vecto
 // with an internal compiler error on these clones under -march=native with AVX-512.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__AVX2__)
 #define CDIST_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+// The same choice made by hand, for loops whose lane width differs between the two versions
+// (the point scans). The environment variable CDIST_NO_X86_64_V3 (any value) makes those take
+// the portable version on any processor: the tests run them that way too.
+#define CDIST_X86_64_V3_DISPATCH 1
+#include <cstdlib>
+namespace cdist::detail {
+inline bool hasX86_64_V3() {
+  static const bool yes = __builtin_cpu_supports("x86-64-v3") && !std::getenv("CDIST_NO_X86_64_V3");
+  return yes;
+}
+}  // namespace cdist::detail
 #else
 #define CDIST_SIMD_CLONES
+#define CDIST_X86_64_V3_DISPATCH 0
 #endif
