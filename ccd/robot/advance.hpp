@@ -176,7 +176,7 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
       double upper = have_witness ? (qb * witness_b - qa * witness_a).norm() : kInf;
       const double slack = inflation + margin;
       const detail::CoverGap cover =
-          detail::coverGap(impl_a.cover, qa, impl_b.cover, qb, std::max(delta, detail::kCoverShare * upper) + slack);
+          detail::coverGap(impl_a.cover, qa, impl_b.cover, qb, coverThreshold(delta, upper) + slack);
       ++count.cover_checks;
       if (cover.complete) {
         const double cover_lower = cover.lower - slack;

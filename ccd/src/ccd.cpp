@@ -272,7 +272,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
       if (have_witness) upper = (qb * witness_b - qa * witness_a).norm();
       const double slack = inflation + margin;
       const detail::CoverGap cover =
-          detail::coverGap(ia.cover, qa, ib.cover, qb, std::max(delta, detail::kCoverShare * upper) + slack);
+          detail::coverGap(ia.cover, qa, ib.cover, qb, detail::coverThreshold(delta, upper) + slack);
       ++r.cover_calls;
       if (cover.complete) {
         cover_lower = cover.lower - slack;

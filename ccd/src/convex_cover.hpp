@@ -12,6 +12,7 @@
 #include <cdist/mesh.hpp>
 #include <cdist/pose.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -23,6 +24,13 @@ namespace cdist::ccd::detail {
 /// real distance of two points of the bodies. Tuned on bench/ccd and bench/robot (0.1–0.5
 /// tried): lower shares take more, shorter steps; higher ones more exact distances.
 inline constexpr double kCoverShare = 0.2;
+
+/// Below which part-pair gap a loop's cover search can stop (before slack): δ, or the share of
+/// a real distance already known (`upper`, +∞ when none — then the search runs to the end and
+/// the closest vertex pair it meets becomes the real distance of the share test).
+inline double coverThreshold(double delta, double upper) {
+  return upper < 1e300 ? std::max(delta, kCoverShare * upper) : delta;
+}
 
 /// A binary tree over the parts: every node has a bounding ball of its parts' vertices (body
 /// frame), a leaf has one part's hull.
