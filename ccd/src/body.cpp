@@ -115,13 +115,7 @@ Body Body::box(const Vec3& sides) {
   for (int i = 0; i < 8; ++i)
     corners.emplace_back((i & 1 ? 1 : -1) * impl->half_extents.x(), (i & 2 ? 1 : -1) * impl->half_extents.y(),
                          (i & 4 ? 1 : -1) * impl->half_extents.z());
-  // The 12 boundary triangles (two per face), for the exact triangle-based distance paths.
-  const std::vector<std::array<std::uint32_t, 3>> faces = {
-      {0, 2, 6}, {0, 6, 4}, {1, 5, 7}, {1, 7, 3},   // x = −, x = +
-      {0, 4, 5}, {0, 5, 1}, {2, 3, 7}, {2, 7, 6},   // y = −, y = +
-      {0, 1, 3}, {0, 3, 2}, {4, 6, 7}, {4, 7, 5}};  // z = −, z = +
-  finish(*impl, corners);  // before the BVH (see Body::mesh)
-  impl->triangles = buildBvh(corners, faces);
+  finish(*impl, corners);
   return Body(std::move(impl));
 }
 

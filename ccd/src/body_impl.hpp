@@ -33,8 +33,7 @@ struct Body::Impl {
   Vec3 bounding_center = Vec3::Zero();
   double bounding_radius = 0.0;
   std::shared_ptr<fcl::CollisionGeometry<double>> geometry;  // what FCL measures
-  // The body's triangles as a BVH: the mesh itself, or a box's 12 boundary triangles (the
-  // fast path of mesh–box distance). Null for round primitives.
+  // The mesh's triangles as a BVH (Mesh bodies only; null for primitives).
   std::shared_ptr<BvhModel> triangles;
   Vec3 half_extents = Vec3::Zero();   // box
   double radius = 0.0;                // sphere, capsule, cylinder
