@@ -67,7 +67,7 @@ double pointToBody(const Body::Impl& body, const Pose& q, const Vec3& point) {
   switch (body.kind) {
     case ShapeKind::Mesh: {
       RoundQuery query{body.triangles.get(), x, x, false};
-      query.visit(0, query.bound(0));
+      search(query, *body.triangles);
       return std::sqrt(query.best_sq);
     }
     case ShapeKind::Box: return (x.cwiseAbs() - body.half_extents).cwiseMax(0.0).norm();
@@ -161,96 +161,83 @@ Separation PairDistance::trianglesFcl(const Pose& qa, const Pose& qb, DistanceHi
   return s;
 }
 
-Separation PairDistance::meshBox(const Pose& qa, const Pose& qb, bool check_containment, DistanceHint* hint) const {
-  const Body::Impl& mesh = swapped_ ? *b_ : *a_;
-  const Body::Impl& box = swapped_ ? *a_ : *b_;
-  const Pose& q_mesh = swapped_ ? qb : qa;
-  const Pose& q_box = swapped_ ? qa : qb;
-  BoxQuery query(mesh.triangles.get(), q_mesh.inverse(Eigen::Isometry) * q_box, box.half_extents);
-  // The hinted triangle first, as in meshRound (the box's own index, unused, is left as it is).
-  int* hinted = hint ? &(swapped_ ? hint->triangle_b : hint->triangle_a) : nullptr;
-  if (hinted && *hinted >= 0 && *hinted < mesh.triangles->num_tris) query.leaf(*hinted);
-  query.visit(0, query.bound(0));
-  if (hinted) *hinted = query.best_triangle;
+PairDistance::MeshAndShape PairDistance::meshAndShape(const Pose& qa, const Pose& qb, DistanceHint* hint) const {
+  return {swapped_ ? *b_ : *a_, swapped_ ? *a_ : *b_, swapped_ ? qb : qa, swapped_ ? qa : qb,
+          hint ? &(swapped_ ? hint->triangle_b : hint->triangle_a) : nullptr};
+}
+
+Separation PairDistance::meshShapeSeparation(double d, const Vec3& on_mesh, const Vec3& on_shape) const {
   Separation s;
-  s.upper = s.lower = std::sqrt(query.best_sq);
-  Vec3 pm = q_box * query.on_mesh, pb = q_box * query.on_box;
-  if (check_containment && s.upper > 0) {
+  s.upper = s.lower = d;
+  s.point_a = swapped_ ? on_shape : on_mesh;
+  s.point_b = swapped_ ? on_mesh : on_shape;
+  return s;
+}
+
+double PairDistance::gjkTolerance(const Pose& qa, const Pose& qb) const {
+  const double extent = qa.translation().norm() + qb.translation().norm() + a_->bounding_radius + b_->bounding_radius;
+  return kGjkTolerance * std::max(extent, 1e-300);
+}
+
+// Each mesh–primitive path starts from the hinted triangle (the mesh's, whichever body the mesh
+// is; a primitive's slot is left as it is): its distance prunes the descent from the start, as in
+// trianglesFcl.
+
+Separation PairDistance::meshBox(const Pose& qa, const Pose& qb, bool check_containment, DistanceHint* hint) const {
+  const MeshAndShape m = meshAndShape(qa, qb, hint);
+  const Vec3& half_extents = m.shape.half_extents;
+  BoxQuery query(m.mesh.triangles.get(), m.q_mesh.inverse(Eigen::Isometry) * m.q_shape, half_extents);
+  search(query, *m.mesh.triangles, m.hint);
+  double d = std::sqrt(query.best_sq);
+  Vec3 pm = m.q_shape * query.on_mesh, pb = m.q_shape * query.on_box;
+  if (check_containment && d > 0) {
     // A mesh inside the solid box without touching its faces: some vertex is inside.
-    const Pose to_box = q_box.inverse(Eigen::Isometry) * q_mesh;
-    for (const Vec3& v : mesh.mesh.vertices) {
+    const Pose to_box = m.q_shape.inverse(Eigen::Isometry) * m.q_mesh;
+    for (const Vec3& v : m.mesh.mesh.vertices) {
       const Vec3 x = to_box * v;
-      if ((x.cwiseAbs() - box.half_extents).maxCoeff() <= 0) {
-        s.upper = s.lower = 0;
-        pm = pb = q_box * x;
+      if ((x.cwiseAbs() - half_extents).maxCoeff() <= 0) {
+        d = 0;
+        pm = pb = m.q_shape * x;
         break;
       }
     }
   }
-  s.point_a = swapped_ ? pb : pm;
-  s.point_b = swapped_ ? pm : pb;
-  return s;
+  return meshShapeSeparation(d, pm, pb);
 }
 
 Separation PairDistance::meshRound(const Pose& qa, const Pose& qb, DistanceHint* hint) const {
-  const Body::Impl& mesh = swapped_ ? *b_ : *a_;
-  const Body::Impl& round = swapped_ ? *a_ : *b_;
-  const Pose& q_mesh = swapped_ ? qb : qa;
-  const Pose& q_round = swapped_ ? qa : qb;
-  const Pose to_mesh = q_mesh.inverse() * q_round;
-  RoundQuery query{mesh.triangles.get(), Vec3::Zero(), Vec3::Zero(), round.kind == ShapeKind::Capsule};
+  const MeshAndShape m = meshAndShape(qa, qb, hint);
+  const Body::Impl& round = m.shape;
+  const Pose to_mesh = m.q_mesh.inverse() * m.q_shape;
+  RoundQuery query{m.mesh.triangles.get(), Vec3::Zero(), Vec3::Zero(), round.kind == ShapeKind::Capsule};
   if (query.segment) {
     query.p = to_mesh * Vec3(0, 0, -round.half_length);
     query.q = to_mesh * Vec3(0, 0, round.half_length);
   } else {
     query.p = query.q = to_mesh.translation();
   }
-  // The hinted triangle first (the mesh's, whichever body the mesh is): its distance prunes
-  // the descent from the start, as in trianglesFcl.
-  int* hinted = hint ? &(swapped_ ? hint->triangle_b : hint->triangle_a) : nullptr;
-  if (hinted && *hinted >= 0 && *hinted < mesh.triangles->num_tris) query.leaf(*hinted);
-  query.visit(0, query.bound(0));
-  if (hinted) *hinted = query.best_triangle;
+  search(query, *m.mesh.triangles, m.hint);
   const double core = std::sqrt(query.best_sq);
-  Separation s;
-  s.upper = std::max(0.0, core - round.radius);
-  s.lower = s.upper;
   Vec3 on_round = query.on_core;
   if (core > 0) on_round += std::min(round.radius, core) * (query.on_mesh - query.on_core) / core;
-  const Vec3 pm = q_mesh * query.on_mesh, pr = q_mesh * on_round;
-  s.point_a = swapped_ ? pr : pm;
-  s.point_b = swapped_ ? pm : pr;
-  return s;
+  return meshShapeSeparation(std::max(0.0, core - round.radius), m.q_mesh * query.on_mesh, m.q_mesh * on_round);
 }
 
 Separation PairDistance::meshCylinder(const Pose& qa, const Pose& qb, DistanceHint* hint) const {
-  const Body::Impl& mesh = swapped_ ? *b_ : *a_;
-  const Body::Impl& cylinder = swapped_ ? *a_ : *b_;
-  const Pose& q_mesh = swapped_ ? qb : qa;
-  const Pose& q_cylinder = swapped_ ? qa : qb;
-  CylinderQuery query{mesh.triangles.get(), static_cast<const fcl::Cylinder<double>*>(cylinder.geometry.get()),
-                      q_mesh.inverse(Eigen::Isometry) * q_cylinder, Vec3::Zero(), Vec3::Zero(), cylinder.radius, {}};
+  const MeshAndShape m = meshAndShape(qa, qb, hint);
+  const Body::Impl& cylinder = m.shape;
+  CylinderQuery query{m.mesh.triangles.get(), static_cast<const fcl::Cylinder<double>*>(cylinder.geometry.get()),
+                      m.q_mesh.inverse(Eigen::Isometry) * m.q_shape, Vec3::Zero(), Vec3::Zero(), cylinder.radius, {}};
   query.p = query.pose * Vec3(0, 0, -cylinder.half_length);
   query.q = query.pose * Vec3(0, 0, cylinder.half_length);
-  const double extent = qa.translation().norm() + qb.translation().norm() + a_->bounding_radius + b_->bounding_radius;
-  query.solver.gjk_tolerance = kGjkTolerance * std::max(extent, 1e-300);
-  // The hinted triangle first, as in meshRound.
-  int* hinted = hint ? &(swapped_ ? hint->triangle_b : hint->triangle_a) : nullptr;
-  if (hinted && *hinted >= 0 && *hinted < mesh.triangles->num_tris) query.leaf(*hinted);
-  query.visit(0, query.bound(0));
-  if (hinted) *hinted = query.best_triangle;
-  Separation s;
-  s.upper = s.lower = std::max(0.0, query.best);
-  const Vec3 pm = q_mesh * query.on_mesh, pc = q_mesh * query.on_cylinder;
-  s.point_a = swapped_ ? pc : pm;
-  s.point_b = swapped_ ? pm : pc;
-  return s;
+  query.solver.gjk_tolerance = gjkTolerance(qa, qb);
+  search(query, *m.mesh.triangles, m.hint);
+  return meshShapeSeparation(std::max(0.0, query.best), m.q_mesh * query.on_mesh, m.q_mesh * query.on_cylinder);
 }
 
 Separation PairDistance::shapesFcl(const Pose& qa, const Pose& qb) const {
   fcl::DistanceRequest<double> request(true);
-  const double extent = qa.translation().norm() + qb.translation().norm() + a_->bounding_radius + b_->bounding_radius;
-  request.distance_tolerance = kGjkTolerance * std::max(extent, 1e-300);
+  request.distance_tolerance = gjkTolerance(qa, qb);
   request.gjk_solver_type = fcl::GST_INDEP;  // libccd's GJK distance stops at wrong pairs
   fcl::DistanceResult<double> result;
   const auto* ga = a_->kind == ShapeKind::Mesh ? a_->triangles.get() : a_->geometry.get();

@@ -57,6 +57,22 @@ class PairDistance {
   Separation meshCylinder(const Pose& qa, const Pose& qb, DistanceHint* hint) const;
   Separation shapesFcl(const Pose& qa, const Pose& qb) const;
 
+  // A mesh–primitive path's two bodies, whichever of A and B the mesh is, with their poses and
+  // the hint's slot for the mesh (null without a hint).
+  struct MeshAndShape {
+    const Body::Impl& mesh;
+    const Body::Impl& shape;
+    const Pose& q_mesh;
+    const Pose& q_shape;
+    int* hint;
+  };
+  MeshAndShape meshAndShape(const Pose& qa, const Pose& qb, DistanceHint* hint) const;
+  // The separation of distance d (lower = upper) with the closest points of the mesh and of the
+  // primitive (world), put back in A, B order.
+  Separation meshShapeSeparation(double d, const Vec3& on_mesh, const Vec3& on_shape) const;
+  // The distance tolerance FCL's GJK runs with at these poses (see kGjkTolerance).
+  double gjkTolerance(const Pose& qa, const Pose& qb) const;
+
   const Body::Impl* a_;
   const Body::Impl* b_;
   DistancePath path_;

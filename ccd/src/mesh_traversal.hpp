@@ -34,6 +34,16 @@ void descend(Query& query, const BvhModel& bvh, int node, double node_bound) {
   else descend(query, bvh, r, br), descend(query, bvh, l, bl);
 }
 
+/// Runs a query over the whole mesh BVH: the hinted triangle first when `hint` names one (its
+/// distance prunes the descent from the start), then the descent from the root. `hint`
+/// (optional, in/out) receives the triangle of the answer.
+template <class Query>
+void search(Query& query, const BvhModel& bvh, int* hint = nullptr) {
+  if (hint && *hint >= 0 && *hint < bvh.num_tris) query.leaf(*hint);
+  descend(query, bvh, 0, query.bound(0));
+  if (hint) *hint = query.best_triangle;
+}
+
 // Lower bound of the distance of a point / segment (mesh frame) to an RSS node: the
 // distance to its rectangle minus its radius.
 inline double nodeLowerBound(const fcl::RSS<double>& rss, const Vec3& p, const Vec3& q, bool segment) {
@@ -77,7 +87,6 @@ struct RoundQuery {
 
   // Whether nothing under a node of this lower bound can beat the best found.
   bool prunes(double b) const { return b > 0 && b * b >= best_sq; }
-  void visit(int node, double node_bound) { descend(*this, *bvh, node, node_bound); }
 };
 
 // Depth-first traversal of the mesh BVH for the distance of a solid cylinder to the
@@ -119,7 +128,6 @@ struct CylinderQuery {
 
   // Whether nothing under a node of this lower bound can beat the best found.
   bool prunes(double b) const { return best <= 0 || b >= best; }
-  void visit(int node, double node_bound) { descend(*this, *bvh, node, node_bound); }
 };
 
 // Depth-first traversal of the mesh BVH for the distance of a solid box to the triangles.
@@ -165,7 +173,6 @@ struct BoxQuery {
 
   // Whether nothing under a node of this lower bound can beat the best found.
   bool prunes(double b) const { return best_sq <= 0 || b * b >= best_sq; }
-  void visit(int node, double node_bound) { descend(*this, *bvh, node, node_bound); }
 };
 
 }  // namespace cdist::ccd::detail
