@@ -173,18 +173,13 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
     // The convex covers (convex_cover.hpp) of a non-convex mesh, under the slab's rule: a
     // real distance is the last closest points moved, or the closest vertex pair met.
     if (exact && has_cover) {
-      double upper = have_witness ? (qb * witness_b - qa * witness_a).norm() : kInf;
-      const double slack = inflation + margin;
-      const detail::CoverGap cover =
-          detail::coverGap(impl_a.cover, qa, impl_b.cover, qb, coverThreshold(delta, upper) + slack);
+      const double upper = have_witness ? (qb * witness_b - qa * witness_a).norm() : kInf;
+      const detail::CoverTurn cover = detail::coverTurn(impl_a.cover, qa, impl_b.cover, qb, delta, upper, inflation,
+                                                        margin, vertices_are_points);
       ++count.cover_checks;
-      if (cover.complete) {
-        const double cover_lower = cover.lower - slack;
-        if (vertices_are_points) upper = std::min(upper, cover.vertex_pair - inflation);
-        if (cover_lower > delta && cover_lower >= detail::kCoverShare * upper) {
-          exact = false;
-          lower = std::max({lower, slab_lower, cover_lower});
-        }
+      if (cover.steps) {
+        exact = false;
+        lower = std::max({lower, slab_lower, cover.lower});
       }
     }
     if (exact) {

@@ -268,23 +268,17 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
     // closest points moved with the bodies, or the closest vertex pair the cover met.
     double cover_lower = 0.0;
     if (has_cover) {
-      double upper = std::numeric_limits<double>::infinity();
-      if (have_witness) upper = (qb * witness_b - qa * witness_a).norm();
-      const double slack = inflation + margin;
-      const detail::CoverGap cover =
-          detail::coverGap(ia.cover, qa, ib.cover, qb, detail::coverThreshold(delta, upper) + slack);
+      const double upper = have_witness ? (qb * witness_b - qa * witness_a).norm()
+                                        : std::numeric_limits<double>::infinity();
+      const detail::CoverTurn cover =
+          detail::coverTurn(ia.cover, qa, ib.cover, qb, delta, upper, inflation, margin, vertices_are_points);
       ++r.cover_calls;
-      if (cover.complete) {
-        cover_lower = cover.lower - slack;
-        if (vertices_are_points) {
-          upper = std::min(upper, cover.vertex_pair - inflation);
-          if (inflation == 0 && cover.vertex_pair < best_distance) {
-            best_distance = cover.vertex_pair;
-            setWitness(r, cover.point_a, cover.point_b, wa, wb);
-          }
-        }
+      cover_lower = cover.lower;
+      if (cover.gap.complete && vertices_are_points && inflation == 0 && cover.gap.vertex_pair < best_distance) {
+        best_distance = cover.gap.vertex_pair;
+        setWitness(r, cover.gap.point_a, cover.gap.point_b, wa, wb);
       }
-      if (cover_lower > delta && cover_lower >= detail::kCoverShare * upper) {
+      if (cover.steps) {
         const double lower = std::max({cover_lower, ball_gap, hull_lower});
         const double step = std::max(hull_step, maxStep(bound_a, bound_b, options.bound, lower - 0.5 * delta, remaining));
         if (step >= remaining) {

@@ -153,4 +153,18 @@ CoverGap coverGap(const ConvexCover& a, const Pose& qa, const ConvexCover& b, co
   return out;
 }
 
+CoverTurn coverTurn(const ConvexCover& a, const Pose& qa, const ConvexCover& b, const Pose& qb, double delta,
+                    double upper, double inflation, double margin, bool vertices_are_points) {
+  // Below this gap (before slack) the bound could not serve, and the search may stop.
+  const double threshold = upper < 1e300 ? std::max(delta, kCoverShare * upper) : delta;
+  const double slack = inflation + margin;
+  CoverTurn turn;
+  turn.gap = coverGap(a, qa, b, qb, threshold + slack);
+  if (!turn.gap.complete) return turn;
+  turn.lower = turn.gap.lower - slack;
+  if (vertices_are_points) upper = std::min(upper, turn.gap.vertex_pair - inflation);
+  turn.steps = turn.lower > delta && turn.lower >= kCoverShare * upper;
+  return turn;
+}
+
 }  // namespace cdist::ccd::detail

@@ -25,13 +25,6 @@ namespace cdist::ccd::detail {
 /// tried): lower shares take more, shorter steps; higher ones more exact distances.
 inline constexpr double kCoverShare = 0.2;
 
-/// Below which part-pair gap a loop's cover search can stop (before slack): δ, or the share of
-/// a real distance already known (`upper`, +∞ when none — then the search runs to the end and
-/// the closest vertex pair it meets becomes the real distance of the share test).
-inline double coverThreshold(double delta, double upper) {
-  return upper < 1e300 ? std::max(delta, kCoverShare * upper) : delta;
-}
-
 /// A binary tree over the parts: every node has a bounding ball of its parts' vertices (body
 /// frame), a leaf has one part's hull.
 class ConvexCover {
@@ -86,5 +79,24 @@ struct CoverGap {
 /// found so far. Stops (complete = false) as soon as a part pair's gap is below `give_up_below`.
 /// Inflation radii and the rounding margin are the caller's to subtract.
 CoverGap coverGap(const ConvexCover& a, const Pose& qa, const ConvexCover& b, const Pose& qb, double give_up_below);
+
+}  // namespace cdist::ccd::detail
+
+namespace cdist::ccd::detail {
+
+/// One turn of a loop's cover level (the rigid loop's and the robot loop's).
+struct CoverTurn {
+  CoverGap gap;           ///< the search's result
+  double lower = 0.0;     ///< certified lower bound of the bodies' distance (0 when incomplete)
+  bool steps = false;     ///< the bound serves alone: above δ and ≥ kCoverShare of a real distance
+};
+
+/// The cover bound of A at qa and B at qb, less the inflation radii and the rounding margin,
+/// and whether it steps alone. `upper`: a real distance already known (the last exact closest
+/// points moved with the bodies), +∞ when none — the search then runs to the end and, when
+/// `vertices_are_points` (no cylinder: its hull is a circumscribed prism), the closest vertex
+/// pair it meets becomes the real distance of the share test.
+CoverTurn coverTurn(const ConvexCover& a, const Pose& qa, const ConvexCover& b, const Pose& qb, double delta,
+                    double upper, double inflation, double margin, bool vertices_are_points);
 
 }  // namespace cdist::ccd::detail
