@@ -27,7 +27,7 @@
 #include <string>
 #include <vector>
 
-#include "closest_points.hpp"  // ccd/src: segment–triangle distance, for the brute-force referee
+#include "ccd/test_helpers.hpp"  // brute-force referee, box mesh
 #include "query_runs.hpp"
 #include "support/mesh_paths.hpp"
 
@@ -44,20 +44,6 @@ double fclMeshShapeDistance(const Body& mesh, const Pose& qa, const Body& shape,
   return std::max(0.0, result.min_distance);
 }
 
-// The distance of a sphere or capsule to every triangle of the mesh (both placed).
-double bruteRound(const Body& mesh, const Pose& qm, const Body& round, const Pose& qr) {
-  const Mesh& m = mesh.triangleMesh();
-  const double h = round.kind() == ShapeKind::Capsule ? 0.5 * round.parameters().y() : 0.0;
-  const Vec3 p = qr * Vec3(0, 0, -h), q = qr * Vec3(0, 0, h);
-  double best = 1e300;
-  for (const auto& t : m.triangles) {
-    Vec3 u, v;
-    best = std::min(best, detail::segmentTriangle(p, q, qm * m.vertices[t[0]], qm * m.vertices[t[1]],
-                                                  qm * m.vertices[t[2]], u, v));
-  }
-  return std::max(0.0, std::sqrt(best) - round.parameters().x());
-}
-
 // The box referee: FCL's BVH–BVH distance (exact PQP triangle distances) of the mesh and the
 // box's boundary triangles, and 0 when a mesh vertex lies inside the solid box.
 double boxReferee(const Body& mesh, const Pose& qm, const Body& box, const Pose& qb) {
@@ -65,13 +51,7 @@ double boxReferee(const Body& mesh, const Pose& qm, const Body& box, const Pose&
   const Pose to_box = qb.inverse(Eigen::Isometry) * qm;
   for (const Vec3& v : mesh.triangleMesh().vertices)
     if (((to_box * v).cwiseAbs() - h).maxCoeff() <= 0) return 0.0;
-  std::vector<Vec3> corners;
-  for (int k = 0; k < 8; ++k) corners.emplace_back(k & 1 ? h.x() : -h.x(), k & 2 ? h.y() : -h.y(), k & 4 ? h.z() : -h.z());
-  Mesh faces;
-  faces.vertices = corners;
-  faces.triangles = {{0, 2, 6}, {0, 6, 4}, {1, 5, 7}, {1, 7, 3}, {0, 4, 5}, {0, 5, 1},
-                     {2, 3, 7}, {2, 7, 6}, {0, 1, 3}, {0, 3, 2}, {4, 6, 7}, {4, 7, 5}};
-  const Body shell = Body::mesh(faces);
+  const Body shell = Body::mesh(ccd::testing::boxMesh(box.parameters()));
   fcl::DistanceRequest<double> request(false);
   fcl::DistanceResult<double> result;
   fcl::distance(mesh.fclGeometry().get(), qm, shell.fclGeometry().get(), qb, request, result);
@@ -125,7 +105,7 @@ int main(int argc, char** argv) {
         theirs.push_back(timeMicros([&] { return fclMeshShapeDistance(mesh, qa, shape, qb); }, b));
         worst = std::max(worst, std::abs(a - b));
         if (refereed && std::abs(a - b) > 1e-6) {
-          const double truth = round ? bruteRound(mesh, qa, shape, qb) : boxReferee(mesh, qa, shape, qb);
+          const double truth = round ? ccd::testing::bruteMeshRound(mesh, qa, shape, qb) : boxReferee(mesh, qa, shape, qb);
           fcl_off += std::abs(b - truth) > 1e-6;
           cdist_off += std::abs(a - truth) > 1e-6;
         }

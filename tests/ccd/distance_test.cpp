@@ -23,21 +23,6 @@ namespace {
 using testing::randomPose;
 
 
-// Reference: every triangle of the mesh against the sphere's centre / capsule's segment.
-double bruteMeshRound(const Body& mesh, const Pose& qm, const Body& round, const Pose& qr) {
-  const Mesh& m = mesh.triangleMesh();
-  const double r = round.parameters().x();
-  const double h = round.kind() == ShapeKind::Capsule ? 0.5 * round.parameters().y() : 0.0;
-  const Vec3 p = qr * Vec3(0, 0, -h), q = qr * Vec3(0, 0, h);
-  double best = 1e300;
-  for (const auto& t : m.triangles) {
-    Vec3 u, v;
-    best = std::min(best, detail::segmentTriangle(p, q, qm * m.vertices[t[0]], qm * m.vertices[t[1]],
-                                                  qm * m.vertices[t[2]], u, v));
-  }
-  return std::max(0.0, std::sqrt(best) - r);
-}
-
 Mesh knot() { return loadMesh(cdist::testing::projectMesh("torus_knot.ply")); }
 
 void checkPair(const Body& a, const Body& b, int trials, double spread, std::uint64_t seed) {
@@ -49,7 +34,7 @@ void checkPair(const Body& a, const Body& b, int trials, double spread, std::uin
     const Separation s = checker.separation(qa, qb);
     double reference;
     const bool round_b = b.kind() == ShapeKind::Sphere || b.kind() == ShapeKind::Capsule;
-    if (a.kind() == ShapeKind::Mesh && round_b) reference = bruteMeshRound(a, qa, b, qb);
+    if (a.kind() == ShapeKind::Mesh && round_b) reference = testing::bruteMeshRound(a, qa, b, qb);
     else reference = testing::fclReferenceDistance(a, qa, b, qb);
     ASSERT_LE(s.lower, s.upper);
     EXPECT_LE(s.lower, reference + 1e-12) << i;

@@ -6,6 +6,8 @@
 
 #include <fcl/narrowphase/distance.h>
 
+#include "closest_points.hpp"  // ccd/src: exact segment–triangle distance
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -23,6 +25,21 @@ inline double fclReferenceDistance(const Body& a, const Pose& qa, const Body& b,
   fcl::DistanceResult<double> result;
   fcl::distance(a.fclGeometry().get(), qa, b.fclGeometry().get(), qb, request, result);
   return std::max(0.0, result.min_distance);
+}
+
+/// Reference: the distance of a sphere or capsule to every triangle of a mesh (both placed),
+/// with exact closest points — no BVH, no GJK.
+inline double bruteMeshRound(const Body& mesh, const Pose& qm, const Body& round, const Pose& qr) {
+  const Mesh& m = mesh.triangleMesh();
+  const double h = round.kind() == ShapeKind::Capsule ? 0.5 * round.parameters().y() : 0.0;
+  const Vec3 p = qr * Vec3(0, 0, -h), q = qr * Vec3(0, 0, h);
+  double best = 1e300;
+  for (const auto& t : m.triangles) {
+    Vec3 u, v;
+    best = std::min(best, detail::segmentTriangle(p, q, qm * m.vertices[t[0]], qm * m.vertices[t[1]],
+                                                  qm * m.vertices[t[2]], u, v));
+  }
+  return std::max(0.0, std::sqrt(best) - round.parameters().x());
 }
 
 inline Vec3 randomVec(std::mt19937_64& rng, double scale = 1.0) {

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <random>
 
+#include "test_helpers.hpp"
 #include "triangle_box.hpp"
 
 namespace cdist::ccd {
@@ -17,15 +18,12 @@ namespace {
 double reference(const std::array<Vec3, 3>& t, const Vec3& h) {
   for (const Vec3& p : t)
     if ((p.cwiseAbs() - h).maxCoeff() <= 0) return 0.0;
-  Vec3 corners[8];
-  for (int k = 0; k < 8; ++k) corners[k] = Vec3(k & 1 ? h.x() : -h.x(), k & 2 ? h.y() : -h.y(), k & 4 ? h.z() : -h.z());
-  const int faces[12][3] = {{0, 2, 6}, {0, 6, 4}, {1, 5, 7}, {1, 7, 3}, {0, 4, 5}, {0, 5, 1},
-                            {2, 3, 7}, {2, 7, 6}, {0, 1, 3}, {0, 3, 2}, {4, 6, 7}, {4, 7, 5}};
+  const Mesh box = testing::boxMesh(2 * h);
   double best = 1e300;
-  for (const auto& f : faces) {
+  for (const auto& f : box.triangles) {
     Vec3 p, q;
-    best = std::min(best, fcl::detail::TriangleDistance<double>::triDistance(t[0], t[1], t[2], corners[f[0]],
-                                                                               corners[f[1]], corners[f[2]], p, q));
+    best = std::min(best, fcl::detail::TriangleDistance<double>::triDistance(
+                              t[0], t[1], t[2], box.vertices[f[0]], box.vertices[f[1]], box.vertices[f[2]], p, q));
   }
   return best;
 }
