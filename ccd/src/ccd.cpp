@@ -13,6 +13,7 @@
 
 #include "body_impl.hpp"
 #include "distance.hpp"
+#include "distance_recall.hpp"
 #include "hull_gap.hpp"
 #include "slab_bound.hpp"
 #include "swept_core.hpp"
@@ -26,6 +27,11 @@ constexpr double kPi = 3.14159265358979323846;
 // of the bodies (then a step is at least about that share of the step an exact distance would
 // allow, at a fraction of its cost). The cover's share is detail::kCoverShare.
 constexpr double kHullShare = 0.5;
+// A recalled distance (distance_recall.hpp) steps alone while it is at least this share of
+// the distance it was recalled from (near the configuration where that one was measured, a
+// new measurement would not give much more; a recalled step costs a few sines). 0.5 leaves
+// 1.6× more evaluations on ccd_bench's free spins of 4π and more, 0.0 no fewer than 0.2.
+constexpr double kRecallShare = 0.2;
 }  // namespace
 
 const char* toString(CcdStatus status) noexcept {
@@ -138,16 +144,43 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
   const bool vertices_are_points = ia.kind != ShapeKind::Cylinder && ib.kind != ShapeKind::Cylinder;
   bool have_witness = false;
   Vec3 witness_a = Vec3::Zero(), witness_b = Vec3::Zero();  // last exact closest points, body frames
+  // Earlier turns' distances, for a body turning a full turn or more (displacement bound only:
+  // the trajectory length of the way back only grows).
+  detail::DistanceRecall recall(slab_a, slab_b);
+  const bool recalling = options.reuse_distances && options.bound == BoundKind::Displacement && recall.usable();
   for (;;) {
-    if (r.iterations >= options.max_iterations) {
+    if (r.iterations + r.reused_steps >= options.max_iterations) {
       r.status = CcdStatus::Unresolved;
       r.collides = true;
       r.toc = t;
       break;
     }
+    const double remaining = 1.0 - t;
+    // Level zero: a distance of about a turn ago, carried to t (distance_recall.hpp).
+    if (recalling) {
+      detail::DistanceRecall::Recall plain, slab;
+      recall.recall(t, plain, slab);
+      auto serves = [&](const detail::DistanceRecall::Recall& old) {
+        return old.lower > delta && old.lower >= kRecallShare * old.source;
+      };
+      if (serves(plain) || serves(slab)) {
+        ++r.reused_steps;
+        // A slab step is never shorter than the plain step of the same budget.
+        double step = 0.0;
+        if (serves(slab)) step = slabStep(slab.direction, slab.lower, remaining);
+        if (serves(plain) && !(serves(slab) && slab.lower >= plain.lower) && step < remaining)
+          step = std::max(step, maxStep(bound_a, bound_b, options.bound, plain.lower - 0.5 * delta, remaining));
+        if (step >= remaining) {
+          r.status = CcdStatus::Free;
+          break;
+        }
+        recall.record(t, plain.lower, slab.lower, slab.direction);
+        t += step;
+        continue;
+      }
+    }
     ++r.iterations;
     const Pose qa = motion_a.poseAt(t), qb = motion_b.poseAt(t);
-    const double remaining = 1.0 - t;
     // Cascade, first level: the bounding balls. If they alone let the loop finish, stop.
     // The balls' gap is a slab gap along the line of centres, so the projected bounds apply.
     const Vec3 wa = qa * ca, wb = qb * cb;
@@ -260,6 +293,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
         r.status = CcdStatus::Free;
         break;
       }
+      recall.record(t, std::max(hull_lower, ball_gap), hull_lower, hull.direction);
       t += hull_step;
       continue;
     }
@@ -285,6 +319,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
           r.status = CcdStatus::Free;
           break;
         }
+        recall.record(t, lower, hull_lower, hull.direction);
         t += step;
         continue;
       }
@@ -314,6 +349,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
       r.status = CcdStatus::Free;
       break;
     }
+    recall.record(t, lower, hull_lower, hull.direction);
     t += step;
   }
   detail::saveWarmStart(hint_a, hint_b, simplex, warm);

@@ -11,3 +11,4 @@ endforeach()
 # this folder; the target is resolved when the build files are generated).
 target_link_libraries(ccd_convex_test PRIVATE cdist_ccd_truth)
 target_link_libraries(ccd_cover_test PRIVATE cdist_ccd_truth)
+target_link_libraries(ccd_recall_test PRIVATE cdist_ccd_truth)

@@ -46,6 +46,35 @@ TEST(Bounds, NoSampledPointMovesFurtherThanTheBound) {
   }
 }
 
+// displacementAt(σ): how far a point can be at t + σ from where it was at t — at that one
+// instant, for σ of either sign and any number of turns; never above λ(|σ|), and back to 0
+// after a full turn of a pure rotation.
+TEST(Bounds, DisplacementAtBoundsEveryPointAtThatInstant) {
+  std::mt19937_64 rng(14);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const auto bodies = sampleBodies(rng);
+  for (int trial = 0; trial < 150; ++trial) {
+    const Body& body = bodies[trial % bodies.size()];
+    const Motion motion = randomMotion(rng, trial % 2 ? 20 * kPi : 4 * kPi, trial / 5);
+    const MotionBound bound = motionBound(body, motion);
+    const auto points = testing::surfaceSample(body, rng, 120);
+    for (int k = 0; k < 20; ++k) {
+      const double t = u(rng), sigma = u(rng) - t;  // t + σ ∈ [0, 1]
+      const Pose qt = motion.poseAt(t), qs = motion.poseAt(t + sigma);
+      double worst = 0;
+      for (const Vec3& p : points) worst = std::max(worst, (qs * p - qt * p).norm());
+      const double at = bound.displacementAt(sigma);
+      EXPECT_LE(worst, at * (1 + 1e-10) + 1e-12) << "trial " << trial << " sigma " << sigma;
+      EXPECT_LE(at, bound.displacement(std::abs(sigma)) * (1 + 1e-12) + 1e-15);
+      EXPECT_EQ(at, bound.displacementAt(-sigma));
+    }
+  }
+  const Body bar = Body::box(Vec3(4, 0.2, 0.2));
+  const MotionBound spin = motionBound(bar, Motion::screw(Pose::Identity(), Vec3::Zero(), Vec3::UnitZ(), 20 * kPi, 0.0));
+  EXPECT_NEAR(spin.displacementAt(0.1), 0.0, 1e-12);        // one full turn
+  EXPECT_NEAR(spin.displacementAt(0.05), 2 * spin.eta, 1e-12);  // half a turn: the diameter
+}
+
 TEST(Bounds, DisplacementBoundIsExactForScrewsUpToHalfATurn) {
   std::mt19937_64 rng(12);
   std::uniform_real_distribution<double> u(0.0, 1.0);

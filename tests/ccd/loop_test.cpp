@@ -33,11 +33,12 @@ CcdOptions options(BoundKind bound, double tolerance = 1e-6, int iterations = 10
   return o;
 }
 
-// The plain conservative-advancement loop (no swept-set certificate): its turns depend on
-// the bound alone, which is what the tests comparing the two bounds look at.
+// The plain conservative-advancement loop (no swept-set certificate, no distance reuse): its
+// turns depend on the bound alone, which is what the tests comparing the two bounds look at.
 CcdOptions plain(BoundKind bound) {
   CcdOptions o = options(bound);
   o.swept_sets = false;
+  o.reuse_distances = false;
   return o;
 }
 

@@ -50,6 +50,18 @@ struct MotionBound {
   double displacement(double delta) const;
   /// μ(Δ): trajectory-length bound over any sub-interval of length Δ ≥ 0.
   double trajectory(double delta) const;
+  /// How far any point of the body can be at time t + σ from where it was at time t (σ of
+  /// either sign), at that one instant — not over the whole sub-interval: the rotation part
+  /// is the chord 2 |sin(σ|ω|/2)| η of the angle actually turned, so it comes back to 0
+  /// after every full turn (sqrt((2 |sin(σ|ω|/2)| η + |σ| |v⊥|)² + σ² |v∥|²) ≤ λ(|σ|)).
+  /// With the bodies' distance d at time t, d − (this bound of A + that of B) is a lower
+  /// bound of their distance at t + σ: one distance serves again a turn later.
+  double displacementAt(double sigma) const { return displacementAt(sigma, chord(sigma)); }
+  /// The same with chord(σ) = 2 |sin(σ|ω|/2)| already computed (it is shared by the bounds
+  /// of one motion, e.g. unprojected and projected on a slab's direction).
+  double displacementAt(double sigma, double chord_of_sigma) const;
+  /// 2 |sin(σ|ω|/2)|: the chord of the unit circle for the angle turned in time σ.
+  double chord(double sigma) const;
   /// λ or μ.
   double operator()(BoundKind kind, double delta) const {
     return kind == BoundKind::Displacement ? displacement(delta) : trajectory(delta);

@@ -71,7 +71,7 @@ const char* toString(CcdStatus status) noexcept;
 struct CcdOptions {
   BoundKind bound = BoundKind::Displacement;  ///< λ (cdist) or μ (trajectory length)
   double tolerance = 1e-4;  ///< δ > 0: contact is reported once the distance is ≤ δ
-  int max_iterations = 10000;  ///< ≥ 1: distance evaluations (loop turns) before "unresolved"
+  int max_iterations = 10000;  ///< ≥ 1: loop turns and reused steps before "unresolved"
   /// Try the swept-set certificate for rotating bodies: a body turning about the axis of its
   /// motion stays within η (its largest distance to that axis) of the axis, inside the
   /// cylinder spanned by its extent along the axis and swept by the axis's own travel,
@@ -81,6 +81,14 @@ struct CcdOptions {
   /// false: the plain conservative-advancement loop, whose turns depend on the bound alone —
   /// what the bound comparison of bench/ccd measures.
   bool swept_sets = true;
+  /// Reuse distances across turns (displacement bound only): DISP is a distance between
+  /// configurations, and a body that turns a full turn or more comes back to (nearly) the
+  /// configurations of its first turn. A distance d_j certified at time t_j then still bounds
+  /// the distance at t from below by d_j − λ_A(t_j, t) − λ_B(t_j, t), with the chord of the
+  /// angle actually turned (MotionBound::displacementAt); while that is at least half of d_j,
+  /// the loop steps on it without measuring anything (CcdResult::reused_steps). The
+  /// trajectory-length bound cannot recall: the length of the way back only grows.
+  bool reuse_distances = true;
 };
 
 /// The answer of a CCD query (the JSON of `cdist ccd`).
@@ -90,7 +98,10 @@ struct CcdResult {
   /// NaN when Free.
   double toc = 0.0;
   CcdStatus status = CcdStatus::Free;
-  int iterations = 0;      ///< loop turns (time steps attempted)
+  int iterations = 0;      ///< loop turns that evaluated a distance bound
+  /// Steps taken on a recalled distance of an earlier turn (CcdOptions::reuse_distances),
+  /// which evaluate no distance; iterations + reused_steps is bounded by max_iterations.
+  int reused_steps = 0;
   int distance_calls = 0;  ///< exact (BVH / GJK) distance evaluations
   /// Convex-hull evaluations (second cascade level): a lower bound, and for two convex
   /// bodies (primitives or closed convex meshes) their distance to GJK's 0.1 %.

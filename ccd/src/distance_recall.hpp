@@ -1,0 +1,112 @@
+#pragma once
+// Distance recall: a lower bound of the bodies' distance at time t from a distance the loop
+// certified at an earlier time t_j, without measuring anything at t.
+//
+// DISP is a distance between configurations, so a point of a body is at time t at most
+// D(t − t_j) = MotionBound::displacementAt(t − t_j) from where it was at t_j, and
+//
+//     dist(t) ≥ d_j − D_A(t − t_j) − D_B(t − t_j).
+//
+// For a turning body D has the chord 2 |sin(σ|ω|/2)| η of the angle turned, which comes back
+// to (nearly) 0 after every full turn: a body spinning several turns per interval passes
+// through the configurations of its first turn again (moved by the drift of its centre), and
+// the distances measured during the first turn serve the later ones. The trajectory-length
+// bound μ, a length of path, only grows with |t − t_j| and cannot do this.
+//
+// The log keeps the last kCapacity distances of a query (a ring in time order, on the stack:
+// no allocation), recalled ones included — a recalled bound recalled again a turn later loses
+// the same as the first bound recalled two turns later; recall(t) looks at the entries about
+// one, two, … kTurnsBack periods before t.
+
+#include <cdist/ccd/bounds.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "slab_bound.hpp"
+
+namespace cdist::ccd::detail {
+
+class DistanceRecall {
+ public:
+  /// A recalled bound at time t: `lower` ≤ the distance at t, from the distance `source`
+  /// measured a turn or more before; or, for `slab`, a gap ≥ `lower` at t of the slab along
+  /// the unit `direction` (from B towards A) that had the gap `source` then.
+  struct Recall {
+    double lower = -1.0;
+    double source = 0.0;
+    Vec3 direction = Vec3::Zero();
+  };
+
+  DistanceRecall(const SlabMotion& a, const SlabMotion& b) : a_(a), b_(b) {
+    // The period of the body whose turning moves its points furthest (the other body's
+    // displacement is part of every recalled bound, so a wrong pick only wastes the lookup).
+    const MotionBound& spinner = a.bound.eta >= b.bound.eta ? a.bound : b.bound;
+    constexpr double kPi = 3.14159265358979323846;
+    // A period must fit into [0, 1] (up to a quarter of it: a turn of 1.5π nearly returns).
+    if (spinner.omega >= 1.5 * kPi && spinner.eta > 0) period_ = 2 * kPi / spinner.omega;
+  }
+
+  /// Whether a body turns far enough for its configurations to come back.
+  bool usable() const { return period_ > 0; }
+
+  /// Logs, for time t (not before the last logged time), a certified lower bound `lower` of
+  /// the distance and a separating slab: the gap `gap` along the unit `direction`.
+  void record(double t, double lower, double gap, const Vec3& direction) {
+    if (!(lower > 0 || gap > 0)) return;
+    Entry e{t, lower, gap, direction, MotionBound{}, MotionBound{}};
+    if (gap > 0) slabBounds(a_, b_, direction, e.slab_a, e.slab_b);
+    entries_[(first_ + size_) % kCapacity] = e;
+    if (size_ < kCapacity) ++size_;
+    else first_ = (first_ + 1) % kCapacity;  // the oldest entry goes
+  }
+
+  /// The best bounds at time t from the entries near t − k × period, k = 1 … kTurnsBack:
+  /// `plain` from the logged distances (MotionBound::displacementAt), `slab` from the logged
+  /// slabs (the projected bounds of slab_bound.hpp: a drift along the axis that does not
+  /// close the slab costs nothing).
+  void recall(double t, Recall& plain, Recall& slab) const {
+    plain = Recall{}, slab = Recall{};
+    for (int k = 1; k <= kTurnsBack; ++k) {
+      const double target = t - k * period_;
+      if (target < -0.25 * period_) break;
+      // The first logged entry after `target` (binary search over the ring, in time order).
+      int next = 0, count = size_;
+      while (count > 0) {
+        const int half = count / 2;
+        if (at(next + half).t <= target) next += half + 1, count -= half + 1;
+        else count = half;
+      }
+      for (int j = std::max(next - 1, 0); j <= std::min(next, size_ - 1); ++j) {
+        const Entry& e = at(j);
+        const double sigma = t - e.t;
+        const double chord_a = a_.bound.chord(sigma), chord_b = b_.bound.chord(sigma);
+        const double reach = a_.bound.displacementAt(sigma, chord_a) + b_.bound.displacementAt(sigma, chord_b);
+        // Rounding of the sines and square roots: a few ulps of the terms.
+        const double lower = e.lower - reach - 1e-12 * (e.lower + reach);
+        if (lower > plain.lower) plain = Recall{lower, e.lower, Vec3::Zero()};
+        if (e.gap > 0) {
+          const double loss = e.slab_a.displacementAt(sigma, chord_a) + e.slab_b.displacementAt(sigma, chord_b);
+          const double gap = e.gap - loss - 1e-12 * (e.gap + loss);
+          if (gap > slab.lower) slab = Recall{gap, e.gap, e.direction};
+        }
+      }
+    }
+  }
+
+ private:
+  struct Entry {
+    double t, lower, gap;
+    Vec3 direction;
+    MotionBound slab_a, slab_b;  // the bounds projected on `direction` (when gap > 0)
+  };
+  static constexpr int kCapacity = 512;
+  static constexpr int kTurnsBack = 4;
+  const Entry& at(int i) const { return entries_[(first_ + i) % kCapacity]; }  // i-th oldest
+  SlabMotion a_, b_;
+  double period_ = 0.0;
+  int first_ = 0, size_ = 0;
+  Entry entries_[kCapacity];
+};
+
+}  // namespace cdist::ccd::detail
