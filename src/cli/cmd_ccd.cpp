@@ -22,13 +22,15 @@ struct CcdCliOptions {
   std::string bound = "displacement";
   std::optional<double> tolerance;
   std::optional<long long> max_iterations;
-  bool plain_loop = false;  // --no-swept-sets
+  bool no_swept_sets = false;  // --no-swept-sets
+  bool no_reuse = false;       // --no-reuse
 };
 
 int runCcd(const CcdCliOptions& cli) {
   ccd::CcdOptions options;
   options.bound = ccd::parseBoundKind(cli.bound);  // fail before any work
-  options.swept_sets = !cli.plain_loop;
+  options.swept_sets = !cli.no_swept_sets;
+  options.reuse_distances = !cli.no_reuse;
   if (cli.tolerance && !(std::isfinite(*cli.tolerance) && *cli.tolerance > 0))
     throw Error(ErrorCode::InvalidArgument, "--tolerance must be a positive number");
   if (cli.max_iterations && (*cli.max_iterations < 1 || *cli.max_iterations > 2147483647LL))
@@ -51,6 +53,7 @@ int runCcd(const CcdCliOptions& cli) {
   out["hull_calls"] = r.hull_calls;
   out["swept_checks"] = r.swept_checks;
   out["cover_calls"] = r.cover_calls;
+  out["reused_steps"] = r.reused_steps;
   std::cout << out.dump() << std::endl;
   if (!std::cout) throw Error(ErrorCode::UnreadableFile, "cannot write the result to stdout");
   return kExitOk;
@@ -72,9 +75,10 @@ const RegisterCommand kRegister{Command{[](CLI::App& top) {
   app->add_option("--bound", options->bound, "displacement|trajectory: the motion bound the loop uses")
       ->capture_default_str();
   app->add_option("--tolerance", options->tolerance, "contact distance (overrides the scene's \"tolerance\")");
-  app->add_flag("--no-swept-sets", options->plain_loop,
-                "the plain loop, without the swept-set certificate for rotating bodies (its turns then depend on the "
-                "bound alone: for comparing bounds)");
+  app->add_flag("--no-swept-sets", options->no_swept_sets, "without the swept-set certificate for rotating bodies");
+  app->add_flag("--no-reuse", options->no_reuse,
+                "without reusing a distance measured a turn earlier (displacement bound); with --no-swept-sets this is "
+                "the plain loop, whose turns depend on the bound alone: for comparing bounds");
   app->add_option("--max-iterations", options->max_iterations,
                   "iteration budget (overrides the scene's \"max_iterations\")");
   return Subcommand{app, [options] { return runCcd(*options); }};

@@ -56,11 +56,13 @@ void ccdSection(const DemoContext& ctx) {
   ctx.out << row("The model spins about the z axis through its centre (eta = %.4g) next to a wall; tolerance 1e-4 x size.\n",
                  eta)
           << "calls = exact BVH distances, hull = certified convex-hull bounds, ms = time of the query; both\n"
-             "bounds in the plain loop. Last column: the library's default, lambda with the swept-set\n"
-             "certificate (the spinning model never leaves the cylinder of radius eta about its axis): its\n"
-             "status and loop turns.\n\n";
-  ctx.out << row("%-14s %6s | %-8s %7s %5s %5s %8s | %-8s %7s %5s %5s %8s | %-8s %5s\n", "wall", "turn", "lambda", "toc",
-                 "calls", "hull", "ms", "mu", "toc", "calls", "hull", "ms", "default", "turns");
+             "bounds in the plain loop. \"reuse\": the distance evaluations of lambda when it also reuses a\n"
+             "distance measured a turn earlier (DISP is a distance between configurations, and a spinning model\n"
+             "comes back to them; mu, a path length, only grows). Last column: the library's default, lambda with\n"
+             "reuse and the swept-set certificate (the spinning model never leaves the cylinder of radius eta\n"
+             "about its axis): its status and loop turns.\n\n";
+  ctx.out << row("%-14s %6s | %-8s %7s %5s %5s %8s | %-8s %7s %5s %5s %8s | %5s | %-8s %5s\n", "wall", "turn", "lambda",
+                 "toc", "calls", "hull", "ms", "mu", "toc", "calls", "hull", "ms", "reuse", "default", "turns");
   struct Case {
     const char* name;
     double gap;  // wall face distance from the axis, in units of eta
@@ -70,7 +72,11 @@ void ccdSection(const DemoContext& ctx) {
   options.tolerance = 1e-4 * size;
   options.max_iterations = 20000;
   options.swept_sets = false;  // the plain loop: its turns depend on the bound alone
-  CcdOptions library_default = options;
+  options.reuse_distances = false;
+  CcdOptions reuse = options;
+  reuse.bound = BoundKind::Displacement;
+  reuse.reuse_distances = true;
+  CcdOptions library_default = reuse;
   library_default.swept_sets = true;
   library_default.bound = BoundKind::Displacement;
   for (const Case& k : cases) {
@@ -81,9 +87,10 @@ void ccdSection(const DemoContext& ctx) {
       const CcdResult lambda = checker.query(spin, wall_at, options);
       options.bound = BoundKind::Trajectory;
       const CcdResult mu = checker.query(spin, wall_at, options);
+      const CcdResult reused = checker.query(spin, wall_at, reuse);
       const CcdResult fast = checker.query(spin, wall_at, library_default);
       ctx.out << row("%-14s %4.3gpi | ", k.name, 2 * turns) << describe(lambda) << " | " << describe(mu) << " | "
-              << row("%-8s %5d", ccd::toString(fast.status), fast.iterations) << "\n";
+              << row("%5d | %-8s %5d", reused.iterations, ccd::toString(fast.status), fast.iterations) << "\n";
     }
   }
   ctx.out << "\nThe same command-line query: cdist ccd --scene SCENE.json [--bound displacement|trajectory]\n";

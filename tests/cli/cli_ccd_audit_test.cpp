@@ -70,6 +70,28 @@ TEST_F(CcdAuditCli, SpinNextToABallIsOneSweptCheckUnlessThePlainLoopIsAsked) {
   }
 }
 
+TEST_F(CcdAuditCli, ReusedDistancesSpareEvaluationsUnlessTurnedOff) {
+  // The bar of kSpin with the ball at (0, 4.05, 0): its near side at 3.55 is 0.05 beyond the
+  // corners' reach, so the swept set touches nothing, but without it the loop walks round ten times; from the second turn
+  // on, the distances of the first serve again (displacement bound only).
+  std::string scene = kSpin;
+  scene.replace(scene.find("[0,3,0,1,0,0,0]"), 15, "[0,4.05,0,1,0,0,0]");
+  CliRun r = ccd(scene, {"--no-swept-sets"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto reused = nlohmann::json::parse(r.out);
+  r = ccd(scene, {"--no-swept-sets", "--no-reuse"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto plain = nlohmann::json::parse(r.out);
+  r = ccd(scene, {"--no-swept-sets", "--bound", "trajectory"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto mu = nlohmann::json::parse(r.out);
+  for (const auto& j : {reused, plain, mu}) EXPECT_EQ(j["status"], "free");
+  EXPECT_GT(reused["reused_steps"].get<int>(), 0);
+  EXPECT_EQ(plain["reused_steps"], 0);
+  EXPECT_EQ(mu["reused_steps"], 0);
+  EXPECT_LT(2 * reused["iterations"].get<int>(), plain["iterations"].get<int>());
+}
+
 TEST_F(CcdAuditCli, MisspeltOrRepeatedKeysAreOneError) {
   const char* bodies = R"("b": {"sphere": 1, "pose": [5,0,0,1,0,0,0]})";
   for (const auto& [scene, needle] : std::vector<std::pair<std::string, std::string>>{
