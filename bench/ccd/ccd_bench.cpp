@@ -123,15 +123,19 @@ struct Answer {
   double toc = 1.0;
   int distance_calls = 0;
   int iterations = 0;
+  int reused_steps = 0;
   double seconds = 0.0;
 };
 
-// 0, 1: the plain loop with each bound (CcdOptions::swept_sets off: turns depend on the bound
-// alone); 2–4: FCL; 5: the library's default (displacement bound with the swept-set certificate).
+// 0, 1: the plain loop with each bound (CcdOptions::swept_sets and reuse_distances off: turns
+// depend on the bound alone); 2–4: FCL; 5: the library's default (displacement bound with the
+// swept-set certificate and distance reuse); 6: the plain loop with the displacement bound and
+// distance reuse (what the bound allows and μ cannot do: see CcdOptions::reuse_distances).
 const char* kMethods[] = {"displacement", "trajectory", "fcl_ca_obbrss", "fcl_ca_rss", "fcl_naive1000",
-                          "displacement_default"};
-constexpr int kMethodCount = 6;
+                          "displacement_default", "displacement_reuse"};
+constexpr int kMethodCount = 7;
 constexpr int kDefault = 5;
+constexpr int kReuse = 6;
 constexpr int kRepeats = 3;
 // Scene placements. "mix": the obstacle close (two thirds: the bounding balls overlap by up
 // to 43 % of the sum of their radii or are up to 3 % apart) or far (a third: 28–98 % of the
@@ -316,10 +320,11 @@ int main(int argc, char** argv) {
           // --- cdist, both bounds ---------------------------------------------------------------------
           const ccd::Motion cm_a = ccd::Motion::screw(qa, axis_point, axis_dir, theta, d);
           const ccd::Motion cm_b = ccd::Motion::stationary(qb);
-          for (int m : {0, 1, kDefault}) {
+          for (int m : {0, 1, kDefault, kReuse}) {
             ccd::CcdOptions o;
             o.bound = m == 1 ? ccd::BoundKind::Trajectory : ccd::BoundKind::Displacement;
             o.swept_sets = m == kDefault;
+            o.reuse_distances = m == kDefault || m == kReuse;
             o.tolerance = tolerance;
             o.max_iterations = 100000;
             ccd::CcdResult r;
@@ -335,6 +340,7 @@ int main(int argc, char** argv) {
             a.toc = r.collides ? r.toc : 1.0;
             a.distance_calls = r.distance_calls;
             a.iterations = r.iterations;
+            a.reused_steps = r.reused_steps;
           }
           // --- FCL, where it can express the motion (|θ| < π) -----------------------------------------
           if (std::abs(theta) < kPi) {
@@ -377,7 +383,7 @@ int main(int argc, char** argv) {
   {
     std::ofstream csv(csv_path);
     csv << "pair,placement,speed,theta,class,truth_collides,truth_toc_lo,truth_toc_hi,truth_min_distance,truth_grazing,"
-           "truth_samples,truth_seconds,method,collides,toc,distance_calls,iterations,seconds,missed,late\n";
+           "truth_samples,truth_seconds,method,collides,toc,distance_calls,iterations,seconds,missed,late,reused_steps\n";
     for (const Row& r : rows)
       for (int m = 0; m < kMethodCount; ++m) {
         const Answer& a = r.m[m];
@@ -385,11 +391,11 @@ int main(int argc, char** argv) {
         const bool missed = r.truth.collides && !a.collides;
         const bool late = r.truth.collides && a.collides && a.toc > r.truth.toc_hi;
         char buf[512];
-        std::snprintf(buf, sizeof buf, "%s,%s,%s,%.17g,%s,%d,%.17g,%.17g,%.17g,%d,%lld,%.6g,%s,%d,%.17g,%d,%d,%.6g,%d,%d\n",
+        std::snprintf(buf, sizeof buf, "%s,%s,%s,%.17g,%s,%d,%.17g,%.17g,%.17g,%d,%lld,%.6g,%s,%d,%.17g,%d,%d,%.6g,%d,%d,%d\n",
                       r.pair.c_str(), kPlacements[r.placement], speeds[r.speed].first.c_str(), r.theta, r.cls.c_str(), r.truth.collides,
                       r.truth.toc_lo, r.truth.toc_hi, r.truth.min_distance, r.truth.grazing,
                       static_cast<long long>(r.truth.samples), r.truth_seconds, kMethods[m], a.collides, a.toc,
-                      a.distance_calls, a.iterations, a.seconds, missed, late);
+                      a.distance_calls, a.iterations, a.seconds, missed, late, a.reused_steps);
         csv << buf;
       }
   }
@@ -402,23 +408,33 @@ int main(int argc, char** argv) {
               "# evaluation; missed: truth hits reported free; late: toc > true first contact (> toc_hi);\n"
               "# ratio: trajectory / displacement medians. FCL columns: scenes with |rotation| < pi only.\n\n");
   const char* classes[] = {"free far", "free near", "hit", "all"};
+  // Calls emit(speed label, class, rows of the group) for every speed × class group of one
+  // placement, then once for all speeds together (class "all" only); empty groups are skipped.
+  const auto forEachGroup = [&](int placement, const auto& emit) {
+    for (std::size_t si = 0; si <= speeds.size(); ++si)
+      for (const char* cls : classes) {
+        const bool all_speeds = si == speeds.size();
+        if (all_speeds && std::string(cls) != "all") continue;
+        std::vector<const Row*> group;
+        for (const Row& r : rows)
+          if (r.placement == placement && (all_speeds || r.speed == static_cast<int>(si)) &&
+              (std::string(cls) == "all" || r.cls == cls))
+            group.push_back(&r);
+        if (!group.empty()) emit(all_speeds ? std::string("all") : speeds[si].first, cls, group);
+      }
+  };
   for (int placement = 0; placement < (broadphase ? 2 : 1); ++placement) {
     std::printf("\n### Placement: %s\n\n", kPlacements[placement]);
     std::printf("| speed | class | n | disp evals | traj evals | evals ratio | disp full | traj full | full ratio | disp ms | traj ms | "
                 "disp 1-step | traj 1-step | disp missed/late | traj missed/late | FCL n | CA-OBBRSS ms | CA-OBBRSS missed/late | "
                 "CA-RSS missed/late | naive ms | naive missed/late |\n");
     std::printf("|---|---|---:|---|---|---:|---|---|---:|---|---|---:|---:|---|---|---:|---:|---|---|---:|---|\n");
-    for (std::size_t si = 0; si <= speeds.size(); ++si)
-      for (const char* cls : classes) {
-        const bool all_speeds = si == speeds.size();
-        if (all_speeds && std::string(cls) != "all") continue;
+    forEachGroup(placement, [&](const std::string& sp, const char* cls, const std::vector<const Row*>& group) {
         std::vector<double> calls[2], evals[2], ms[2], fms[3];
-        int n = 0, one[2] = {0, 0}, miss[kMethodCount] = {0}, late[kMethodCount] = {0}, fn = 0;
-        for (const Row& r : rows) {
-          if (r.placement != placement) continue;
-          if (!all_speeds && r.speed != static_cast<int>(si)) continue;
-          if (std::string(cls) != "all" && r.cls != cls) continue;
-          ++n;
+        const int n = static_cast<int>(group.size());
+        int one[2] = {0, 0}, miss[kMethodCount] = {0}, late[kMethodCount] = {0}, fn = 0;
+        for (const Row* row : group) {
+          const Row& r = *row;
           for (int m = 0; m < kMethodCount; ++m) {
             const Answer& a = r.m[m];
             if (!a.run) continue;
@@ -435,8 +451,6 @@ int main(int argc, char** argv) {
           }
           fn += r.m[4].run;
         }
-        if (n == 0) continue;
-        const std::string sp = all_speeds ? "all" : speeds[si].first;
         auto ratio = [](double t, double d) { return d > 0 ? t / d : (t > 0 ? INFINITY : 1.0); };
         std::printf("| %s | %s | %d | %.0f / %.0f | %.0f / %.0f | %.2f | %.0f / %.0f | %.0f / %.0f | %.2f | %.3f / %.3f | %.3f / %.3f | %.0f%% | %.0f%% | %d / %d | %d / %d | %d | ",
                     sp.c_str(), cls, n, quantile(evals[0], 0.5), quantile(evals[0], 0.9), quantile(evals[1], 0.5),
@@ -450,7 +464,7 @@ int main(int argc, char** argv) {
                       quantile(fms[2], 0.5), miss[4], late[4]);
         else
           std::printf("– | – | – | – | – |\n");
-      }
+      });
   }
 
   // --- targets --------------------------------------------------------------------------------------------
@@ -476,16 +490,17 @@ int main(int argc, char** argv) {
   };
   int missed_ours = 0, late_ours = 0;
   for (const Row& r : rows)
-    for (int m : {0, 1, kDefault}) {
+    for (int m : {0, 1, kDefault, kReuse}) {
       missed_ours += r.truth.collides && !r.m[m].collides;
       late_ours += r.truth.collides && r.m[m].collides && r.m[m].toc > r.truth.toc_hi;
     }
   auto rot_ge_pi = [&](const Row& r) { return speeds[r.speed].second >= kPi; };
   auto free_ge_4pi = [&](const Row& r) { return speeds[r.speed].second >= 4 * kPi && !r.truth.collides; };
   std::printf("\n## Targets\n");
-  std::printf("- missed collisions / late tocs, both bounds and the library default, all %zu scenes: %d / %d (target 0 / 0)\n",
+  std::printf("- missed collisions / late tocs, both bounds (plain loop), the displacement bound with distance reuse, "
+              "and the library default, all %zu scenes: %d / %d (target 0 / 0)\n",
               rows.size(), missed_ours, late_ours);
-  for (int m = 0; m < 2; ++m) {
+  for (int m : {0, 1, kReuse}) {
     // How early the reported tocs are: the truth's lower bracket minus the toc, on hits.
     std::vector<double> early;
     for (const Row& r : rows)
@@ -507,6 +522,49 @@ int main(int argc, char** argv) {
                   kPlacements[placement_now], what, c_4_d, c_4_t, ratioText(c_4_t, c_4_d).c_str(),
                   meanCalls(0, free_ge_4pi, full), meanCalls(1, free_ge_4pi, full));
     }
+    // The same targets with distance reuse (CcdOptions::reuse_distances), which only the
+    // displacement bound allows: evaluations only (a reused step evaluates no distance).
+    const double r_pi = medianCalls(kReuse, rot_ge_pi, false), r_4 = medianCalls(kReuse, free_ge_4pi, false);
+    const double t_pi = medianCalls(1, rot_ge_pi, false), t_4 = medianCalls(1, free_ge_4pi, false);
+    std::printf("- [%s] with distance reuse, median distance evaluations, rotation >= pi: displacement %.0f, trajectory "
+                "%.0f: ratio %s (target >= 2); means %.2f / %.2f\n",
+                kPlacements[placement_now], r_pi, t_pi, ratioText(t_pi, r_pi).c_str(), meanCalls(kReuse, rot_ge_pi, false),
+                meanCalls(1, rot_ge_pi, false));
+    std::printf("- [%s] with distance reuse, median distance evaluations, free and rotation >= 4pi: displacement %.0f, "
+                "trajectory %.0f: ratio %s (target >= 5); means %.2f / %.2f\n",
+                kPlacements[placement_now], r_4, t_4, ratioText(t_4, r_4).c_str(), meanCalls(kReuse, free_ge_4pi, false),
+                meanCalls(1, free_ge_4pi, false));
+  }
+  // Distance reuse against the plain loop, both with the displacement bound, and against μ.
+  for (placement_now = 0; placement_now < (broadphase ? 2 : 1); ++placement_now) {
+    std::printf("\n### Distance reuse (plain loop + reuse_distances) vs the plain loop, placement %s\n\n",
+                kPlacements[placement_now]);
+    std::printf("| speed | class | n | reuse evals | plain disp evals | plain traj evals | traj / reuse evals | reused steps | "
+                "reuse ms | plain disp ms | reuse full | plain disp full | missed/late (reuse) |\n");
+    std::printf("|---|---|---:|---|---|---|---:|---|---|---|---|---|---|\n");
+    forEachGroup(placement_now, [&](const std::string& sp, const char* cls, const std::vector<const Row*>& group) {
+        std::vector<double> ev[3], reused, ms2[2], full2[2];
+        const int n = static_cast<int>(group.size());
+        int miss = 0, late = 0;
+        for (const Row* row : group) {
+          const Row& r = *row;
+          const Answer& u = r.m[kReuse];
+          ev[0].push_back(u.iterations), ev[1].push_back(r.m[0].iterations), ev[2].push_back(r.m[1].iterations);
+          reused.push_back(u.reused_steps);
+          ms2[0].push_back(1e3 * u.seconds), ms2[1].push_back(1e3 * r.m[0].seconds);
+          full2[0].push_back(u.distance_calls), full2[1].push_back(r.m[0].distance_calls);
+          miss += r.truth.collides && !u.collides;
+          late += r.truth.collides && u.collides && u.toc > r.truth.toc_hi;
+        }
+        std::printf("| %s | %s | %d | %.0f / %.0f | %.0f / %.0f | %.0f / %.0f | %.2f | %.0f / %.0f | %.3f / %.3f | %.3f / %.3f | "
+                    "%.0f / %.0f | %.0f / %.0f | %d / %d |\n",
+                    sp.c_str(), cls, n, quantile(ev[0], 0.5), quantile(ev[0], 0.9),
+                    quantile(ev[1], 0.5), quantile(ev[1], 0.9), quantile(ev[2], 0.5), quantile(ev[2], 0.9),
+                    quantile(ev[2], 0.5) / std::max(1.0, quantile(ev[0], 0.5)), quantile(reused, 0.5), quantile(reused, 0.9),
+                    quantile(ms2[0], 0.5), quantile(ms2[0], 0.9), quantile(ms2[1], 0.5), quantile(ms2[1], 0.9),
+                    quantile(full2[0], 0.5), quantile(full2[0], 0.9), quantile(full2[1], 0.5), quantile(full2[1], 0.9), miss,
+                    late);
+      });
   }
   // The library's default (displacement bound and the swept-set certificate) against the plain
   // loop with either bound: the same scenes.
@@ -515,16 +573,12 @@ int main(int argc, char** argv) {
     std::printf("| speed | class | n | default evals | plain disp evals | plain traj evals | default ms | plain disp ms | "
                 "default 1-step | traj / default evals | missed/late (default) |\n");
     std::printf("|---|---|---:|---|---|---|---|---|---:|---:|---|\n");
-    for (std::size_t si = 0; si <= speeds.size(); ++si)
-      for (const char* cls : classes) {
-        const bool all_speeds = si == speeds.size();
-        if (all_speeds && std::string(cls) != "all") continue;
+    forEachGroup(placement_now, [&](const std::string& sp, const char* cls, const std::vector<const Row*>& group) {
         std::vector<double> ev[3], ms3[2];
-        int n = 0, one = 0, miss = 0, late = 0;
-        for (const Row& r : rows) {
-          if (r.placement != placement_now || (!all_speeds && r.speed != static_cast<int>(si))) continue;
-          if (std::string(cls) != "all" && r.cls != cls) continue;
-          ++n;
+        const int n = static_cast<int>(group.size());
+        int one = 0, miss = 0, late = 0;
+        for (const Row* row : group) {
+          const Row& r = *row;
           const Answer& d = r.m[kDefault];
           ev[0].push_back(d.iterations), ev[1].push_back(r.m[0].iterations), ev[2].push_back(r.m[1].iterations);
           ms3[0].push_back(1e3 * d.seconds), ms3[1].push_back(1e3 * r.m[0].seconds);
@@ -532,13 +586,12 @@ int main(int argc, char** argv) {
           miss += r.truth.collides && !d.collides;
           late += r.truth.collides && d.collides && d.toc > r.truth.toc_hi;
         }
-        if (n == 0) continue;
         std::printf("| %s | %s | %d | %.0f / %.0f | %.0f / %.0f | %.0f / %.0f | %.3f / %.3f | %.3f / %.3f | %.0f%% | %.2f | %d / %d |\n",
-                    all_speeds ? "all" : speeds[si].first.c_str(), cls, n, quantile(ev[0], 0.5), quantile(ev[0], 0.9),
+                    sp.c_str(), cls, n, quantile(ev[0], 0.5), quantile(ev[0], 0.9),
                     quantile(ev[1], 0.5), quantile(ev[1], 0.9), quantile(ev[2], 0.5), quantile(ev[2], 0.9),
                     quantile(ms3[0], 0.5), quantile(ms3[0], 0.9), quantile(ms3[1], 0.5), quantile(ms3[1], 0.9),
                     100.0 * one / n, quantile(ev[2], 0.5) / std::max(1.0, quantile(ev[0], 0.5)), miss, late);
-      }
+      });
   }
   std::printf("\n| pair | FCL scenes | disp ms med | naive1000 ms med | naive/disp | CA-OBBRSS ms med | CA/disp | 1 BVH distance ms (truth avg) | disp med / distance call |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");

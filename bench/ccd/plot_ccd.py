@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Plots distance evaluations per CCD query against the rotation angle per interval, for the
-displacement bound and the trajectory-length bound, from the CSV of ccd_bench. Python 3
+displacement bound (plain, and reusing distances across turns) and the trajectory-length
+bound, from the CSV of ccd_bench. Python 3
 standard library only: writes an SVG by hand (no matplotlib needed).
 
     python3 bench/ccd/plot_ccd.py ccd_bench.csv docs/data/ccd_calls_vs_rotation.svg [PLACEMENT]
@@ -14,9 +15,10 @@ import statistics
 import sys
 from collections import defaultdict
 
-COLOURS = {"displacement": "#1f77b4", "trajectory": "#d62728"}
+COLOURS = {"displacement": "#1f77b4", "trajectory": "#d62728", "displacement_reuse": "#2ca02c"}
 SPEEDS = [math.pi / 8 * 2 ** k for k in range(8)][:7] + [20 * math.pi]  # π/8 … 8π, 20π
-LABELS = {"displacement": "displacement bound (λ, Eq. 5)", "trajectory": "trajectory-length bound (μ)"}
+LABELS = {"displacement": "displacement bound (λ, Eq. 5)", "trajectory": "trajectory-length bound (μ)",
+          "displacement_reuse": "λ reusing a distance a turn later (CcdOptions::reuse_distances)"}
 
 
 def main(src, dst, placement="mix"):
@@ -58,7 +60,7 @@ def main(src, dst, placement="mix"):
     out.append('<line x1="%d" y1="%d" x2="%d" y2="%d" stroke="black"/>' % (L, H - B, W - R, H - B))
     out.append('<line x1="%d" y1="%d" x2="%d" y2="%d" stroke="black"/>' % (L, T, L, H - B))
     for i, (m, p) in enumerate(sorted(pts.items())):
-        dx = -2 if m == "displacement" else 2
+        dx = {"displacement": -2, "trajectory": 2}.get(m, 0)
         for theta, e, _ in p:
             out.append('<circle cx="%.1f" cy="%.1f" r="1.6" fill="%s" fill-opacity="0.25"/>' % (X(theta) + dx, Y(e), COLOURS[m]))
         # medians per speed bucket (the nearest of the benchmark's speeds on a log scale)
