@@ -22,6 +22,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
+#include <type_traits>
 
 #include "slab_bound.hpp"
 
@@ -56,7 +58,7 @@ class DistanceRecall {
     if (!(lower > 0 || gap > 0)) return;
     Entry e{t, lower, gap, direction, MotionBound{}, MotionBound{}};
     if (gap > 0) slabBounds(a_, b_, direction, e.slab_a, e.slab_b);
-    entries_[(first_ + size_) % kCapacity] = e;
+    new (&entries_[(first_ + size_) % kCapacity].entry) Entry(e);  // starts (or restarts) its lifetime
     if (size_ < kCapacity) ++size_;
     else first_ = (first_ + 1) % kCapacity;  // the oldest entry goes
   }
@@ -100,13 +102,21 @@ class DistanceRecall {
     Vec3 direction;
     MotionBound slab_a, slab_b;  // the bounds projected on `direction` (when gap > 0)
   };
+  // A slot of the ring, left uninitialised until written: the loop builds a recall for every
+  // query, and initialising 512 entries (57 KB) cost ≈ 0.3 µs, a sixth of a box–box query.
+  // record() constructs an entry in place; entries need no destruction.
+  union Slot {
+    Slot() {}
+    Entry entry;
+  };
+  static_assert(std::is_trivially_destructible<Entry>::value, "slots are overwritten without destruction");
   static constexpr int kCapacity = 512;
   static constexpr int kTurnsBack = 4;
-  const Entry& at(int i) const { return entries_[(first_ + i) % kCapacity]; }  // i-th oldest
+  const Entry& at(int i) const { return entries_[(first_ + i) % kCapacity].entry; }  // i-th oldest
   SlabMotion a_, b_;
   double period_ = 0.0;
   int first_ = 0, size_ = 0;
-  Entry entries_[kCapacity];
+  Slot entries_[kCapacity];
 };
 
 }  // namespace cdist::ccd::detail
