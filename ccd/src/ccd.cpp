@@ -223,10 +223,15 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
       hullWitness();
       break;
     }
+    // The step the slab alone allows (0 when it does not separate by more than δ/2).
+    const double hull_step = hull_lower > 0.5 * delta ? slabStep(hull.direction, hull_lower, remaining) : 0.0;
+    // The slab settles the rest of the interval by itself (free, below): no swept set needed.
+    const bool slab_finishes = hull_lower > delta && hull_step >= remaining;
     // The swept sets over the whole rest [t, 1]: apart, they prove the rest free however many
     // turns remain (a body spinning next to a wall). Tried at turns 1, 8, 64, 128, …: a
     // failed try (a hit, or an obstacle within η of the axis) costs one GJK on 64 points.
-    if (sweep_test && !swept_built) {
+    const bool sweep_turn = r.iterations == 1 || r.iterations == 8 || r.iterations % 64 == 0;
+    if (sweep_test && sweep_turn && !slab_finishes && !swept_built) {
       swept_built = true;
       swept_a = detail::SweptCore(impl.a, motion_a), swept_b = detail::SweptCore(impl.b, motion_b);
       sweep_test = (swept_a.usable() || motion_a.isStatic()) && (swept_b.usable() || motion_b.isStatic());
@@ -239,7 +244,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
              (motion_a.isStatic() && swept_b.usable() &&
               swept_b.reachDistance(t, hull.hull_a) - ia.inflation <= 0.5 * delta + 2 * margin);
     };
-    if (sweep_test && (r.iterations == 1 || r.iterations == 8 || r.iterations % 64 == 0) && !withinReach()) {
+    if (sweep_test && sweep_turn && !slab_finishes && !withinReach()) {
       thread_local detail::SupportPoints core_a, core_b;
       const detail::SupportPoints* pa = &ia.hull_points;
       const detail::SupportPoints* pb = &ib.hull_points;
@@ -269,13 +274,11 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
         break;
       }
     }
-    // The step the slab alone allows (0 when it does not separate by more than δ/2).
-    const double hull_step = hull_lower > 0.5 * delta ? slabStep(hull.direction, hull_lower, remaining) : 0.0;
-    // Use it alone when it settles the rest of the interval (free, whatever the exact distance
+    // Use the slab's step alone when it settles the rest of the interval (free, whatever the exact distance
     // would say), when it is at least half of a real distance — that of the support vertex of
     // one body to the other body —, or when it is the distance (see hull_is_distance).
     // Only above δ: every step then has a budget ≥ δ/2, so the loop cannot stall short of δ.
-    bool use_hull = hull_lower > delta && (hull_is_distance || hull_step >= remaining);
+    bool use_hull = hull_lower > delta && (hull_is_distance || slab_finishes);
     if (hull_lower > delta && !use_hull) {
       // (A cylinder's support vertices are corners of its circumscribed prism, not its points.)
       double upper = std::numeric_limits<double>::infinity();

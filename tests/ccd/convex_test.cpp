@@ -453,6 +453,26 @@ TEST(ConvexLoop, SweptSetCertificatesAgreeWithTheGroundTruth) {
   EXPECT_GT(settled, 10) << "the certificate should settle a good share of these spins";
 }
 
+// A spin whose first hull slab already proves the whole interval free (the slab is wider
+// than anything the turning body can reach across it) settles in one turn without trying the
+// swept-set certificate, which would only cost a GJK there.
+TEST(ConvexLoop, ASlabThatSettlesTheIntervalNeedsNoSweptSet) {
+  std::mt19937_64 rng(12);
+  const ConvexCase box = boxCase(Vec3(0.8, 0.5, 0.3)), slab = boxCase(Vec3(3, 3, 0.4));
+  const CcdChecker checker(box.body, slab.body);
+  const double radius = box.body.boundingRadius();
+  for (int k = 0; k < 8; ++k) {
+    const Vec3 c0(0, 0, 0.2 + 3.5 * radius);  // the top face is at z = 0.2: a gap > 2 radii
+    const Vec3 w = randomVec(rng).normalized() * (20 * kPi);
+    Pose qa = testing::randomPose(rng);
+    qa.translation() = c0;
+    const CcdResult r = checker.query(Motion::linearAngular(qa, c0, Vec3::Zero(), w), Motion::stationary(Pose::Identity()));
+    EXPECT_EQ(r.status, CcdStatus::Free) << k;
+    EXPECT_EQ(r.iterations, 1) << k;
+    EXPECT_EQ(r.swept_checks, 0) << k;
+  }
+}
+
 TEST(ConvexLoop, TouchingAtTheStartIsInitialContact) {
   const CcdChecker boxes(Body::box(Vec3(1, 1, 1)), Body::box(Vec3(3, 3, 1)));
   // Resting exactly on the top face (distance 0), then lifted away.
