@@ -10,7 +10,16 @@ namespace cdist::ccd {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+
+// λ of one body over Δ, given the sine of half its capped angle: displacement()'s formula, in
+// one place, so that the step inversion (which computes the sine with its cosine) evaluates
+// exactly the bound the loop relies on.
+double displacementWithSine(const MotionBound& m, double delta, double sine_of_half_angle) {
+  const double across = 2.0 * sine_of_half_angle * m.eta + delta * m.v_perp;
+  const double along = delta * m.v_par;
+  return std::sqrt(across * across + along * along);
 }
+}  // namespace
 
 const char* toString(BoundKind kind) noexcept {
   return kind == BoundKind::Displacement ? "displacement" : "trajectory";
@@ -27,9 +36,8 @@ double MotionBound::displacement(double delta) const {
   // 2 sin(Δ|ω|/2) r ≤ 2 sin(min(Δ|ω|, π)/2) η (and never more than 2η, for any number of turns);
   // it and Δ v⊥ are orthogonal to ω, Δ v∥ is along it.
   const double angle = std::min(delta * omega, kPi);
-  const double across = 2.0 * std::sin(0.5 * angle) * eta + delta * v_perp;
-  const double along = delta * v_par;
-  return std::sqrt(across * across + along * along);
+  // (No sine for a body that does not turn, or a point on the axis: the term is 0 then.)
+  return displacementWithSine(*this, delta, eta > 0 ? std::sin(0.5 * angle) : 0.0);
 }
 
 double MotionBound::chord(double sigma) const { return eta > 0 ? 2.0 * std::abs(std::sin(0.5 * sigma * omega)) : 0.0; }
@@ -83,8 +91,12 @@ double maxStep(const MotionBound& a, const MotionBound& b, BoundKind kind, doubl
   // for both bounds (re-checked in floating point below).
   const double rate = a.trajectory(1.0) + b.trajectory(1.0);
   double lo = rate > 0 ? std::min(max_delta, budget / rate) : max_delta;
+  double f_of_lo = f(lo);
   // Only rounding can make this run: back off by a few ulps first, faster if that is not enough.
-  for (double shrink = 1e-15; lo > 0 && f(lo) > budget; shrink = std::min(0.5, 4 * shrink)) lo *= 1 - shrink;
+  for (double shrink = 1e-15; lo > 0 && f_of_lo > budget; shrink = std::min(0.5, 4 * shrink)) {
+    lo *= 1 - shrink;
+    f_of_lo = f(lo);
+  }
   if (kind == BoundKind::Trajectory) return lo;  // μ is linear: budget / rate is its root
   double hi = max_delta;
   if (a.v_par == 0 && b.v_par == 0) {
@@ -92,22 +104,44 @@ double maxStep(const MotionBound& a, const MotionBound& b, BoundKind kind, doubl
     // term is), so its tangent lies above it: Newton's iterates from a feasible lo stay
     // feasible and increase to the root, quadratically. Each is re-checked in floating point;
     // one that rounding makes infeasible becomes the upper end of the bracket refined below.
-    auto slope = [](const MotionBound& m, double d) {
-      const double x = d * m.omega;
-      return (x < kPi ? m.omega * m.eta * std::cos(0.5 * x) : 0.0) + m.v_perp;
+    // The trigonometry is most of the cost: each iterate's value and slope come from one
+    // sine and cosine of the same angle per body, and carry over to the next iteration.
+    auto slopeFromCosine = [](const MotionBound& m, double d, double cosine_of_half_angle) {
+      return (d * m.omega < kPi ? m.omega * m.eta * cosine_of_half_angle : 0.0) + m.v_perp;
     };
+    auto valueAndSlope = [&](double d, double& slope) {
+      double value = 0.0;
+      slope = 0.0;
+      for (const MotionBound* m : {&a, &b}) {
+        if (!(m->eta > 0)) {  // no rotation term (as in displacement())
+          value += displacementWithSine(*m, d, 0.0);
+          slope += m->v_perp;
+          continue;
+        }
+        const double half = 0.5 * std::min(d * m->omega, kPi);
+        const double sine = std::sin(half), cosine = std::cos(half);
+        value += displacementWithSine(*m, d, sine);
+        slope += slopeFromCosine(*m, d, cosine);
+      }
+      return value;
+    };
+    auto slopeAt = [&](const MotionBound& m, double d) {
+      return m.eta > 0 ? slopeFromCosine(m, d, std::cos(0.5 * std::min(d * m.omega, kPi))) : m.v_perp;
+    };
+    double g = slopeAt(a, lo) + slopeAt(b, lo);
     for (int i = 0; i < 50; ++i) {
-      const double rest = budget - f(lo);
-      const double g = slope(a, lo) + slope(b, lo);
+      const double rest = budget - f_of_lo;
       if (!(rest > 1e-15 * budget) || !(g > 0)) return lo;
       const double next = std::min(max_delta, lo + rest / g);
       if (!(next > lo)) return lo;
-      if (f(next) > budget) {
+      double g_next = 0.0;
+      const double f_of_next = valueAndSlope(next, g_next);
+      if (f_of_next > budget) {
         hi = next;
         break;
       }
       if (next - lo <= 1e-13 * next) return next;
-      lo = next;
+      lo = next, f_of_lo = f_of_next, g = g_next;
     }
   }
   double f_lo = f(lo) - budget, f_hi = f(hi) - budget;  // f_lo ≤ 0 < f_hi
