@@ -85,8 +85,9 @@ struct CcdOptions {
   /// configurations, and a body that turns a full turn or more comes back to (nearly) the
   /// configurations of its first turn. A distance d_j certified at time t_j then still bounds
   /// the distance at t from below by d_j − λ_A(t_j, t) − λ_B(t_j, t), with the chord of the
-  /// angle actually turned (MotionBound::displacementAt); while that is at least half of d_j,
-  /// the loop steps on it without measuring anything (CcdResult::reused_steps). The
+  /// angle actually turned (MotionBound::displacementAt); while that is above the tolerance
+  /// and at least a fifth of d_j, the loop steps on it without measuring anything
+  /// (CcdResult::reused_steps). Used when a body turns by 1.5π or more over [0, 1]. The
   /// trajectory-length bound cannot recall: the length of the way back only grows.
   bool reuse_distances = true;
 };
