@@ -80,7 +80,7 @@ const RegisterCommand kRegister{Command{[](CLI::App& top) {
                 "without reusing a distance measured a turn earlier (displacement bound); with --no-swept-sets this is "
                 "the plain loop, whose turns depend on the bound alone: for comparing bounds");
   app->add_option("--max-iterations", options->max_iterations,
-                  "iteration budget (overrides the scene's \"max_iterations\")");
+                  "budget of loop turns, evaluated and reused (overrides the scene's \"max_iterations\")");
   return Subcommand{app, [options] { return runCcd(*options); }};
 }}};
 
