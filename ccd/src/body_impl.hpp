@@ -35,6 +35,10 @@ struct Body::Impl {
   std::shared_ptr<fcl::CollisionGeometry<double>> geometry;  // what FCL measures
   // The mesh's triangles as a BVH (Mesh bodies only; null for primitives).
   std::shared_ptr<BvhModel> triangles;
+  // Mesh vertices that no triangle uses (scaled; usually none). A vertex of a triangle inside
+  // a solid box already makes that triangle's distance to the box 0, so these are the only
+  // vertices the mesh-inside-a-box test has to look at.
+  std::vector<Vec3> loose_vertices;
   Vec3 half_extents = Vec3::Zero();   // box
   double radius = 0.0;                // sphere, capsule, cylinder
   double half_length = 0.0;           // capsule, cylinder (along z)

@@ -191,9 +191,11 @@ Separation PairDistance::meshBox(const Pose& qa, const Pose& qb, bool check_cont
   double d = std::sqrt(query.best_sq);
   Vec3 pm = m.q_shape * query.on_mesh, pb = m.q_shape * query.on_box;
   if (check_containment && d > 0) {
-    // A mesh inside the solid box without touching its faces: some vertex is inside.
+    // A vertex inside the solid box. One of a triangle would have made that triangle's
+    // distance, hence d, 0 (triangle_box.hpp measures against the solid box): only the
+    // vertices that no triangle uses are left to look at.
     const Pose to_box = m.q_shape.inverse(Eigen::Isometry) * m.q_mesh;
-    for (const Vec3& v : m.mesh.mesh.vertices) {
+    for (const Vec3& v : m.mesh.loose_vertices) {
       const Vec3 x = to_box * v;
       if ((x.cwiseAbs() - half_extents).maxCoeff() <= 0) {
         d = 0;

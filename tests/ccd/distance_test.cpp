@@ -153,6 +153,19 @@ TEST(Distance, MeshInsideASolidBoxTouchesIt) {
   EXPECT_EQ(s.lower, 0.0);
 }
 
+// A vertex that no triangle uses is still a point of the body: inside the box, it touches it,
+// although every triangle is far from the box.
+TEST(Distance, ALooseMeshVertexInsideASolidBoxTouchesIt) {
+  Mesh m = testing::boxMesh(Vec3(1, 1, 1));
+  for (Vec3& v : m.vertices) v += Vec3(5, 0, 0);
+  m.vertices.push_back(Vec3(0.1, 0.2, -0.1));  // used by no triangle
+  const CcdChecker checker(Body::mesh(m), Body::box(Vec3(1, 1, 1)));
+  EXPECT_EQ(checker.separation(Pose::Identity(), Pose::Identity()).upper, 0.0);
+  Pose moved = Pose::Identity();
+  moved.translation() = Vec3(0, 3, 0);  // the vertex out of the box: the triangles' distance
+  EXPECT_NEAR(checker.separation(Pose::Identity(), moved).upper, std::sqrt(20.0), 1e-12);
+}
+
 TEST(Distance, SphereInsideAClosedMeshIsNotTouchingItsSurface) {
   const CcdChecker checker(Body::mesh(testing::boxMesh(Vec3(4, 4, 4))), Body::sphere(0.5));
   const Separation s = checker.separation(Pose::Identity(), Pose::Identity());
