@@ -5,7 +5,8 @@
 // testing", 2001: the three box normals, the triangle's normal and the nine cross products of
 // their edges). Apart, two convex polytopes are closest at a vertex of one and a point of the
 // other, or at two edges, so the distance is the least of: the triangle's corners to the box
-// (a clamp), the box's corners to the triangle, and the triangle's edges to the box's edges.
+// (a clamp), the box's corners to the triangle (only the two extreme along the triangle's
+// normal can be closest to its interior), and the triangle's edges to the box's edges.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -55,7 +56,14 @@ inline double triangleBoxDistance(const Vec3& a, const Vec3& b, const Vec3& c, c
   }
   Vec3 corners[8];
   for (int k = 0; k < 8; ++k) corners[k] = Vec3(k & 1 ? h.x() : -h.x(), k & 2 ? h.y() : -h.y(), k & 4 ? h.z() : -h.z());
-  for (const Vec3& x : corners) {
+  // A corner x closest to a point p inside the triangle: p − x is normal to the triangle, so x
+  // is the box's extreme corner along n or −n (n the triangle's normal). Only those two are
+  // measured; a corner's pairs with the triangle's edges and corners are among the edge pairs
+  // and the clamps. (Where a component of n is 0, the corners tied with the one taken give
+  // the same distance at an edge crossing or a clamp.)
+  const Vec3 n = (b - a).cross(c - a);
+  const Vec3 extreme(n.x() >= 0 ? h.x() : -h.x(), n.y() >= 0 ? h.y() : -h.y(), n.z() >= 0 ? h.z() : -h.z());
+  for (const Vec3& x : {extreme, Vec3(-extreme)}) {
     const Vec3 t = closestOnTriangle(x, a, b, c);
     keep((t - x).squaredNorm(), t, x);
   }

@@ -79,5 +79,35 @@ TEST(TriangleBox, CrossingWithoutCornersInsideAndParallelFaces) {
   EXPECT_EQ(touching, 4);
 }
 
+// A box corner closest to the inside of a large triangle (the case that only the two corners
+// extreme along the triangle's normal are measured for), with normals that have zero
+// components (several corners tied) as well as general ones.
+TEST(TriangleBox, CornerClosestToTheInsideOfALargeTriangle) {
+  std::mt19937_64 rng(12);
+  std::normal_distribution<double> n;
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int touching = 0;
+  const Vec3 h(0.5, 0.3, 0.2);
+  for (int k = 0; k < 4000; ++k) {
+    Vec3 normal(n(rng), n(rng), n(rng));
+    if (k % 3 == 0) normal[k % 2] = 0.0;         // one component 0: two or four corners tied
+    if (k % 9 == 0) normal = Vec3::Unit(k % 3);  // axis-aligned: a face parallel to the triangle
+    normal.normalize();
+    const Vec3 e1 = normal.unitOrthogonal(), e2 = normal.cross(e1);
+    // The plane a little beyond the box's support along the normal, the triangle's centre on
+    // the box's side, so that its inside lies over the box.
+    const double offset = h.dot(normal.cwiseAbs()) + 0.5 * u(rng) * u(rng);
+    const Vec3 centre = offset * normal + 0.3 * (n(rng) * e1 + n(rng) * e2);
+    const double size = 2.0 + 4.0 * u(rng), turn = 6.3 * u(rng);
+    std::array<Vec3, 3> t;
+    for (int i = 0; i < 3; ++i) {
+      const double angle = turn + 2.0944 * i;
+      t[i] = centre + size * (std::cos(angle) * e1 + std::sin(angle) * e2);
+    }
+    if (k % 2) std::swap(t[1], t[2]);  // either winding: the normal towards or away from the box
+    expectMatches(t, h, touching);
+  }
+}
+
 }  // namespace
 }  // namespace cdist::ccd
