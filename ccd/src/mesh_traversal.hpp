@@ -164,15 +164,32 @@ struct BoxQuery {
     // The triangle lies in its bounding box, whose distance to the box is a cheap lower bound.
     const Vec3 gap = (a.cwiseMin(b).cwiseMin(c) - h).cwiseMax(-h - a.cwiseMax(b).cwiseMax(c)).cwiseMax(0.0);
     if (gap.squaredNorm() >= best_sq) return;
+    // So is the gap along the triangle's normal n (the triangle's plane against the box's
+    // support h·|n|): it prunes the triangles that face the box from afar.
+    const Vec3 n = (b - a).cross(c - a);
+    const double n2 = n.squaredNorm();
+    if (n2 > 0) {
+      const double plane_gap = std::abs(n.dot(a)) - h.dot(n.cwiseAbs());
+      if (plane_gap > 0 && plane_gap * plane_gap >= best_sq * n2) return;
+    }
     Vec3 on_t, on_x;
     const double d = triangleBoxDistance(a, b, c, h, on_t, on_x);
     if (d < best_sq) best_sq = d, on_mesh = on_t, on_box = on_x, best_triangle = tri;
   }
 
-  double bound(int node) const { return bvh->getBV(node).bv.rss.distance(box_rss); }
+  // The node's bounding sphere (its OBB's centre and half-diagonal) against the box first, a
+  // clamp in the box's frame: when that already prunes, FCL's RSS–RSS distance (a rectangle
+  // pair, several times the cost) is not needed.
+  double bound(int node) const {
+    const auto& bv = bvh->getBV(node).bv;
+    const Vec3 centre = to_box * bv.obb.To;
+    const double sphere = (centre - centre.cwiseMax(-h).cwiseMin(h)).norm() - bv.obb.extent.norm();
+    if (prunes(sphere)) return sphere;
+    return std::max(sphere, bv.rss.distance(box_rss));
+  }
 
   // Whether nothing under a node of this lower bound can beat the best found.
-  bool prunes(double b) const { return best_sq <= 0 || b * b >= best_sq; }
+  bool prunes(double b) const { return best_sq <= 0 || (b > 0 && b * b >= best_sq); }
 };
 
 }  // namespace cdist::ccd::detail
