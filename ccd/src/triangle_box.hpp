@@ -67,10 +67,23 @@ inline double triangleBoxDistance(const Vec3& a, const Vec3& b, const Vec3& c, c
     const Vec3 t = closestOnTriangle(x, a, b, c);
     keep((t - x).squaredNorm(), t, x);
   }
-  // The box's 12 edges: corner pairs differing in one coordinate bit.
+  // The box's 12 edges: corner pairs differing in one coordinate bit. An edge between the faces
+  // F and G can be closest to the triangle only if the direction from it to the triangle lies
+  // in the edge's normal cone, so the triangle must reach at least the plane of F and that of
+  // G: an edge is skipped when the triangle lies behind either plane by more than rounding.
+  // (A corner closest to the triangle keeps its three edges: no face at it has the triangle
+  // behind it.)
+  const Vec3 lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
+  const double slack = 1e-12 * std::max({h.maxCoeff(), lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff()});
+  auto behind = [&](int axis, bool positive_face) {
+    return positive_face ? hi[axis] < h[axis] - slack : lo[axis] > -h[axis] + slack;
+  };
   for (int k = 0; k < 8; ++k)
-    for (int bit = 1; bit < 8; bit <<= 1) {
+    for (int along = 0; along < 3; ++along) {
+      const int bit = 1 << along;
       if (k & bit) continue;
+      const int f = (along + 1) % 3, g = (along + 2) % 3;
+      if (behind(f, (k >> f) & 1) || behind(g, (k >> g) & 1)) continue;
       for (int i = 0; i < 3; ++i) {
         Vec3 t, x;
         const double d = segmentSegment(v[i], v[(i + 1) % 3], corners[k], corners[k | bit], t, x);
