@@ -53,10 +53,7 @@ inline double nodeLowerBound(const fcl::RSS<double>& rss, const Vec3& p, const V
     return std::sqrt((lp.x() - cx) * (lp.x() - cx) + (lp.y() - cy) * (lp.y() - cy) + lp.z() * lp.z()) - rss.r;
   }
   const Vec3 lq = rss.axis.transpose() * (q - rss.To);
-  const Vec3 c0(0, 0, 0), c1(rss.l[0], 0, 0), c2(rss.l[0], rss.l[1], 0), c3(0, rss.l[1], 0);
-  Vec3 u, v;
-  const double d = std::min(segmentTriangle(lp, lq, c0, c1, c2, u, v), segmentTriangle(lp, lq, c0, c2, c3, u, v));
-  return std::sqrt(d) - rss.r;
+  return std::sqrt(segmentRectangle(lp, lq, rss.l[0], rss.l[1])) - rss.r;
 }
 
 // Depth-first traversal of the mesh BVH for the squared distance of a point (p) or a

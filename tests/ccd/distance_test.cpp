@@ -145,6 +145,29 @@ TEST(Distance, RoundBodyFirstWorksAsWell) {
   }
 }
 
+// The segment–rectangle distance of the capsule and cylinder traversals' node bounds against
+// the rectangle as two triangles: random segments, segments crossing the rectangle's plane,
+// lying in it, parallel to it, and points; flat and line-like rectangles.
+TEST(ClosestPoints, SegmentRectangleEqualsItsTwoTriangles) {
+  std::mt19937_64 rng(31);
+  std::normal_distribution<double> n;
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int k = 0; k < 20000; ++k) {
+    const double l0 = k % 13 == 0 ? 0.0 : 2 * u(rng), l1 = k % 17 == 0 ? 0.0 : 2 * u(rng);
+    Vec3 p(2 * n(rng), 2 * n(rng), n(rng)), q(2 * n(rng), 2 * n(rng), n(rng));
+    if (k % 5 == 0) p.z() = q.z() = 0.0;         // in the plane
+    if (k % 7 == 0) q.z() = p.z();               // parallel to it
+    if (k % 11 == 0) q = p;                      // a point
+    if (k % 3 == 0) p.z() = std::abs(p.z()), q.z() = -std::abs(q.z());  // crossing it
+    const Vec3 c0(0, 0, 0), c1(l0, 0, 0), c2(l0, l1, 0), c3(0, l1, 0);
+    Vec3 cs, ct;
+    const double two_triangles =
+        std::min(detail::segmentTriangle(p, q, c0, c1, c2, cs, ct), detail::segmentTriangle(p, q, c0, c2, c3, cs, ct));
+    ASSERT_NEAR(detail::segmentRectangle(p, q, l0, l1), two_triangles, 1e-12 * (1 + two_triangles))
+        << k << ": " << p.transpose() << " | " << q.transpose() << " | " << l0 << " " << l1;
+  }
+}
+
 TEST(Distance, MeshInsideASolidBoxTouchesIt) {
   std::mt19937_64 rng(27);
   const CcdChecker checker(Body::mesh(testing::jaggedOctahedron(rng, 0.2)), Body::box(Vec3(3, 3, 3)));
