@@ -274,9 +274,10 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
         break;
       }
     }
-    // Use the slab's step alone when it settles the rest of the interval (free, whatever the exact distance
-    // would say), when it is at least half of a real distance — that of the support vertex of
-    // one body to the other body —, or when it is the distance (see hull_is_distance).
+    // Use the slab's step alone when it settles the rest of the interval (free, whatever the
+    // exact distance would say), when it is at least half of a real distance — that of the
+    // support vertex of one body to the other body —, or when it is the distance (see
+    // hull_is_distance).
     // Only above δ: every step then has a budget ≥ δ/2, so the loop cannot stall short of δ.
     bool use_hull = hull_lower > delta && (hull_is_distance || slab_finishes);
     if (hull_lower > delta && !use_hull) {
