@@ -109,20 +109,22 @@ inline double segmentTriangle(const Vec3& p, const Vec3& q, const Vec3& a, const
   return best;
 }
 
-/// Squared distance of segment pq to the rectangle [0, l0] × [0, l1] in the plane z = 0 (its
-/// own coordinates): the least of the endpoints' distances (a clamp), the segment's distances
-/// to the four edges, and 0 where it crosses the plane inside the rectangle. A segment–convex
-/// polygon pair is closest at one of these, so this equals the distance to the rectangle's two
-/// triangles at two thirds of the cost or less.
+/// Squared distance of point p to the rectangle [0, l0] × [0, l1] in the plane z = 0 (its own
+/// coordinates): a clamp.
+inline double pointRectangle(const Vec3& p, double l0, double l1) {
+  const double dx = p.x() - std::clamp(p.x(), 0.0, l0), dy = p.y() - std::clamp(p.y(), 0.0, l1);
+  return dx * dx + dy * dy + p.z() * p.z();
+}
+
+/// Squared distance of segment pq to the same rectangle: the least of the endpoints' distances
+/// (pointRectangle), the segment's distances to the four edges, and 0 where it crosses the
+/// plane inside the rectangle. A segment–convex polygon pair is closest at one of these, so
+/// this equals the distance to the rectangle's two triangles at two thirds of the cost or less.
 inline double segmentRectangle(const Vec3& p, const Vec3& q, double l0, double l1) {
-  auto toRectangle = [&](double x, double y, double z) {
-    const double dx = x - std::clamp(x, 0.0, l0), dy = y - std::clamp(y, 0.0, l1);
-    return dx * dx + dy * dy + z * z;
-  };
-  double best = std::min(toRectangle(p.x(), p.y(), p.z()), toRectangle(q.x(), q.y(), q.z()));
+  double best = std::min(pointRectangle(p, l0, l1), pointRectangle(q, l0, l1));
   if ((p.z() < 0 && q.z() > 0) || (p.z() > 0 && q.z() < 0)) {
     const Vec3 x = p + (p.z() / (p.z() - q.z())) * (q - p);
-    best = std::min(best, toRectangle(x.x(), x.y(), 0.0));
+    best = std::min(best, pointRectangle(Vec3(x.x(), x.y(), 0.0), l0, l1));
   }
   const Vec3 corner[4] = {Vec3(0, 0, 0), Vec3(l0, 0, 0), Vec3(l0, l1, 0), Vec3(0, l1, 0)};
   Vec3 u, v;

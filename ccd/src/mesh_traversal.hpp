@@ -48,10 +48,7 @@ void search(Query& query, const BvhModel& bvh, int* hint = nullptr) {
 // distance to its rectangle minus its radius.
 inline double nodeLowerBound(const fcl::RSS<double>& rss, const Vec3& p, const Vec3& q, bool segment) {
   const Vec3 lp = rss.axis.transpose() * (p - rss.To);
-  if (!segment) {
-    const double cx = std::clamp(lp.x(), 0.0, rss.l[0]), cy = std::clamp(lp.y(), 0.0, rss.l[1]);
-    return std::sqrt((lp.x() - cx) * (lp.x() - cx) + (lp.y() - cy) * (lp.y() - cy) + lp.z() * lp.z()) - rss.r;
-  }
+  if (!segment) return std::sqrt(pointRectangle(lp, rss.l[0], rss.l[1])) - rss.r;
   const Vec3 lq = rss.axis.transpose() * (q - rss.To);
   return std::sqrt(segmentRectangle(lp, lq, rss.l[0], rss.l[1])) - rss.r;
 }
