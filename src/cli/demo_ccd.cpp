@@ -78,7 +78,6 @@ void ccdSection(const DemoContext& ctx) {
   reuse.reuse_distances = true;
   CcdOptions library_default = reuse;
   library_default.swept_sets = true;
-  library_default.bound = BoundKind::Displacement;
   for (const Case& k : cases) {
     const Motion wall_at = Motion::stationary(Pose(Eigen::Translation3d(c + Vec3(0, k.gap * eta + 0.05 * size, 0))));
     for (double turns : {0.125, 0.5, 2.0, 10.0}) {
