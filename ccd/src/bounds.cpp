@@ -11,13 +11,44 @@ namespace cdist::ccd {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-// λ of one body over Δ, given the sine of half its capped angle: displacement()'s formula, in
-// one place, so that the step inversion (which computes the sine with its cosine) evaluates
-// exactly the bound the loop relies on.
-double displacementWithSine(const MotionBound& m, double delta, double sine_of_half_angle) {
-  const double across = 2.0 * sine_of_half_angle * m.eta + delta * m.v_perp;
+// λ of one body over Δ, given the chord 2 sin(min(Δ|ω|, π)/2) of its capped angle (or a value
+// above it): displacement()'s formula, in one place, for the step inversion's Λ as well.
+double displacementWithChord(const MotionBound& m, double delta, double chord) {
+  const double across = chord * m.eta + delta * m.v_perp;
   const double along = delta * m.v_par;
   return std::sqrt(across * across + along * along);
+}
+
+// The chord 2 sin(min(x, π)/2) of the angle x ≥ 0, from above, and its derivative in x
+// (added to *slope, scaled by `scale`, when slope is given). For x ≤ 1 it is the sine's
+// Taylor polynomial of degree 9 at x/2 (the alternating series cut after a positive term
+// bounds the sine from above for every x ≥ 0; it exceeds the chord by less than the next
+// term, x¹¹ / (2¹⁰ · 11!) ≤ 2.5e-11 x): the step inversion of small steps, the usual ones
+// near contact, then needs no sine or cosine. Beyond, the chord itself.
+inline double chordFromAbove(double x, double* slope, double scale) {
+  if (x <= 1.0) {
+    // Horner in z = x² with the coefficients as products (a division by 24 would not be
+    // turned into one, and the step inversion waits for this value); their rounding is far
+    // below the 1e-14 that maxStep keeps in hand.
+    constexpr double c3 = -1.0 / 24, c5 = 1.0 / 1920, c7 = -1.0 / 322560, c9 = 1.0 / 92897280;
+    const double z = x * x;
+    if (slope) *slope += scale * (1 + z * (3 * c3 + z * (5 * c5 + z * (7 * c7 + z * (9 * c9)))));
+    return x * (1 + z * (c3 + z * (c5 + z * (c7 + z * c9))));
+  }
+  if (x >= kPi) return 2.0;  // (no slope: the capped chord is constant)
+  const double half = 0.5 * x;
+  if (slope) *slope += scale * std::cos(half);
+  return 2.0 * std::sin(half);
+}
+
+// Λ ≥ λ of one body over Δ (displacement() with chordFromAbove), adding dΛ/dΔ to *slope when
+// given and the body does not move along its axis (the only case the Newton steps use).
+inline double upperDisplacement(const MotionBound& m, double delta, double* slope) {
+  double chord = 0.0;
+  if (m.eta > 0) chord = chordFromAbove(delta * m.omega, slope, m.omega * m.eta);
+  if (slope) *slope += m.v_perp;
+  if (m.v_par == 0) return chord * m.eta + delta * m.v_perp;  // (no square root: it would return this)
+  return displacementWithChord(m, delta, chord);
 }
 }  // namespace
 
@@ -35,9 +66,10 @@ double MotionBound::displacement(double delta) const {
   // Eq. 5 / fact 7: the rotation part of a point's displacement is (R(Δ) − I) r⊥, of length
   // 2 sin(Δ|ω|/2) r ≤ 2 sin(min(Δ|ω|, π)/2) η (and never more than 2η, for any number of turns);
   // it and Δ v⊥ are orthogonal to ω, Δ v∥ is along it.
-  const double angle = std::min(delta * omega, kPi);
-  // (No sine for a body that does not turn, or a point on the axis: the term is 0 then.)
-  return displacementWithSine(*this, delta, eta > 0 ? std::sin(0.5 * angle) : 0.0);
+  const double angle = delta * omega;
+  // (No sine for a body that does not turn, or a point on the axis: the term is 0 then; nor
+  // for an angle of half a turn or more, where the chord is 2.)
+  return displacementWithChord(*this, delta, !(eta > 0) ? 0.0 : angle >= kPi ? 2.0 : 2.0 * std::sin(0.5 * angle));
 }
 
 double MotionBound::chord(double sigma) const { return eta > 0 ? 2.0 * std::abs(std::sin(0.5 * sigma * omega)) : 0.0; }
@@ -85,72 +117,68 @@ MotionBound motionBound(const Body& body, const Motion& motion) {
 
 double maxStep(const MotionBound& a, const MotionBound& b, BoundKind kind, double budget, double max_delta) {
   if (!(budget > 0) || !(max_delta > 0)) return 0.0;
-  auto f = [&](double d) { return a(kind, d) + b(kind, d); };
-  if (f(max_delta) <= budget) return max_delta;
   // A valid lower end: λ ≤ μ and μ is linear, so Δ = budget / μ'(·) satisfies the inequality
   // for both bounds (re-checked in floating point below).
   const double rate = a.trajectory(1.0) + b.trajectory(1.0);
-  double lo = rate > 0 ? std::min(max_delta, budget / rate) : max_delta;
-  double f_of_lo = f(lo);
-  // Only rounding can make this run: back off by a few ulps first, faster if that is not enough.
-  for (double shrink = 1e-15; lo > 0 && f_of_lo > budget; shrink = std::min(0.5, 4 * shrink)) {
-    lo *= 1 - shrink;
-    f_of_lo = f(lo);
+  if (kind == BoundKind::Trajectory) {
+    auto mu = [&](double d) { return a.trajectory(d) + b.trajectory(d); };
+    if (mu(max_delta) <= budget) return max_delta;
+    double lo = rate > 0 ? std::min(max_delta, budget / rate) : max_delta;
+    // Only rounding can make this run: back off by a few ulps first, faster if that is not enough.
+    for (double shrink = 1e-15; lo > 0 && mu(lo) > budget; shrink = std::min(0.5, 4 * shrink)) lo *= 1 - shrink;
+    return lo;  // μ is linear: budget / rate is its root
   }
-  if (kind == BoundKind::Trajectory) return lo;  // μ is linear: budget / rate is its root
+  // λ: the root is searched on Λ ≥ λ (chordFromAbove), which needs no trigonometry for the
+  // usual small steps, against a target 1e-14 below the budget. The floating-point values of
+  // λ and Λ are within a few ulps of their exact values, so Λ(Δ) ≤ target as evaluated proves
+  // λ(Δ) ≤ budget as evaluated (the contract in bounds.hpp) without evaluating λ; the step
+  // is shorter than the root of λ by at most the gap of Λ (2.5e-11), the 1e-14 and the
+  // search's own 1e-12.
+  const double target = budget * (1.0 - 1e-14);
+  auto upper = [&](double d, double* slope) { return upperDisplacement(a, d, slope) + upperDisplacement(b, d, slope); };
+  if (upper(max_delta, nullptr) <= target) return max_delta;
+  double lo = rate > 0 ? std::min(max_delta, target / rate) : max_delta;  // Λ ≤ μ as well
+  double slope = 0.0;
+  double f_of_lo = upper(lo, &slope);
+  for (double shrink = 1e-15; lo > 0 && f_of_lo > target; shrink = std::min(0.5, 4 * shrink)) {
+    lo *= 1 - shrink;
+    slope = 0.0;
+    f_of_lo = upper(lo, &slope);
+  }
   double hi = max_delta;
   if (a.v_par == 0 && b.v_par == 0) {
-    // Then λ_A + λ_B = Σ 2 sin(min(Δ|ω|, π)/2) η + Δ (|v⊥_A| + |v⊥_B|) is concave in Δ (each
-    // term is), so its tangent lies above it: Newton's iterates from a feasible lo stay
-    // feasible and increase to the root, quadratically. Each is re-checked in floating point;
-    // one that rounding makes infeasible becomes the upper end of the bracket refined below.
-    // The trigonometry is most of the cost: each iterate's value and slope come from one
-    // sine and cosine of the same angle per body, and carry over to the next iteration.
-    auto slopeFromCosine = [](const MotionBound& m, double d, double cosine_of_half_angle) {
-      return (d * m.omega < kPi ? m.omega * m.eta * cosine_of_half_angle : 0.0) + m.v_perp;
-    };
-    auto valueAndSlope = [&](double d, double& slope) {
-      double value = 0.0;
-      slope = 0.0;
-      for (const MotionBound* m : {&a, &b}) {
-        if (!(m->eta > 0)) {  // no rotation term (as in displacement())
-          value += displacementWithSine(*m, d, 0.0);
-          slope += m->v_perp;
-          continue;
-        }
-        const double half = 0.5 * std::min(d * m->omega, kPi);
-        const double sine = std::sin(half), cosine = std::cos(half);
-        value += displacementWithSine(*m, d, sine);
-        slope += slopeFromCosine(*m, d, cosine);
-      }
-      return value;
-    };
-    auto slopeAt = [&](const MotionBound& m, double d) {
-      return m.eta > 0 ? slopeFromCosine(m, d, std::cos(0.5 * std::min(d * m.omega, kPi))) : m.v_perp;
-    };
-    double g = slopeAt(a, lo) + slopeAt(b, lo);
+    // Then Λ_A + Λ_B = Σ η chord(min(Δ|ω|, π)) + Δ (|v⊥_A| + |v⊥_B|) is concave in Δ (each
+    // term is, and where it passes from the polynomial to the sine it only drops), so its
+    // tangent lies above it: Newton's iterates from a feasible lo stay feasible and increase
+    // to the root, quadratically. Each is re-checked in floating point; one that rounding
+    // makes infeasible becomes the upper end of the bracket refined below.
     for (int i = 0; i < 50; ++i) {
-      const double rest = budget - f_of_lo;
-      if (!(rest > 1e-15 * budget) || !(g > 0)) return lo;
-      const double next = std::min(max_delta, lo + rest / g);
+      const double rest = target - f_of_lo;
+      if (!(rest > 1e-15 * target) || !(slope > 0)) return lo;
+      const double next = std::min(max_delta, lo + rest / slope);
       if (!(next > lo)) return lo;
-      double g_next = 0.0;
-      const double f_of_next = valueAndSlope(next, g_next);
-      if (f_of_next > budget) {
+      double slope_next = 0.0;
+      const double f_of_next = upper(next, &slope_next);
+      if (f_of_next > target) {
         hi = next;
         break;
       }
-      if (next - lo <= 1e-13 * next) return next;
-      lo = next, f_of_lo = f_of_next, g = g_next;
+      // Converged? For angles x ≤ 1 Newton's error after this iterate is below
+      // (x²/8)·(increment/next)² of it (the chord's curvature over its slope is tan(x/2)/2 ≤
+      // 0.55 x/2), so one iterate from the trajectory root usually suffices: its increment
+      // is about x²/24 of the step.
+      const double x = next * std::max(a.omega, b.omega), increment = (next - lo) / next;
+      if (x <= 1.0 ? 0.1375 * x * x * increment * increment <= 1e-12 : increment <= 1e-13) return next;
+      lo = next, f_of_lo = f_of_next, slope = slope_next;
     }
   }
-  double f_lo = f(lo) - budget, f_hi = f(hi) - budget;  // f_lo ≤ 0 < f_hi
+  double f_lo = f_of_lo - target, f_hi = upper(hi, nullptr) - target;  // f_lo ≤ 0 < f_hi
   // Illinois (a safeguarded regula falsi) on the monotone envelope, bisection as fallback.
   int side = 0;
   for (int i = 0; i < 100 && hi - lo > 1e-12 * hi; ++i) {
     double x = lo - f_lo * (hi - lo) / (f_hi - f_lo);
     if (!(x > lo && x < hi) || i % 8 == 7) x = 0.5 * (lo + hi);
-    const double fx = f(x) - budget;
+    const double fx = upper(x, nullptr) - target;
     if (fx <= 0) {
       lo = x, f_lo = fx;
       if (side == -1) f_hi *= 0.5;
@@ -161,7 +189,7 @@ double maxStep(const MotionBound& a, const MotionBound& b, BoundKind kind, doubl
       side = 1;
     }
   }
-  return lo;  // f(lo) ≤ budget was evaluated for every value lo takes
+  return lo;  // Λ(lo) ≤ target was evaluated for every value lo takes
 }
 
 }  // namespace cdist::ccd

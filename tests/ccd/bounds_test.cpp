@@ -3,7 +3,8 @@
 // than λ (or μ) during any sub-interval [t, t + Δ] — checked at dense times inside it, not
 // only at its end — and λ ≤ μ. Exactness: for a screw turning ≤ π the displacement bound is
 // attained by a hull vertex (Eq. 5 is the exact maximum). Step inversion: the step is
-// feasible and maximal to 1e-9, and saturates for a pure rotation with a large budget.
+// feasible and maximal to 1e-9 (also for the small steps near contact, where λ is inverted on
+// a polynomial upper bound), and saturates for a pure rotation with a large budget.
 #include <cdist/ccd/bounds.hpp>
 #include <cdist/error.hpp>
 
@@ -136,6 +137,36 @@ TEST(Bounds, StepIsFeasibleAndMaximal) {
     EXPECT_GE(maxStep(a, b, BoundKind::Displacement, budget, max_delta),
               maxStep(a, b, BoundKind::Trajectory, budget, max_delta) * (1 - 1e-12));
   }
+}
+
+// The λ step inversion searches on a polynomial upper bound of the chord for turns of up to
+// 1 radian per step: steps from near contact (a turn of 1e-7 rad) to past the switch (3 rad),
+// with and without motion along the axis, must stay feasible for λ itself and maximal.
+TEST(Bounds, StepIsFeasibleAndMaximalForSmallAndMediumTurns) {
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int near_switch = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    MotionBound a, b;
+    a.eta = 0.1 + 2 * u(rng), a.omega = 0.5 + 60 * u(rng);
+    b.eta = trial % 3 == 0 ? 0.0 : 0.1 + 2 * u(rng), b.omega = b.eta > 0 ? 0.5 + 30 * u(rng) : 0.0;
+    if (trial % 2 == 1) a.v_perp = 3 * u(rng), b.v_perp = trial % 4 == 1 ? 2 * u(rng) : 0.0;
+    if (trial % 5 >= 3) a.v_par = 2 * u(rng);
+    // A budget for which A turns by about x = 10^(-7 … 0.5) radians over the step.
+    const double x = std::pow(10.0, -7 + 7.5 * u(rng));
+    const double budget = x * (a.eta + b.eta * b.omega / a.omega + (a.v_perp + b.v_perp + a.v_par) / a.omega);
+    const double step = maxStep(a, b, BoundKind::Displacement, budget, 1.0);
+    ASSERT_GT(step, 0.0);
+    ASSERT_LE(a.displacement(step) + b.displacement(step), budget) << trial;
+    if (step < 1.0) {
+      const double beyond = step * (1 + 1e-9);
+      EXPECT_GT(a.displacement(beyond) + b.displacement(beyond), budget) << trial << " angle " << step * a.omega;
+    }
+    // (Never shorter than μ's step, but for the 1e-14 of the budget that λ's search keeps in hand.)
+    EXPECT_GE(step, maxStep(a, b, BoundKind::Trajectory, budget, 1.0) * (1 - 1e-13)) << trial;
+    if (std::abs(step * std::max(a.omega, b.omega) - 1.0) < 0.1) ++near_switch;
+  }
+  EXPECT_GT(near_switch, 200);  // the polynomial's end is exercised
 }
 
 TEST(Bounds, StepSaturatesForAPureRotation) {

@@ -76,9 +76,10 @@ MotionBound motionBound(const Body& body, const Motion& motion);
 
 /// The conservative-advancement step: the largest Δ ∈ [0, max_delta] with
 /// a(kind, Δ) + b(kind, Δ) ≤ budget, for non-decreasing continuous a, b. The answer is
-/// conservative: the returned Δ always satisfies the inequality as evaluated in floating point
-/// (it is the lower end of a bracket narrowed by bisection and Newton steps to a relative
-/// width of 1e-12, or max_delta itself when max_delta satisfies it). Returns 0 when budget ≤ 0.
+/// conservative: the returned Δ always satisfies the inequality as evaluated in floating point,
+/// and it is within a relative 1e-10 of the largest such Δ (or max_delta itself). For λ the
+/// search runs on a polynomial upper bound of the chord for turns of up to 1 radian per step,
+/// so that the small steps near contact cost no trigonometry. Returns 0 when budget ≤ 0.
 double maxStep(const MotionBound& a, const MotionBound& b, BoundKind kind, double budget, double max_delta);
 
 }  // namespace cdist::ccd
