@@ -150,25 +150,27 @@ double maxStep(const MotionBound& a, const MotionBound& b, BoundKind kind, doubl
     // Then Λ_A + Λ_B = Σ η chord(min(Δ|ω|, π)) + Δ (|v⊥_A| + |v⊥_B|) is concave in Δ (each
     // term is, and where it passes from the polynomial to the sine it only drops), so its
     // tangent lies above it: Newton's iterates from a feasible lo stay feasible and increase
-    // to the root, quadratically. Each is re-checked in floating point; one that rounding
-    // makes infeasible becomes the upper end of the bracket refined below.
+    // to the root, quadratically. Each but the last is re-checked in floating point; one
+    // that rounding makes infeasible becomes the upper end of the bracket refined below.
     for (int i = 0; i < 50; ++i) {
       const double rest = target - f_of_lo;
       if (!(rest > 1e-15 * target) || !(slope > 0)) return lo;
       const double next = std::min(max_delta, lo + rest / slope);
       if (!(next > lo)) return lo;
+      // Converged? For angles x ≤ 1 Newton's error after this iterate is below
+      // (x²/8)·(increment/next)² of it (the chord's curvature over its slope is tan(x/2)/2 ≤
+      // 0.55 x/2), so one iterate from the trajectory root usually suffices: its increment
+      // is about x²/24 of the step. The iterate itself is then returned without evaluating
+      // Λ there: by concavity Λ(next) ≤ Λ(lo) + slope · (next − lo) = target, up to the
+      // rounding of those few operations (a few ulps), which the 1e-14 covers.
+      const double x = next * std::max(a.omega, b.omega), increment = (next - lo) / next;
+      if (x <= 1.0 ? 0.1375 * x * x * increment * increment <= 1e-12 : increment <= 1e-13) return next;
       double slope_next = 0.0;
       const double f_of_next = upper(next, &slope_next);
       if (f_of_next > target) {
         hi = next;
         break;
       }
-      // Converged? For angles x ≤ 1 Newton's error after this iterate is below
-      // (x²/8)·(increment/next)² of it (the chord's curvature over its slope is tan(x/2)/2 ≤
-      // 0.55 x/2), so one iterate from the trajectory root usually suffices: its increment
-      // is about x²/24 of the step.
-      const double x = next * std::max(a.omega, b.omega), increment = (next - lo) / next;
-      if (x <= 1.0 ? 0.1375 * x * x * increment * increment <= 1e-12 : increment <= 1e-13) return next;
       lo = next, f_of_lo = f_of_next, slope = slope_next;
     }
   }
