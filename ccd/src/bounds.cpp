@@ -74,15 +74,6 @@ double MotionBound::displacement(double delta) const {
 
 double MotionBound::chord(double sigma) const { return eta > 0 ? 2.0 * std::abs(std::sin(0.5 * sigma * omega)) : 0.0; }
 
-double MotionBound::displacementAt(double sigma, double chord_of_sigma) const {
-  // The same three parts as in displacement(), at the one instant t + σ: the rotation part is
-  // the chord of the angle σ|ω| itself, (R(σ) − I) r⊥, of length 2 |sin(σ|ω|/2)| r.
-  const double s = std::abs(sigma);
-  const double across = chord_of_sigma * eta + s * v_perp;
-  const double along = s * v_par;
-  return std::sqrt(across * across + along * along);
-}
-
 double MotionBound::trajectory(double delta) const {
   // Fact 6: a point's speed is ‖ω × r + v⊥ + v∥‖ ≤ sqrt((|ω| η + |v⊥|)² + |v∥|²), constant.
   const double across = omega * eta + v_perp;

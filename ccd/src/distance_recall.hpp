@@ -16,12 +16,15 @@
 // The log keeps the last kCapacity distances of a query (a ring in time order, on the stack:
 // no allocation), recalled ones included — a recalled bound recalled again a turn later loses
 // the same as the first bound recalled two turns later; recall(t) looks at the entries about
-// one, two, … kTurnsBack periods before t.
+// one, two, … kTurnsBack periods before t. A recalled step costs no more than a few products:
+// no search (the times only grow, so the entries near t − k periods are found by cursors that
+// only move forward) and, usually, no sine.
 
 #include <cdist/ccd/bounds.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <new>
 #include <type_traits>
 
@@ -58,31 +61,32 @@ class DistanceRecall {
     if (!(lower > 0 || gap > 0)) return;
     Entry e{t, lower, gap, direction, MotionBound{}, MotionBound{}};
     if (gap > 0) slabBounds(a_, b_, direction, e.slab_a, e.slab_b);
-    new (&entries_[(first_ + size_) % kCapacity].entry) Entry(e);  // starts (or restarts) its lifetime
-    if (size_ < kCapacity) ++size_;
-    else first_ = (first_ + 1) % kCapacity;  // the oldest entry goes
+    new (&entries_[static_cast<std::uint64_t>(recorded_) % kCapacity].entry) Entry(e);  // starts (or restarts) its lifetime
+    ++recorded_;
+    if (size_ < kCapacity) ++size_;  // (else the oldest entry went)
   }
 
-  /// The best bounds at time t from the entries near t − k × period, k = 1 … kTurnsBack:
+  /// The best bounds at time t (not before the last call's t: the loop's times only grow;
+  /// an earlier t gets valid but possibly weaker bounds) from the entries near t − k × period,
+  /// k = 1 … kTurnsBack:
   /// `plain` from the logged distances (MotionBound::displacementAt), `slab` from the logged
   /// slabs (the projected bounds of slab_bound.hpp: a drift along the axis that does not
   /// close the slab costs nothing).
-  void recall(double t, Recall& plain, Recall& slab) const {
+  void recall(double t, Recall& plain, Recall& slab) {
     plain = Recall{}, slab = Recall{};
     for (int k = 1; k <= kTurnsBack; ++k) {
       const double target = t - k * period_;
       if (target < -0.25 * period_) break;
-      // The first logged entry after `target` (binary search over the ring, in time order).
-      int next = 0, count = size_;
-      while (count > 0) {
-        const int half = count / 2;
-        if (at(next + half).t <= target) next += half + 1, count -= half + 1;
-        else count = half;
-      }
-      for (int j = std::max(next - 1, 0); j <= std::min(next, size_ - 1); ++j) {
-        const Entry& e = at(j);
+      // The last logged entry at or before `target`: the loop's times only grow, so each
+      // turn-back's cursor only moves forward (one or two entries per call), from the oldest
+      // entry still in the ring.
+      std::int64_t& last = cursor_[k - 1];
+      last = std::max(last, recorded_ - size_ - 1);
+      while (last + 1 < recorded_ && entry(last + 1).t <= target) ++last;
+      for (std::int64_t j = std::max(last, recorded_ - size_); j <= std::min(last + 1, recorded_ - 1); ++j) {
+        const Entry& e = entry(j);
         const double sigma = t - e.t;
-        const double chord_a = a_.bound.chord(sigma), chord_b = b_.bound.chord(sigma);
+        const double chord_a = chordFromAbove(a_.bound, sigma), chord_b = chordFromAbove(b_.bound, sigma);
         const double reach = a_.bound.displacementAt(sigma, chord_a) + b_.bound.displacementAt(sigma, chord_b);
         // Rounding of the sines and square roots: a few ulps of the terms.
         const double lower = e.lower - reach - 1e-12 * (e.lower + reach);
@@ -94,6 +98,26 @@ class DistanceRecall {
         }
       }
     }
+  }
+
+  /// 2 |sin(σ|ω|/2)| (MotionBound::chord) from above, for the σ of about k periods that
+  /// recall looks at: the angle y = σ|ω|/2 is reduced to r = |y − mπ| ≤ π/2, and for r ≤ 1/2
+  /// the chord 2 sin r is bounded by the sine's Taylor polynomial of degree 9 (cut after a
+  /// positive term; its excess is below r¹¹/11!, relative 1e-11), so the usual recall needs
+  /// no sine. The rounding of y and of the reduction moves r by less than 1e-15 (y + 1) (a few
+  /// ulps of y and of mπ), and the chord (2-Lipschitz in the angle) by less than twice that,
+  /// which is added.
+  static double chordFromAbove(const MotionBound& m, double sigma) {
+    if (!(m.eta > 0)) return 0.0;
+    constexpr double kPi = 3.14159265358979323846;
+    const double y = 0.5 * std::abs(sigma) * m.omega;
+    const double rounding = 2e-15 * (y + 1.0);
+    const double turns = static_cast<double>(static_cast<std::int64_t>(y / kPi + 0.5));  // y ≥ 0: rounds
+    const double r = std::abs(y - turns * kPi);
+    if (!(r <= 0.5)) return 2.0 * std::abs(std::sin(y)) + rounding;
+    constexpr double c3 = -1.0 / 6, c5 = 1.0 / 120, c7 = -1.0 / 5040, c9 = 1.0 / 362880;
+    const double z = r * r;
+    return 2.0 * r * (1 + z * (c3 + z * (c5 + z * (c7 + z * c9)))) + rounding;
   }
 
  private:
@@ -112,10 +136,14 @@ class DistanceRecall {
   static_assert(std::is_trivially_destructible<Entry>::value, "slots are overwritten without destruction");
   static constexpr int kCapacity = 512;
   static constexpr int kTurnsBack = 4;
-  const Entry& at(int i) const { return entries_[(first_ + i) % kCapacity].entry; }  // i-th oldest
+  // The j-th entry recorded in this query (j ≥ recorded_ − size_: still in the ring).
+  const Entry& entry(std::int64_t j) const { return entries_[static_cast<std::uint64_t>(j) % kCapacity].entry; }
+
   SlabMotion a_, b_;
   double period_ = 0.0;
-  int first_ = 0, size_ = 0;
+  int size_ = 0;                      // entries in the ring
+  std::int64_t recorded_ = 0;         // entries recorded in all
+  std::int64_t cursor_[kTurnsBack] = {-1, -1, -1, -1};  // recall's last entry at or before t − k periods
   Slot entries_[kCapacity];
 };
 

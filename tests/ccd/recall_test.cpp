@@ -60,8 +60,10 @@ TEST(DistanceRecall, RecalledBoundsNeverExceedTheDistanceOrTheSlabGap) {
       const Vec3 d = (qa.translation() - qb.translation()).normalized();
       recall.record(t, vertexDistance(ma, qa, mb, qb), slabGap(ma, qa, mb, qb, d), d);
     }
-    for (int k = 0; k < 60; ++k) {
-      const double t = 0.5 + 0.5 * u(rng);  // the loop only recalls ahead of its log
+    std::vector<double> later;  // the loop only recalls ahead of its log, at growing times
+    for (int k = 0; k < 60; ++k) later.push_back(0.5 + 0.5 * u(rng));
+    std::sort(later.begin(), later.end());
+    for (double t : later) {
       detail::DistanceRecall::Recall plain, slab;
       recall.recall(t, plain, slab);
       const Pose qa = motion_a.poseAt(t), qb = motion_b.poseAt(t);
@@ -76,6 +78,32 @@ TEST(DistanceRecall, RecalledBoundsNeverExceedTheDistanceOrTheSlabGap) {
     }
   }
   EXPECT_GT(checked, 200);
+}
+
+// The recall's chord (a polynomial after reducing the angle by multiples of π) is never below
+// the chord 2 |sin(σ|ω|/2)| (evaluated in long double) and exceeds it by a hair: at and
+// around every multiple of π up to 40 turns, at the polynomial's end (r = 1/2) and beyond.
+TEST(DistanceRecall, ChordIsBoundedFromAboveTightly) {
+  std::mt19937_64 rng(43);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int near_multiple = 0;
+  for (int trial = 0; trial < 200000; ++trial) {
+    MotionBound m;
+    m.eta = 1.0;
+    m.omega = 1.0 + 250 * u(rng);
+    const double half_turns = std::floor(80 * u(rng) * u(rng));
+    const double offset = trial % 2 ? (u(rng) - 0.5) * std::pow(10.0, -12 * u(rng)) : (u(rng) - 0.5) * 1.6;
+    const double sigma = std::max(0.0, (half_turns * kPi + offset) * 2 / m.omega) * (trial % 3 ? 1 : -1);
+    const long double exact = 2 * std::abs(std::sin(0.5L * std::abs(static_cast<long double>(sigma)) * m.omega));
+    const double bound = detail::DistanceRecall::chordFromAbove(m, sigma);
+    ASSERT_GE(static_cast<long double>(bound), exact) << trial << " sigma " << sigma;
+    const double y = 0.5 * std::abs(sigma) * m.omega;
+    EXPECT_LE(bound, static_cast<double>(exact) * (1 + 1e-10) + 1e-14 * (y + 1)) << trial;
+    if (std::abs(offset) < 1e-6) ++near_multiple;
+  }
+  EXPECT_GT(near_multiple, 10000);
+  MotionBound still;  // no rotation term
+  EXPECT_EQ(detail::DistanceRecall::chordFromAbove(still, 0.3), 0.0);
 }
 
 TEST(DistanceRecall, NoRecallWithoutAFullTurnOrWithTheTrajectoryBound) {

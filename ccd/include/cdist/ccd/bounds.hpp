@@ -24,6 +24,7 @@
 #include <cdist/ccd/body.hpp>
 #include <cdist/ccd/motion.hpp>
 
+#include <cmath>
 #include <string>
 
 namespace cdist::ccd {
@@ -58,8 +59,16 @@ struct MotionBound {
   /// bound of their distance at t + σ: one distance serves again a turn later.
   double displacementAt(double sigma) const { return displacementAt(sigma, chord(sigma)); }
   /// The same with chord(σ) = 2 |sin(σ|ω|/2)| already computed (it is shared by the bounds
-  /// of one motion, e.g. unprojected and projected on a slab's direction).
-  double displacementAt(double sigma, double chord_of_sigma) const;
+  /// of one motion, e.g. unprojected and projected on a slab's direction), or a value above it.
+  double displacementAt(double sigma, double chord_of_sigma) const {
+    // The same three parts as in displacement(), at the one instant t + σ: the rotation part
+    // is the chord of the angle σ|ω| itself, (R(σ) − I) r⊥, of length 2 |sin(σ|ω|/2)| r.
+    const double s = std::abs(sigma);
+    const double across = chord_of_sigma * eta + s * v_perp;
+    if (v_par == 0) return across;  // (the square root would return it)
+    const double along = s * v_par;
+    return std::sqrt(across * across + along * along);
+  }
   /// 2 |sin(σ|ω|/2)|: the chord of the unit circle for the angle turned in time σ.
   double chord(double sigma) const;
   /// λ or μ.
