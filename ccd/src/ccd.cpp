@@ -99,9 +99,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
   const detail::SlabMotion slab_a(bound_a, motion_a), slab_b(bound_b, motion_b);
   // The largest step over which a slab of gap `gap` along the unit d (from B to A) keeps the
   // bodies δ/2 apart (slab_bound.hpp): never shorter than the unprojected step.
-  auto slabStep = [&](const Vec3& d, double gap, double remaining) {
-    MotionBound pa, pb;
-    detail::slabBounds(slab_a, slab_b, d, pa, pb);
+  auto slabStep = [&](const MotionBound& pa, const MotionBound& pb, double gap, double remaining) {
     return maxStep(pa, pb, options.bound, gap - 0.5 * delta, remaining);
   };
   // Whether that slab alone keeps them δ/2 apart up to τ = 1 (no root finding needed).
@@ -167,14 +165,15 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
         ++r.reused_steps;
         // A slab step is never shorter than the plain step of the same budget.
         double step = 0.0;
-        if (serves(slab)) step = slabStep(slab.direction, slab.lower, remaining);
+        if (serves(slab)) step = slabStep(*slab.slab_a, *slab.slab_b, slab.lower, remaining);
         if (serves(plain) && !(serves(slab) && slab.lower >= plain.lower) && step < remaining)
           step = std::max(step, maxStep(bound_a, bound_b, options.bound, plain.lower - 0.5 * delta, remaining));
         if (step >= remaining) {
           r.status = CcdStatus::Free;
           break;
         }
-        recall.record(t, plain.lower, slab.lower, slab.direction);
+        if (slab.slab_a) recall.record(t, plain.lower, slab.lower, slab.direction, *slab.slab_a, *slab.slab_b);
+        else recall.record(t, plain.lower, slab.lower, slab.direction);
         t += step;
         continue;
       }
@@ -224,7 +223,14 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
       break;
     }
     // The step the slab alone allows (0 when it does not separate by more than δ/2).
-    const double hull_step = hull_lower > 0.5 * delta ? slabStep(hull.direction, hull_lower, remaining) : 0.0;
+    // (Its bounds projected on the slab's direction serve the step and the recall log.)
+    MotionBound hull_pa, hull_pb;
+    if (hull_lower > 0 && (hull_lower > 0.5 * delta || recalling)) detail::slabBounds(slab_a, slab_b, hull.direction, hull_pa, hull_pb);
+    const double hull_step = hull_lower > 0.5 * delta ? slabStep(hull_pa, hull_pb, hull_lower, remaining) : 0.0;
+    // Logs this turn's certified bound `lower` and the slab, for the recall.
+    auto logTurn = [&](double lower) {
+      if (recalling) recall.record(t, lower, hull_lower, hull.direction, hull_pa, hull_pb);
+    };
     // The slab settles the rest of the interval by itself (free, below): no swept set needed.
     const bool slab_finishes = hull_lower > delta && hull_step >= remaining;
     // The swept sets over the whole rest [t, 1]: apart, they prove the rest free however many
@@ -297,7 +303,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
         r.status = CcdStatus::Free;
         break;
       }
-      recall.record(t, std::max(hull_lower, ball_gap), hull_lower, hull.direction);
+      logTurn(std::max(hull_lower, ball_gap));
       t += hull_step;
       continue;
     }
@@ -323,7 +329,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
           r.status = CcdStatus::Free;
           break;
         }
-        recall.record(t, lower, hull_lower, hull.direction);
+        logTurn(lower);
         t += step;
         continue;
       }
@@ -353,7 +359,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
       r.status = CcdStatus::Free;
       break;
     }
-    recall.record(t, lower, hull_lower, hull.direction);
+    logTurn(lower);
     t += step;
   }
   detail::saveWarmStart(hint_a, hint_b, simplex, warm);

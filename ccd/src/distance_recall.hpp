@@ -41,6 +41,10 @@ class DistanceRecall {
     double lower = -1.0;
     double source = 0.0;
     Vec3 direction = Vec3::Zero();
+    // Of a slab: the bounds projected on `direction` (slabBounds), logged with it; valid until
+    // the next record().
+    const MotionBound* slab_a = nullptr;
+    const MotionBound* slab_b = nullptr;
   };
 
   DistanceRecall(const SlabMotion& a, const SlabMotion& b) : a_(a), b_(b) {
@@ -58,9 +62,15 @@ class DistanceRecall {
   /// Logs, for time t (not before the last logged time), a certified lower bound `lower` of
   /// the distance and a separating slab: the gap `gap` along the unit `direction`.
   void record(double t, double lower, double gap, const Vec3& direction) {
+    MotionBound pa, pb;
+    if (gap > 0) slabBounds(a_, b_, direction, pa, pb);
+    record(t, lower, gap, direction, pa, pb);
+  }
+  /// The same with the slab's projected bounds already computed (slabBounds of `direction`).
+  void record(double t, double lower, double gap, const Vec3& direction, const MotionBound& slab_a,
+              const MotionBound& slab_b) {
     if (!(lower > 0 || gap > 0)) return;
-    Entry e{t, lower, gap, direction, MotionBound{}, MotionBound{}};
-    if (gap > 0) slabBounds(a_, b_, direction, e.slab_a, e.slab_b);
+    const Entry e{t, lower, gap, direction, slab_a, slab_b};  // (copied first: they may be the oldest entry's)
     new (&entries_[static_cast<std::uint64_t>(recorded_) % kCapacity].entry) Entry(e);  // starts (or restarts) its lifetime
     ++recorded_;
     if (size_ < kCapacity) ++size_;  // (else the oldest entry went)
@@ -94,7 +104,7 @@ class DistanceRecall {
         if (e.gap > 0) {
           const double loss = e.slab_a.displacementAt(sigma, chord_a) + e.slab_b.displacementAt(sigma, chord_b);
           const double gap = e.gap - loss - 1e-12 * (e.gap + loss);
-          if (gap > slab.lower) slab = Recall{gap, e.gap, e.direction};
+          if (gap > slab.lower) slab = Recall{gap, e.gap, e.direction, &e.slab_a, &e.slab_b};
         }
       }
     }
