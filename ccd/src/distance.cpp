@@ -2,10 +2,12 @@
 #include "distance.hpp"
 
 #include <fcl/narrowphase/detail/primitive_shape_algorithm/triangle_distance.h>
+#include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "body_impl.hpp"
 #include "mesh_traversal.hpp"
@@ -18,7 +20,9 @@ namespace {
 // (a few hundred ulps of E, far above what the closed-form triangle distances lose).
 constexpr double kRoundingMargin = 1e-10;
 // FCL's GJK (cylinder–triangle, primitive pairs) stops at a distance tolerance; we ask for
-// kGjkTolerance × E and allow kGjkMargin × E. This margin is stated, not proven (docs/ccd.md).
+// kGjkTolerance × E and allow kGjkMargin × E, E the pair's extent in the frame GJK computes in
+// (localExtent: not the scene's distance from the origin). This margin is stated, not proven
+// (docs/ccd.md); primitive pairs do not rely on it (their bounds are certified separately).
 constexpr double kGjkTolerance = 1e-9;
 constexpr double kGjkMargin = 1e-7;
 
@@ -105,7 +109,7 @@ double PairDistance::margin(const Pose& qa, const Pose& qb) const {
   const double extent = qa.translation().norm() + qb.translation().norm() + a_->bounding_center.norm() +
                         b_->bounding_center.norm() + a_->bounding_radius + b_->bounding_radius;
   double m = kRoundingMargin * extent;
-  if (path_ == DistancePath::MeshCylinder) m += kGjkMargin * extent;
+  if (path_ == DistancePath::MeshCylinder) m += kGjkMargin * localExtent(qa, qb);
   return m;
 }
 
@@ -174,9 +178,13 @@ Separation PairDistance::meshShapeSeparation(double d, const Vec3& on_mesh, cons
   return s;
 }
 
+double PairDistance::localExtent(const Pose& qa, const Pose& qb) const {
+  return (qb.translation() - qa.translation()).norm() + a_->bounding_center.norm() + b_->bounding_center.norm() +
+         a_->bounding_radius + b_->bounding_radius;
+}
+
 double PairDistance::gjkTolerance(const Pose& qa, const Pose& qb) const {
-  const double extent = qa.translation().norm() + qb.translation().norm() + a_->bounding_radius + b_->bounding_radius;
-  return kGjkTolerance * std::max(extent, 1e-300);
+  return kGjkTolerance * std::max(localExtent(qa, qb), 1e-300);
 }
 
 // Each mesh–primitive path starts from the hinted triangle (the mesh's, whichever body the mesh
@@ -238,26 +246,48 @@ Separation PairDistance::meshCylinder(const Pose& qa, const Pose& qb, DistanceHi
 }
 
 Separation PairDistance::shapesFcl(const Pose& qa, const Pose& qb) const {
+  // In A's frame: GJK then sees the pair's own coordinates wherever the scene is, and its
+  // stopping tolerance is relative to the pair's size (gjkTolerance).
+  const Pose rel = qa.inverse(Eigen::Isometry) * qb;
+  const Pose identity = Pose::Identity();
   fcl::DistanceRequest<double> request(true);
   request.distance_tolerance = gjkTolerance(qa, qb);
   request.gjk_solver_type = fcl::GST_INDEP;  // libccd's GJK distance stops at wrong pairs
   fcl::DistanceResult<double> result;
-  const auto* ga = a_->kind == ShapeKind::Mesh ? a_->triangles.get() : a_->geometry.get();
-  const auto* gb = b_->kind == ShapeKind::Mesh ? b_->triangles.get() : b_->geometry.get();
-  fcl::distance(ga, qa, gb, qb, request, result);
-  Separation s = fromFcl(result, qa, qb, *a_, *b_);
-  s.lower = s.upper;
-  if (path_ == DistancePath::ShapeShapeFcl && s.upper > 0) {
-    // Certify with the support gap along the witness direction: for convex A and B and any
+  fcl::distance(a_->geometry.get(), identity, b_->geometry.get(), rel, request, result);
+  Separation s;
+  const Vec3 pa = result.nearest_points[0], pb = result.nearest_points[1];  // A's frame
+  if (result.min_distance > 0 && pa.allFinite() && pb.allFinite()) {
+    // Upper bound: GJK's points moved onto their bodies (they are within its tolerance of
+    // them): dist(A, B) ≤ dist(pa, A) + ‖pb − pa‖ + dist(pb, B), whatever GJK's accuracy.
+    s.upper = (pb - pa).norm() + pointToBody(*a_, identity, pa) + pointToBody(*b_, rel, pb);
+    // Lower bound: the support gap along the witness direction: for convex A and B and any
     // unit n, dist(A, B) ≥ min over B of n·x − max over A of n·x.
-    const Vec3 d = s.point_b - s.point_a;
+    const Vec3 d = pb - pa;
     const double len = d.norm();
     double gap = 0;
     if (len > 0) {
       const Vec3 n = d / len;
-      gap = -support(*b_, qb, -n) - support(*a_, qa, n);
+      gap = -support(*b_, rel, -n) - support(*a_, identity, n);
     }
-    s.lower = std::max(0.0, gap);
+    s.lower = std::max(0.0, std::min(gap, s.upper));
+    s.point_a = qa * pa, s.point_b = qa * pb;
+    return s;
+  }
+  // GJK found the shapes overlapping: FCL's collision test (GJK and EPA) confirms it and gives
+  // a point of the overlap as the witness of both. If it does not (GJK at its tolerance), the
+  // pair has no certified distance here: 0 as the lower bound, no contact claimed.
+  fcl::CollisionRequest<double> collision_request(1, true);
+  collision_request.gjk_solver_type = fcl::GST_INDEP;
+  fcl::CollisionResult<double> collision;
+  fcl::collide(a_->geometry.get(), identity, b_->geometry.get(), rel, collision_request, collision);
+  s.lower = 0.0;
+  if (collision.isCollision()) {
+    s.upper = 0.0;
+    s.point_a = s.point_b = qa * collision.getContact(0).pos;
+  } else {
+    s.upper = std::numeric_limits<double>::infinity();
+    s.point_a = qa * a_->bounding_center, s.point_b = qb * b_->bounding_center;
   }
   return s;
 }

@@ -70,6 +70,9 @@ class PairDistance {
   // The separation of distance d (lower = upper) with the closest points of the mesh and of the
   // primitive (world), put back in A, B order.
   Separation meshShapeSeparation(double d, const Vec3& on_mesh, const Vec3& on_shape) const;
+  // The pair's size in the frame its GJK runs compute in (A's, or the mesh's): the distance
+  // of the placed centres plus the bounding balls.
+  double localExtent(const Pose& qa, const Pose& qb) const;
   // The distance tolerance FCL's GJK runs with at these poses (see kGjkTolerance).
   double gjkTolerance(const Pose& qa, const Pose& qb) const;
 

@@ -5,7 +5,7 @@
 // property test over meshes and primitives checks every answer against dense sampling of
 // FCL's distance: no sampled contact before toc, distance ≤ tolerance at toc, no sampled
 // contact at all for "free". Batch results equal one-by-one results; moving the whole scene
-// rigidly does not change the answer.
+// rigidly does not change the answer, also 10⁵ away from the origin (primitive pairs).
 #include <cdist/ccd/ccd.hpp>
 #include <cdist/error.hpp>
 
@@ -14,6 +14,8 @@
 
 #include <string>
 
+#include "body_impl.hpp"
+#include "distance.hpp"
 #include "support/mesh_paths.hpp"
 #include "test_helpers.hpp"
 
@@ -325,6 +327,84 @@ TEST(Loop, BatchEqualsOneByOne) {
       EXPECT_EQ(batch[i].toc, one.toc);
     }
   }
+}
+
+// Primitive pairs far from the origin (a scene 10⁵ away, as in a large world): FCL's GJK used
+// to stop at a tolerance that grew with the coordinates and take a pair ~1e-4 apart for
+// touching, reporting contact at a distance above the tolerance with the witness points at the
+// origin. A round body spins about z next to a wall whose face passes its farthest point at
+// a planned clearance: apart (3δ), grazing (1.01δ, 0.99δ) and overlapping (−0.01). At every
+// offset: a contact's witnesses are points of the bodies within δ of each other, free answers
+// only where the bodies never touch, and a hit is found no later than the first touch, with
+// the gap there within δ (both in closed form).
+TEST(Loop, PrimitivePairsFarFromTheOriginKeepTheirAnswers) {
+  const double delta = 1e-4;
+  struct Mover {
+    Body body;
+    double reach;  // largest distance of the body to its spin axis (z), lying along x
+    double (*height)(double phi);  // its largest y after turning by phi (support along y)
+  };
+  const Mover movers[] = {
+      {Body::cylinder(0.17, 0.3), std::hypot(0.15, 0.17),
+       [](double phi) { return 0.15 * std::abs(std::sin(phi)) + 0.17 * std::abs(std::cos(phi)); }},
+      {Body::capsule(0.05, 0.4), 0.25, [](double phi) { return 0.2 * std::abs(std::sin(phi)) + 0.05; }},
+      {Body::box(Vec3(0.4, 0.2, 0.1)), std::hypot(0.2, 0.1),
+       [](double phi) { return 0.2 * std::abs(std::sin(phi)) + 0.1 * std::abs(std::cos(phi)); }}};
+  const Body walls[] = {Body::box(Vec3(6, 0.01, 6)), Body::cylinder(3.0, 0.02)};
+  const Pose lying(Eigen::AngleAxisd(0.5 * kPi, Vec3::UnitY()));  // the mover's own z along x
+  const Pose facing(Eigen::AngleAxisd(0.5 * kPi, Vec3::UnitX()));  // a disc wall's axis along y
+  std::mt19937_64 rng(61);
+  int contacts = 0;
+  for (const Mover& m : movers) {
+    for (int w = 0; w < 2; ++w) {
+      const CcdChecker checker(m.body, walls[w]);
+      const double half = w == 0 ? 0.005 : 0.01;  // the wall's half thickness along y
+      for (double clearance : {3 * delta, 1.01 * delta, 0.99 * delta, -0.01}) {
+        // The first contact of the overlapping case: the first turn at which the mover's height
+        // reaches the wall's face (a fine scan, then bisection).
+        double first_touch = 2.0;
+        const double face = m.reach + clearance;
+        for (double phi = 0; clearance < 0 && phi < 2 * kPi; phi += 1e-4) {
+          if (m.height(phi + 1e-4) < face) continue;
+          double lo = phi, hi = phi + 1e-4;
+          for (int i = 0; i < 60; ++i) (m.height(0.5 * (lo + hi)) < face ? lo : hi) = 0.5 * (lo + hi);
+          first_touch = hi / (2 * kPi);
+          break;
+        }
+        for (double offset : {0.0, 1e4, 7.7e4, 1e5}) {
+          const Pose g = Pose(Eigen::Translation3d(testing::randomVec(rng).normalized() * offset)) *
+                         Pose(Eigen::Quaterniond::UnitRandom());  // (Eigen's global generator)
+          const Pose start = g * (m.body.kind() == ShapeKind::Box ? Pose::Identity() : lying);
+          const Motion spin = Motion::screw(start, g.translation(), g.linear() * Vec3::UnitZ(), 2 * kPi, 0.0);
+          Pose wall_pose = Pose(Eigen::Translation3d(0, m.reach + clearance + half, 0));
+          if (w == 1) wall_pose = wall_pose * facing;
+          const Motion wall = Motion::stationary(g * wall_pose);
+          const CcdResult r = checker.query(spin, wall, options(BoundKind::Displacement, delta));
+          const std::string where = std::to_string(int(m.body.kind())) + "/" + std::to_string(w) + " clearance " +
+                                    std::to_string(clearance) + " offset " + std::to_string(offset);
+          ASSERT_NE(r.status, CcdStatus::Unresolved) << where;
+          if (clearance > delta) {
+            EXPECT_EQ(r.status, CcdStatus::Free) << where;
+          }
+          if (clearance < 0) {
+            ASSERT_EQ(r.status, CcdStatus::Contact) << where;
+          }
+          if (r.status != CcdStatus::Contact) continue;
+          ++contacts;
+          const Pose qa = spin.poseAt(r.toc), qb = wall.poseAt(r.toc);
+          const double margin = checker.distanceMargin(qa, qb);
+          EXPECT_LE(detail::pointToBody(m.body.impl(), qa, r.point_a), 1e-9) << where;
+          EXPECT_LE(detail::pointToBody(walls[w].impl(), qb, r.point_b), 1e-9) << where;
+          EXPECT_LE((r.point_a - r.point_b).norm(), delta + margin) << where;
+          if (clearance < 0) {  // never later than the first touch; the gap at toc (closed form) within δ
+            EXPECT_LE(r.toc, first_touch + 1e-12) << where;
+            EXPECT_LE(face - m.height(2 * kPi * r.toc), delta + margin + 1e-12) << where;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(contacts, 24);
 }
 
 TEST(Loop, MovingTheWholeSceneRigidlyKeepsTheAnswer) {
