@@ -1,5 +1,7 @@
 #include "ground_truth.hpp"
 
+#include <fcl/geometry/bvh/BVH_model.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -46,6 +48,24 @@ double separationAt(const TruthScene& scene, double tau, bool* in_contact) {
   return contact ? 0.0 : d;
 }
 
+// Whether `other` lies inside the solid `box` at τ = 0. The ground truth's boxes are their 12
+// surface triangles while cdist's are solids: from a separated start the two touch at the same
+// time, but a body that starts inside a box without touching its faces is seen only here (one
+// of its points inside: the body, or that part of a triangle soup, is inside then).
+bool startsInsideBox(const TruthBody& box, const TruthBody& other) {
+  if (box.kind != "box") return false;
+  const auto* faces = static_cast<const fcl::BVHModel<fcl::OBBRSSd>*>(box.geometry.get());
+  Vec3 half = Vec3::Zero();
+  for (int i = 0; i < faces->num_vertices; ++i) half = half.cwiseMax(faces->vertices[i].cwiseAbs());
+  const Pose to_box = box.pose.inverse(Eigen::Isometry) * other.pose;
+  auto inside = [&](const Vec3& p) { return ((to_box * p).cwiseAbs() - half).maxCoeff() <= 0.0; };
+  if (other.kind != "mesh" && other.kind != "box") return inside(Vec3::Zero());  // a primitive's centre
+  const auto* mesh = static_cast<const fcl::BVHModel<fcl::OBBRSSd>*>(other.geometry.get());
+  for (int i = 0; i < mesh->num_vertices; ++i)
+    if (inside(mesh->vertices[i])) return true;
+  return false;
+}
+
 TruthResult groundTruth(const TruthScene& scene, const TruthOptions& opt) {
   TruthResult r;
   const double S = scene.a.speedBound() + scene.b.speedBound();
@@ -65,6 +85,7 @@ TruthResult groundTruth(const TruthScene& scene, const TruthOptions& opt) {
   double a = 0.0;           // [0, a] walked (certified, or grazing-accepted)
   double certified = 0.0;   // [0, certified] certified free
   double da = sample(0.0, &contact);
+  if (!contact) contact = startsInsideBox(scene.a, scene.b) || startsInsideBox(scene.b, scene.a);
   if (contact) {
     r.collides = true;
     r.toc_lo = r.toc_hi = 0.0;

@@ -17,6 +17,7 @@
 /// `toc_tolerance`. Intervals so short that nothing moves by more than ε ((b − a) S ≤ ε)
 /// cannot be certified either way: they are stepped over and the answer is marked `grazing`
 /// (a contact there would be at most ε deep) — the only uncertain case, and it is reported.
+/// Boxes are solids, as in cdist: a body that starts inside one is in contact at τ = 0.
 
 #include <cstdint>
 
@@ -53,7 +54,8 @@ struct TruthResult {
 };
 
 /// True when FCL measures this pair's distance with GJK (capsule or cylinder against a box,
-/// mesh or cylinder; capsule–cylinder); boxes are triangle meshes in the ground truth.
+/// mesh or cylinder; capsule–cylinder); boxes are triangle meshes in the ground truth (their
+/// surfaces; a body that starts inside a box is caught separately).
 bool usesGjk(const TruthScene& scene);
 
 /// The ε that `options` gives for this scene's pair of shapes.

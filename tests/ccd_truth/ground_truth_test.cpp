@@ -62,6 +62,24 @@ TEST(GroundTruth, SphereOntoBoxFace) {
   expectBracket(groundTruth(scene(a, b)), 0.35);
 }
 
+// Boxes are solids: a sphere, a capsule or a smaller box that starts inside a box without
+// touching its faces is in contact at τ = 0 (the box's faces alone are 12 triangles).
+TEST(GroundTruth, BodyStartingInsideABoxTouchesIt) {
+  const TruthBody box = boxBody(Vec3(4, 4, 4));
+  for (TruthBody inner : {sphereBody(0.5), capsuleBody(0.3, 1.0), boxBody(Vec3(1, 1, 1))}) {
+    inner.pose = at(Vec3(0.4, -0.3, 0.2));
+    inner.motion = linearAngularMotion(Vec3(0.4, -0.3, 0.2), Vec3(0.1, 0, 0), Vec3::Zero());
+    for (bool box_first : {true, false}) {
+      const TruthResult r = box_first ? groundTruth(scene(box, inner)) : groundTruth(scene(inner, box));
+      EXPECT_TRUE(r.collides) << inner.kind;
+      EXPECT_EQ(r.toc_hi, 0.0) << inner.kind;
+    }
+    inner.pose = at(Vec3(0.4, -0.3, 4.0));  // outside, moving away
+    inner.motion = linearAngularMotion(Vec3(0.4, -0.3, 4.0), Vec3(0, 0, 1), Vec3::Zero());
+    EXPECT_FALSE(groundTruth(scene(box, inner)).collides) << inner.kind;
+  }
+}
+
 TEST(GroundTruth, SphereOnMultiTurnCircle) {
   // Centre at radius 3 about the z axis, turning 20π; an obstacle sphere at angle α on the
   // same circle. Contact when the chord 2·3·sin(Δ/2) equals the sum of radii 1.
