@@ -85,6 +85,13 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
   if (options.max_iterations < 1)
     throw Error(ErrorCode::InvalidArgument, "CCD max_iterations must be at least 1, got " +
                                                 std::to_string(options.max_iterations));
+  // Both bodies on the same world motion (the same centre, velocity and rotation vector, as
+  // a gripper and the part it carries): their relative placement, hence their distance, never
+  // changes, so the answer is that of the start placements (free, or contact at τ = 0) — the
+  // loop would otherwise creep along at steps of the distance's worth of both motions.
+  if (!motion_a.isStatic() && motion_a.center() == motion_b.center() && motion_a.velocity() == motion_b.velocity() &&
+      motion_a.angularVelocity() == motion_b.angularVelocity())
+    return query(Motion::stationary(motion_a.start()), Motion::stationary(motion_b.start()), options, warm);
   const auto start = std::chrono::steady_clock::now();
   const Impl& impl = *impl_;
   const double delta = options.tolerance;

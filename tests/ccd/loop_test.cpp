@@ -407,6 +407,38 @@ TEST(Loop, PrimitivePairsFarFromTheOriginKeepTheirAnswers) {
   EXPECT_GT(contacts, 24);
 }
 
+// Two bodies on the same motion (a gripper and its part) keep their distance: free in one
+// turn however close (above δ), contact at τ = 0 when within δ — whichever way the motion is
+// given. A motion that differs in the last digit of its angle is no longer the same one: the
+// plain loop then runs (and, this close, may stop unresolved, but never reports contact).
+TEST(Loop, BodiesOnTheSameMotionKeepTheirDistance) {
+  const double delta = 1e-4;
+  const CcdChecker checker(Body::box(Vec3(1, 1, 1)), Body::capsule(0.2, 1.0));
+  for (double gap : {10.0, 1.01 * delta, 0.5 * delta}) {
+    const Pose qa = Pose::Identity(), qb = at(0.5 + 0.2 + gap, 0, 0);  // capsule along z beside the box
+    for (int kind = 0; kind < 2; ++kind) {
+      auto motion = [&](const Pose& start, double angle) {
+        return kind == 0 ? Motion::screw(start, Vec3(0.3, 0.1, 0), Vec3(0.2, 0.3, 1), angle, 0.7)
+                         : Motion::linearAngular(start, Vec3(0.3, 0.1, 0), Vec3(1, -2, 0.5), Vec3(0, 0, angle));
+      };
+      const CcdResult r = checker.query(motion(qa, 20 * kPi), motion(qb, 20 * kPi), options(BoundKind::Displacement, delta));
+      const std::string where = "gap " + std::to_string(gap) + " kind " + std::to_string(kind);
+      if (gap > delta) {
+        EXPECT_EQ(r.status, CcdStatus::Free) << where;
+        EXPECT_LE(r.iterations, 2) << where;
+      } else {
+        EXPECT_EQ(r.status, CcdStatus::InitialContact) << where;
+        EXPECT_EQ(r.toc, 0.0) << where;
+      }
+      if (gap > delta) {  // nearly the same motion: the plain loop, never a contact
+        const CcdResult near = checker.query(motion(qa, 20 * kPi), motion(qb, std::nextafter(20 * kPi, 100.0)),
+                                             options(BoundKind::Displacement, delta, 2000));
+        EXPECT_NE(near.status, CcdStatus::Contact) << where;
+      }
+    }
+  }
+}
+
 TEST(Loop, MovingTheWholeSceneRigidlyKeepsTheAnswer) {
   const BarScene scene(1.5, 4 * kPi);
   const CcdResult here = scene.checker.query(scene.bar(), scene.wall(), options(BoundKind::Displacement));
