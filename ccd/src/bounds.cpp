@@ -6,34 +6,21 @@
 #include <cmath>
 #include <limits>
 
+#include "chord_bound.hpp"
+
 namespace cdist::ccd {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-// λ of one body over Δ, given the chord 2 sin(min(Δ|ω|, π)/2) of its capped angle (or a value
-// above it): displacement()'s formula, in one place, for the step inversion's Λ as well.
-double displacementWithChord(const MotionBound& m, double delta, double chord) {
-  const double across = chord * m.eta + delta * m.v_perp;
-  const double along = delta * m.v_par;
-  return std::sqrt(across * across + along * along);
-}
-
 // The chord 2 sin(min(x, π)/2) of the angle x ≥ 0, from above, and its derivative in x
-// (added to *slope, scaled by `scale`, when slope is given). For x ≤ 1 it is the sine's
-// Taylor polynomial of degree 9 at x/2 (the alternating series cut after a positive term
-// bounds the sine from above for every x ≥ 0; it exceeds the chord by less than the next
-// term, x¹¹ / (2¹⁰ · 11!) ≤ 2.5e-11 x): the step inversion of small steps, the usual ones
-// near contact, then needs no sine or cosine. Beyond, the chord itself.
+// (added to *slope, scaled by `scale`, when slope is given): for x ≤ 1 the polynomial of
+// chord_bound.hpp, so that the step inversion of small steps, the usual ones near contact,
+// needs no sine or cosine; beyond, the chord itself.
 inline double chordFromAbove(double x, double* slope, double scale) {
   if (x <= 1.0) {
-    // Horner in z = x² with the coefficients as products (a division by 24 would not be
-    // turned into one, and the step inversion waits for this value); their rounding is far
-    // below the 1e-14 that maxStep keeps in hand.
-    constexpr double c3 = -1.0 / 24, c5 = 1.0 / 1920, c7 = -1.0 / 322560, c9 = 1.0 / 92897280;
-    const double z = x * x;
-    if (slope) *slope += scale * (1 + z * (3 * c3 + z * (5 * c5 + z * (7 * c7 + z * (9 * c9)))));
-    return x * (1 + z * (c3 + z * (c5 + z * (c7 + z * c9))));
+    if (slope) *slope += scale * detail::chordPolynomialSlope(x);
+    return detail::chordPolynomial(x);
   }
   if (x >= kPi) return 2.0;  // (no slope: the capped chord is constant)
   const double half = 0.5 * x;
@@ -47,8 +34,7 @@ inline double upperDisplacement(const MotionBound& m, double delta, double* slop
   double chord = 0.0;
   if (m.eta > 0) chord = chordFromAbove(delta * m.omega, slope, m.omega * m.eta);
   if (slope) *slope += m.v_perp;
-  if (m.v_par == 0) return chord * m.eta + delta * m.v_perp;  // (no square root: it would return this)
-  return displacementWithChord(m, delta, chord);
+  return m.displacementAt(delta, chord);
 }
 }  // namespace
 
@@ -69,7 +55,7 @@ double MotionBound::displacement(double delta) const {
   const double angle = delta * omega;
   // (No sine for a body that does not turn, or a point on the axis: the term is 0 then; nor
   // for an angle of half a turn or more, where the chord is 2.)
-  return displacementWithChord(*this, delta, !(eta > 0) ? 0.0 : angle >= kPi ? 2.0 : 2.0 * std::sin(0.5 * angle));
+  return displacementAt(delta, !(eta > 0) ? 0.0 : angle >= kPi ? 2.0 : 2.0 * std::sin(0.5 * angle));
 }
 
 double MotionBound::chord(double sigma) const { return eta > 0 ? 2.0 * std::abs(std::sin(0.5 * sigma * omega)) : 0.0; }

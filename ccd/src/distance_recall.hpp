@@ -28,6 +28,7 @@
 #include <new>
 #include <type_traits>
 
+#include "chord_bound.hpp"
 #include "slab_bound.hpp"
 
 namespace cdist::ccd::detail {
@@ -112,9 +113,8 @@ class DistanceRecall {
 
   /// 2 |sin(σ|ω|/2)| (MotionBound::chord) from above, for the σ of about k periods that
   /// recall looks at: the angle y = σ|ω|/2 is reduced to r = |y − mπ| ≤ π/2, and for r ≤ 1/2
-  /// the chord 2 sin r is bounded by the sine's Taylor polynomial of degree 9 (cut after a
-  /// positive term; its excess is below r¹¹/11!, relative 1e-11), so the usual recall needs
-  /// no sine. The rounding of y and of the reduction moves r by less than 1e-15 (y + 1) (a few
+  /// the chord 2 sin r is bounded by the polynomial of chord_bound.hpp (relative excess
+  /// below 1e-11), so the usual recall needs no sine. The rounding of y and of the reduction moves r by less than 1e-15 (y + 1) (a few
   /// ulps of y and of mπ), and the chord (2-Lipschitz in the angle) by less than twice that,
   /// which is added.
   static double chordFromAbove(const MotionBound& m, double sigma) {
@@ -125,9 +125,7 @@ class DistanceRecall {
     const double turns = static_cast<double>(static_cast<std::int64_t>(y / kPi + 0.5));  // y ≥ 0: rounds
     const double r = std::abs(y - turns * kPi);
     if (!(r <= 0.5)) return 2.0 * std::abs(std::sin(y)) + rounding;
-    constexpr double c3 = -1.0 / 6, c5 = 1.0 / 120, c7 = -1.0 / 5040, c9 = 1.0 / 362880;
-    const double z = r * r;
-    return 2.0 * r * (1 + z * (c3 + z * (c5 + z * (c7 + z * c9)))) + rounding;
+    return chordPolynomial(2.0 * r) + rounding;  // 2 sin r = the chord of the angle 2r
   }
 
  private:
