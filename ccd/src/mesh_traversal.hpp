@@ -156,18 +156,19 @@ struct BoxQuery {
     const auto [ma, mb, mc] = corners(*bvh, tri);
     const Vec3 a = to_box * ma, b = to_box * mb, c = to_box * mc;
     // The triangle lies in its bounding box, whose distance to the box is a cheap lower bound.
-    const Vec3 gap = (a.cwiseMin(b).cwiseMin(c) - h).cwiseMax(-h - a.cwiseMax(b).cwiseMax(c)).cwiseMax(0.0);
+    TriangleExtent triangle{a.cwiseMin(b).cwiseMin(c), a.cwiseMax(b).cwiseMax(c), Vec3::Zero()};
+    const Vec3 gap = (triangle.lo - h).cwiseMax(-h - triangle.hi).cwiseMax(0.0);
     if (gap.squaredNorm() >= best_sq) return;
     // So is the gap along the triangle's normal n (the triangle's plane against the box's
     // support h·|n|): it prunes the triangles that face the box from afar.
-    const Vec3 n = (b - a).cross(c - a);
+    const Vec3& n = triangle.normal = (b - a).cross(c - a);
     const double n2 = n.squaredNorm();
     if (n2 > 0) {
       const double plane_gap = std::abs(n.dot(a)) - h.dot(n.cwiseAbs());
       if (plane_gap > 0 && plane_gap * plane_gap >= best_sq * n2) return;
     }
     Vec3 on_t, on_x;
-    const double d = triangleBoxDistance(a, b, c, h, on_t, on_x);
+    const double d = triangleBoxDistance(a, b, c, h, triangle, on_t, on_x);
     if (d < best_sq) best_sq = d, on_mesh = on_t, on_box = on_x, best_triangle = tri;
   }
 

@@ -15,11 +15,21 @@
 
 namespace cdist::ccd::detail {
 
+/// What the triangle–box tests below need of the triangle (a, b, c) besides its corners: its
+/// bounding box and its (unnormalised) normal (b − a) × (c − a). A caller that has already
+/// computed them to prune (BoxQuery) hands them over.
+struct TriangleExtent {
+  Vec3 lo, hi, normal;
+  static TriangleExtent of(const Vec3& a, const Vec3& b, const Vec3& c) {
+    return {a.cwiseMin(b).cwiseMin(c), a.cwiseMax(b).cwiseMax(c), (b - a).cross(c - a)};
+  }
+};
+
 /// Whether the triangle (a, b, c) and the solid box [−h, h] share a point (touching counts).
-inline bool triangleOverlapsBox(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& h) {
+inline bool triangleOverlapsBox(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& h, const TriangleExtent& t) {
   // The box's face normals: the triangle's extent along each axis against [−h_i, h_i].
   for (int i = 0; i < 3; ++i)
-    if (std::min({a[i], b[i], c[i]}) > h[i] || std::max({a[i], b[i], c[i]}) < -h[i]) return false;
+    if (t.lo[i] > h[i] || t.hi[i] < -h[i]) return false;
   // An axis n separates when the triangle's projections all lie beyond the box's radius h·|n|.
   auto separates = [&](const Vec3& n) {
     const double r = h.dot(n.cwiseAbs());
@@ -33,12 +43,15 @@ inline bool triangleOverlapsBox(const Vec3& a, const Vec3& b, const Vec3& c, con
       if (separates(Vec3::Unit(i).cross(edge))) return false;
   return true;
 }
+inline bool triangleOverlapsBox(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& h) {
+  return triangleOverlapsBox(a, b, c, h, TriangleExtent::of(a, b, c));
+}
 
 /// The squared distance of the triangle (a, b, c) to the solid box [−h, h], with a closest pair
 /// (on_triangle, on_box); 0 when they overlap (a common point is then returned as both).
-inline double triangleBoxDistance(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& h, Vec3& on_triangle,
-                                  Vec3& on_box) {
-  if (triangleOverlapsBox(a, b, c, h)) {
+inline double triangleBoxDistance(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& h,
+                                  const TriangleExtent& triangle, Vec3& on_triangle, Vec3& on_box) {
+  if (triangleOverlapsBox(a, b, c, h, triangle)) {
     // A common point: the triangle's point nearest the box centre clamped into the box is close
     // to one; an exact one is not needed (the distance is 0, the points serve as a witness).
     on_triangle = closestOnTriangle(Vec3::Zero(), a, b, c);
@@ -61,7 +74,7 @@ inline double triangleBoxDistance(const Vec3& a, const Vec3& b, const Vec3& c, c
   // measured; a corner's pairs with the triangle's edges and corners are among the edge pairs
   // and the clamps. (Where a component of n is 0, the corners tied with the one taken give
   // the same distance at an edge crossing or a clamp.)
-  const Vec3 n = (b - a).cross(c - a);
+  const Vec3& n = triangle.normal;
   const Vec3 extreme(n.x() >= 0 ? h.x() : -h.x(), n.y() >= 0 ? h.y() : -h.y(), n.z() >= 0 ? h.z() : -h.z());
   for (const Vec3& x : {extreme, Vec3(-extreme)}) {
     const Vec3 t = closestOnTriangle(x, a, b, c);
@@ -73,7 +86,7 @@ inline double triangleBoxDistance(const Vec3& a, const Vec3& b, const Vec3& c, c
   // G: an edge is skipped when the triangle lies behind either plane by more than rounding.
   // (A corner closest to the triangle keeps its three edges: no face at it has the triangle
   // behind it.)
-  const Vec3 lo = a.cwiseMin(b).cwiseMin(c), hi = a.cwiseMax(b).cwiseMax(c);
+  const Vec3 &lo = triangle.lo, &hi = triangle.hi;
   const double slack = 1e-12 * std::max({h.maxCoeff(), lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff()});
   auto behind = [&](int axis, bool positive_face) {
     return positive_face ? hi[axis] < h[axis] - slack : lo[axis] > -h[axis] + slack;
@@ -91,6 +104,10 @@ inline double triangleBoxDistance(const Vec3& a, const Vec3& b, const Vec3& c, c
       }
     }
   return best;
+}
+inline double triangleBoxDistance(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& h, Vec3& on_triangle,
+                                  Vec3& on_box) {
+  return triangleBoxDistance(a, b, c, h, TriangleExtent::of(a, b, c), on_triangle, on_box);
 }
 
 }  // namespace cdist::ccd::detail
