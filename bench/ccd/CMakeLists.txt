@@ -37,3 +37,8 @@ if(BULLET_FOUND)
 else()
   message(STATUS "Bullet not found: ccd_bullet_bench is not built (optional; Debian libbullet-dev)")
 endif()
+
+add_executable(ccd_moving_together_bench moving_together_bench.cpp)
+target_include_directories(ccd_moving_together_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(ccd_moving_together_bench PRIVATE CDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(ccd_moving_together_bench PRIVATE cdist::ccd cdist_ccd_truth cdist_warnings)

@@ -15,6 +15,7 @@
 #include "distance.hpp"
 #include "distance_recall.hpp"
 #include "hull_gap.hpp"
+#include "relative_bound.hpp"
 #include "slab_bound.hpp"
 #include "swept_core.hpp"
 #include "warm_start.hpp"
@@ -85,18 +86,16 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
   if (options.max_iterations < 1)
     throw Error(ErrorCode::InvalidArgument, "CCD max_iterations must be at least 1, got " +
                                                 std::to_string(options.max_iterations));
-  // Both bodies on the same world motion (the same centre, velocity and rotation vector, as
-  // a gripper and the part it carries): their relative placement, hence their distance, never
-  // changes, so the answer is that of the start placements (free, or contact at τ = 0) — the
-  // loop would otherwise creep along at steps of the distance's worth of both motions.
-  if (!motion_a.isStatic() && motion_a.center() == motion_b.center() && motion_a.velocity() == motion_b.velocity() &&
-      motion_a.angularVelocity() == motion_b.angularVelocity())
-    return query(Motion::stationary(motion_a.start()), Motion::stationary(motion_b.start()), options, warm);
   const auto start = std::chrono::steady_clock::now();
   const Impl& impl = *impl_;
   const double delta = options.tolerance;
   const MotionBound bound_a = motionBound(impl.a, motion_a);
   const MotionBound bound_b = motionBound(impl.b, motion_b);
+  // How fast the bodies move relative to each other (relative_bound.hpp): for two bodies on
+  // (nearly) the same motion, far less than their own bounds add up to.
+  const detail::RelativeMotionBound relative =
+      options.relative_motion ? detail::RelativeMotionBound(impl.a, motion_a, bound_a, impl.b, motion_b, bound_b)
+                              : detail::RelativeMotionBound();
   const Vec3& ca = impl.a.boundingCenter();
   const Vec3& cb = impl.b.boundingCenter();
   const double radii = impl.a.boundingRadius() + impl.b.boundingRadius();
@@ -135,6 +134,21 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
   CcdResult r;
   double best_distance = std::numeric_limits<double>::infinity();
   double t = 0.0;
+  // The longer of `step` and the relative-motion step that the certified distance bound
+  // `lower` at t allows (each keeps the bodies δ/2 apart on its own).
+  auto withRelative = [&](double step, double lower, double remaining) {
+    if (!relative.useful() || step >= remaining) return step;
+    const double longer = relative.step(t, lower - 0.5 * delta, remaining);
+    if (!(longer > step)) return step;
+    ++r.relative_steps;
+    return longer;
+  };
+  // Whether the relative-motion bound alone keeps the bodies δ/2 apart up to τ = 1.
+  auto relativeFinishes = [&](double lower, double remaining) {
+    if (!relative.useful() || relative.step(t, lower - 0.5 * delta, remaining) < remaining) return false;
+    ++r.relative_steps;
+    return true;
+  };
   Vec3 gjk_start = motion_a.start() * ca - motion_b.start() * cb;
   // Where the searches start: the previous turn's state, at the first turn the previous
   // query's (CcdWarmStart), its indices checked against these hulls.
@@ -175,6 +189,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
         if (serves(slab)) step = slabStep(*slab.slab_a, *slab.slab_b, slab.lower, remaining);
         if (serves(plain) && !(serves(slab) && slab.lower >= plain.lower) && step < remaining)
           step = std::max(step, maxStep(bound_a, bound_b, options.bound, plain.lower - 0.5 * delta, remaining));
+        step = withRelative(step, std::max(serves(plain) ? plain.lower : 0.0, serves(slab) ? slab.lower : 0.0), remaining);
         if (step >= remaining) {
           r.status = CcdStatus::Free;
           break;
@@ -196,7 +211,8 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
     const double ball_gap = centres - radii - margin;
     if (ball_gap - 0.5 * delta > 0 &&
         (bound_a(options.bound, remaining) + bound_b(options.bound, remaining) <= ball_gap - 0.5 * delta ||
-         (centres > 0 && slabFinishes((wa - wb) / centres, ball_gap, remaining)))) {
+         (centres > 0 && slabFinishes((wa - wb) / centres, ball_gap, remaining)) ||
+         relativeFinishes(ball_gap, remaining))) {
       if (ball_gap < best_distance) {
         best_distance = ball_gap;
         setWitness(r, wa, wb, wa, wb);
@@ -306,12 +322,13 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
         best_distance = hull_len - inflation;
         hullWitness();
       }
-      if (hull_step >= remaining) {
+      const double step = withRelative(hull_step, std::max(hull_lower, ball_gap), remaining);
+      if (step >= remaining) {
         r.status = CcdStatus::Free;
         break;
       }
       logTurn(std::max(hull_lower, ball_gap));
-      t += hull_step;
+      t += step;
       continue;
     }
     // Third level, for a non-convex mesh: its convex cover (convex_cover.hpp). It steps alone
@@ -331,7 +348,8 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
       }
       if (cover.steps) {
         const double lower = std::max({cover_lower, ball_gap, hull_lower});
-        const double step = std::max(hull_step, maxStep(bound_a, bound_b, options.bound, lower - 0.5 * delta, remaining));
+        const double step = withRelative(
+            std::max(hull_step, maxStep(bound_a, bound_b, options.bound, lower - 0.5 * delta, remaining)), lower, remaining);
         if (step >= remaining) {
           r.status = CcdStatus::Free;
           break;
@@ -361,7 +379,8 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
     have_witness = true;
     // Every point of the step keeps the bodies at least δ/2 apart.
     const double lower = std::max({s.lower, ball_gap, hull_lower, cover_lower});
-    const double step = std::max(hull_step, maxStep(bound_a, bound_b, options.bound, lower - 0.5 * delta, remaining));
+    const double step = withRelative(
+        std::max(hull_step, maxStep(bound_a, bound_b, options.bound, lower - 0.5 * delta, remaining)), lower, remaining);
     if (step >= remaining) {
       r.status = CcdStatus::Free;
       break;

@@ -24,6 +24,7 @@ struct CcdCliOptions {
   std::optional<long long> max_iterations;
   bool no_swept_sets = false;  // --no-swept-sets
   bool no_reuse = false;       // --no-reuse
+  bool no_relative = false;    // --no-relative-motion
 };
 
 int runCcd(const CcdCliOptions& cli) {
@@ -31,6 +32,7 @@ int runCcd(const CcdCliOptions& cli) {
   options.bound = ccd::parseBoundKind(cli.bound);  // fail before any work
   options.swept_sets = !cli.no_swept_sets;
   options.reuse_distances = !cli.no_reuse;
+  options.relative_motion = !cli.no_relative;
   if (cli.tolerance && !(std::isfinite(*cli.tolerance) && *cli.tolerance > 0))
     throw Error(ErrorCode::InvalidArgument, "--tolerance must be a positive number");
   if (cli.max_iterations && (*cli.max_iterations < 1 || *cli.max_iterations > 2147483647LL))
@@ -54,6 +56,7 @@ int runCcd(const CcdCliOptions& cli) {
   out["swept_checks"] = r.swept_checks;
   out["cover_calls"] = r.cover_calls;
   out["reused_steps"] = r.reused_steps;
+  out["relative_steps"] = r.relative_steps;
   std::cout << out.dump() << std::endl;
   if (!std::cout) throw Error(ErrorCode::UnreadableFile, "cannot write the result to stdout");
   return kExitOk;
@@ -79,6 +82,8 @@ const RegisterCommand kRegister{Command{[](CLI::App& top) {
   app->add_flag("--no-reuse", options->no_reuse,
                 "without reusing a distance measured a turn earlier (displacement bound); with --no-swept-sets this is "
                 "the plain loop, whose turns depend on the bound alone: for comparing bounds");
+  app->add_flag("--no-relative-motion", options->no_relative,
+                "without the bound of the bodies' motion relative to each other (the bodies' own bounds alone)");
   app->add_option("--max-iterations", options->max_iterations,
                   "budget of loop turns, evaluated and reused (overrides the scene's \"max_iterations\")");
   return Subcommand{app, [options] { return runCcd(*options); }};

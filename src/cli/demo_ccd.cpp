@@ -73,11 +73,13 @@ void ccdSection(const DemoContext& ctx) {
   options.max_iterations = 20000;
   options.swept_sets = false;  // the plain loop: its turns depend on the bound alone
   options.reuse_distances = false;
+  options.relative_motion = false;
   CcdOptions reuse = options;
   reuse.bound = BoundKind::Displacement;
   reuse.reuse_distances = true;
   CcdOptions library_default = reuse;
   library_default.swept_sets = true;
+  library_default.relative_motion = true;
   for (const Case& k : cases) {
     const Motion wall_at = Motion::stationary(Pose(Eigen::Translation3d(c + Vec3(0, k.gap * eta + 0.05 * size, 0))));
     for (double turns : {0.125, 0.5, 2.0, 10.0}) {

@@ -35,12 +35,14 @@ CcdOptions options(BoundKind bound, double tolerance = 1e-6, int iterations = 10
   return o;
 }
 
-// The plain conservative-advancement loop (no swept-set certificate, no distance reuse): its
-// turns depend on the bound alone, which is what the tests comparing the two bounds look at.
+// The plain conservative-advancement loop (no swept-set certificate, no distance reuse, no
+// relative-motion steps): its turns depend on the bound alone, which is what the tests
+// comparing the two bounds look at.
 CcdOptions plain(BoundKind bound) {
   CcdOptions o = options(bound);
   o.swept_sets = false;
   o.reuse_distances = false;
+  o.relative_motion = false;
   return o;
 }
 
@@ -409,19 +411,25 @@ TEST(Loop, PrimitivePairsFarFromTheOriginKeepTheirAnswers) {
 
 // Two bodies on the same motion (a gripper and its part) keep their distance: free in one
 // turn however close (above δ), contact at τ = 0 when within δ — whichever way the motion is
-// given. A motion that differs in the last digit of its angle is no longer the same one: the
-// plain loop then runs (and, this close, may stop unresolved, but never reports contact).
+// given, also about another centre on the same screw axis. A motion that differs in the last
+// digit of its angle is nearly the same one: the relative-motion bound settles it as fast; the
+// bodies' own bounds alone make the loop creep (this close, it may stop unresolved, but it
+// never reports a contact).
 TEST(Loop, BodiesOnTheSameMotionKeepTheirDistance) {
   const double delta = 1e-4;
   const CcdChecker checker(Body::box(Vec3(1, 1, 1)), Body::capsule(0.2, 1.0));
+  const Vec3 axis_point(0.3, 0.1, 0), axis(0.2, 0.3, 1);
   for (double gap : {10.0, 1.01 * delta, 0.5 * delta}) {
     const Pose qa = Pose::Identity(), qb = at(0.5 + 0.2 + gap, 0, 0);  // capsule along z beside the box
-    for (int kind = 0; kind < 2; ++kind) {
-      auto motion = [&](const Pose& start, double angle) {
-        return kind == 0 ? Motion::screw(start, Vec3(0.3, 0.1, 0), Vec3(0.2, 0.3, 1), angle, 0.7)
-                         : Motion::linearAngular(start, Vec3(0.3, 0.1, 0), Vec3(1, -2, 0.5), Vec3(0, 0, angle));
+    for (int kind = 0; kind < 3; ++kind) {
+      // kind 2: B's screw is given about another point of the same axis.
+      auto motion = [&](const Pose& start, double angle, bool is_b) {
+        if (kind == 1) return Motion::linearAngular(start, axis_point, Vec3(1, -2, 0.5), Vec3(0, 0, angle));
+        const Vec3 p = kind == 2 && is_b ? Vec3(axis_point + 2.5 * axis) : axis_point;
+        return Motion::screw(start, p, axis, angle, 0.7);
       };
-      const CcdResult r = checker.query(motion(qa, 20 * kPi), motion(qb, 20 * kPi), options(BoundKind::Displacement, delta));
+      const CcdOptions o = options(BoundKind::Displacement, delta);
+      const CcdResult r = checker.query(motion(qa, 20 * kPi, false), motion(qb, 20 * kPi, true), o);
       const std::string where = "gap " + std::to_string(gap) + " kind " + std::to_string(kind);
       if (gap > delta) {
         EXPECT_EQ(r.status, CcdStatus::Free) << where;
@@ -430,10 +438,18 @@ TEST(Loop, BodiesOnTheSameMotionKeepTheirDistance) {
         EXPECT_EQ(r.status, CcdStatus::InitialContact) << where;
         EXPECT_EQ(r.toc, 0.0) << where;
       }
-      if (gap > delta) {  // nearly the same motion: the plain loop, never a contact
-        const CcdResult near = checker.query(motion(qa, 20 * kPi), motion(qb, std::nextafter(20 * kPi, 100.0)),
-                                             options(BoundKind::Displacement, delta, 2000));
-        EXPECT_NE(near.status, CcdStatus::Contact) << where;
+      if (gap > delta) {
+        const Motion near_b = motion(qb, std::nextafter(20 * kPi, 100.0), true);
+        const CcdResult near = checker.query(motion(qa, 20 * kPi, false), near_b, o);
+        EXPECT_EQ(near.status, CcdStatus::Free) << where;
+        EXPECT_LE(near.iterations, 3) << where;
+        CcdOptions own = options(BoundKind::Displacement, delta, 2000);
+        own.relative_motion = false;
+        const CcdResult creeping = checker.query(motion(qa, 20 * kPi, false), near_b, own);
+        EXPECT_NE(creeping.status, CcdStatus::Contact) << where;
+        if (gap < 1) {
+          EXPECT_GT(creeping.iterations, 100) << where;
+        }
       }
     }
   }

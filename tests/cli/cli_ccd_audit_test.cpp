@@ -92,6 +92,28 @@ TEST_F(CcdAuditCli, ReusedDistancesSpareEvaluationsUnlessTurnedOff) {
   EXPECT_LT(2 * reused["iterations"].get<int>(), plain["iterations"].get<int>());
 }
 
+TEST_F(CcdAuditCli, APartCarriedWithItsGripperIsFreeInOneTurnUnlessTurnedOff) {
+  // A gripper (box) and the ball it holds 2e-4 below it, both carried by screw_to from one
+  // placement to another: a turn of 2 acos(0.6) ≈ 106° about x and a translation of 3 (the
+  // ball's end: R (0, 0, −0.2502) + (3, 0, 0)). The two screws are the same motion given
+  // about different points (to the rounding of the decimals); the distance never changes.
+  const char* scene = R"({"a": {"box": [0.3, 0.3, 0.3], "pose": [0,0,0,1,0,0,0],
+      "motion": {"type": "screw_to", "pose": [3,0,0,0.6,0.8,0,0]}},
+    "b": {"sphere": 0.1, "pose": [0,0,-0.2502,1,0,0,0],
+      "motion": {"type": "screw_to", "pose": [3,0.240192,0.070056,0.6,0.8,0,0]}}})";
+  CliRun r = ccd(scene);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto together = nlohmann::json::parse(r.out);
+  r = ccd(scene, {"--no-relative-motion"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto own = nlohmann::json::parse(r.out);
+  for (const auto& j : {together, own}) EXPECT_EQ(j["status"], "free");
+  EXPECT_EQ(together["iterations"], 1);
+  EXPECT_EQ(together["relative_steps"], 1);
+  EXPECT_EQ(own["relative_steps"], 0);
+  EXPECT_GT(own["iterations"].get<int>(), 100);
+}
+
 TEST_F(CcdAuditCli, MisspeltOrRepeatedKeysAreOneError) {
   const char* bodies = R"("b": {"sphere": 1, "pose": [5,0,0,1,0,0,0]})";
   for (const auto& [scene, needle] : std::vector<std::pair<std::string, std::string>>{

@@ -90,6 +90,16 @@ struct CcdOptions {
   /// (CcdResult::reused_steps). Used when a body turns by 1.5π or more over [0, 1]. The
   /// trajectory-length bound cannot recall: the length of the way back only grows.
   bool reuse_distances = true;
+  /// Also step by the bodies' motion relative to each other (both bounds): how fast B moves
+  /// as seen from A (or A from B), from the difference of their rotation vectors and the
+  /// velocity of one centre in the other's frame — a trajectory-length bound of the relative
+  /// motion. It is 0 for two bodies on the same motion (their distance cannot change) and
+  /// small for nearly the same motion (a part riding a carrier, a stack moved by an
+  /// integrator), where λ_A + λ_B would make the loop creep at steps of the gap's worth of
+  /// both motions. Each step is the longer of the two; for independent motions the relative
+  /// bound is seldom the smaller and is then not evaluated. false: the bodies' own bounds
+  /// alone (what the bound comparison of bench/ccd measures).
+  bool relative_motion = true;
 };
 
 /// The answer of a CCD query (the JSON of `cdist ccd`).
@@ -111,8 +121,11 @@ struct CcdResult {
   /// the other body): the distance of convex parts that together contain the mesh, a lower
   /// bound that spares the exact distance while the parts are well apart.
   int cover_calls = 0;
-  /// Swept-set certificates tried (CcdOptions::swept_sets): one GJK on 48 points each.
+  /// Swept-set certificates tried (CcdOptions::swept_sets): one GJK on 64 points each.
   int swept_checks = 0;
+  /// Steps (loop turns or reused steps) that the relative-motion bound made longer than the
+  /// bodies' own bounds allowed (CcdOptions::relative_motion).
+  int relative_steps = 0;
   /// Closest points of A and B (world): at toc for Contact and InitialContact; otherwise
   /// those of the smallest distance computed during the query (for a query settled by the
   /// bounding balls alone, the balls' centres).
