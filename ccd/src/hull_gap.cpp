@@ -328,6 +328,10 @@ HullGap hullGap(const SupportPoints& pa, const Pose& qa, const SupportPoints& pb
     }
     gap.hull_a = ca, gap.hull_b = cb;
     gap.upper = overlap ? 0.0 : std::min(gap.vertex_pair, (ca - cb).norm());
+    // When a pair of support vertices met on the way is closer than GJK's last iterate, that
+    // pair is the upper bound, and the closest points reported must be that pair: a contact
+    // decided on `upper` then has its witnesses within the tolerance.
+    if (!overlap && gap.vertex_pair < (ca - cb).norm()) gap.hull_a = gap.point_a, gap.hull_b = gap.point_b;
   } else {
     gap.hull_a = gap.point_a, gap.hull_b = gap.point_b;
     gap.upper = gap.vertex_pair;

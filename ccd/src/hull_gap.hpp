@@ -42,7 +42,9 @@ struct HullGap {
   double vertex_pair = 1e300;  ///< the smallest distance of a pair of support vertices met (an
                                ///< upper bound of the point sets' distance)
   Vec3 point_a = Vec3::Zero(), point_b = Vec3::Zero();  ///< that pair (world)
-  Vec3 hull_a = Vec3::Zero(), hull_b = Vec3::Zero();    ///< GJK's closest points of the hulls (world)
+  /// Closest points of the hulls (world) at distance `upper` (unless the hulls overlap):
+  /// GJK's, or the vertex pair when that is closer.
+  Vec3 hull_a = Vec3::Zero(), hull_b = Vec3::Zero();
 };
 
 /// GJK's last simplex (support-vertex index pairs), kept between calls: rebuilt at the new

@@ -359,6 +359,8 @@ CcdResult checkAgainstTruth(const CcdChecker& checker, const ConvexCase& a, cons
     // (0.017 for a true 5e-5 was seen).
     const double d = truth::separationAt(ts, r.toc, nullptr);
     EXPECT_LE(d, o.tolerance + 1e-9) << what;
+    // The witnesses are a pair of points of the bodies within the tolerance of each other.
+    EXPECT_LE((r.point_b - r.point_a).norm(), o.tolerance * (1 + 1e-9)) << what << ": witnesses";
   } else {
     EXPECT_FALSE(tr.collides) << what;
   }
@@ -549,6 +551,38 @@ TEST(ConvexLoop, SinglePointAndFlatHulls) {
 // Primitives with zero sizes — a point, a segment (as a capsule, a box and a cylinder), a
 // rectangle, a disc — moving onto a box and past a hull, and as the static body under a
 // falling hull, against the ground truth.
+// Contacts decided on the hulls report witnesses within the tolerance: GJK's closest points
+// when they are the closest pair it met, else the closer pair of support vertices that decided
+// the contact (a ball or capsule grazing a thin plate's corner: GJK's iterate was up to 3× the
+// tolerance away while a vertex pair was within it).
+TEST(ConvexLoop, ContactWitnessesAreWithinTheTolerance) {
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double delta = 1e-5;
+  int contacts = 0;
+  for (int k = 0; k < 600; ++k) {
+    const Body plate = Body::box(Vec3(1e-4, 0.02, 0.02));
+    const Body mover = k % 2 ? Body::sphere(0.02) : Body::capsule(0.01, 0.03);
+    const CcdChecker checker(mover, plate);
+    Pose qb = testing::randomPose(rng);
+    qb.translation() = Vec3::Zero();
+    // Aimed at a point near a corner or edge of the plate, from 0.1 away.
+    const Vec3 target = qb * Vec3(5e-5 * u(rng), 0.01 * (1 + 0.3 * u(rng)) * (u(rng) > 0 ? 1 : -1),
+                                  0.01 * (1 + 0.3 * u(rng)) * (u(rng) > 0 ? 1 : -1));
+    const Vec3 from = target + 0.1 * randomVec(rng).normalized();
+    Pose qa = testing::randomPose(rng);
+    qa.translation() = from;
+    const Motion ma = Motion::linearAngular(qa, from, 1.2 * (target - from), Vec3(u(rng), u(rng), u(rng)));
+    CcdOptions o;
+    o.tolerance = delta;
+    const CcdResult r = checker.query(ma, Motion::stationary(qb), o);
+    if (r.status != CcdStatus::Contact) continue;
+    ++contacts;
+    EXPECT_LE((r.point_b - r.point_a).norm(), delta * (1 + 1e-9)) << "case " << k;
+  }
+  EXPECT_GT(contacts, 200);
+}
+
 TEST(ConvexLoop, ZeroSizedPrimitivesAgreeWithTheGroundTruth) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
