@@ -33,6 +33,18 @@ struct Mesh {
 ///         the message names the file.
 Mesh loadMesh(const std::string& path);
 
+/// How loadMesh places the meshes of a scene file.
+struct MeshLoadOptions {
+  /// true: apply the scene's root node transform too (the file's own coordinates). false:
+  /// ignore it, as ROS does for URDF meshes (geometric_shapes, hence RViz and MoveIt) —
+  /// COLLADA exporters often put a unit or axis change there. PLY, OFF, STL and OBJ files
+  /// have no such transform.
+  bool root_transform = true;
+};
+
+/// loadMesh with options.
+Mesh loadMesh(const std::string& path, const MeshLoadOptions& options);
+
 /// Checks that a mesh has at least one vertex, that every coordinate is finite and every
 /// triangle index is in range. @param[in] what names the mesh in the error message.
 /// @throws Error EmptyModel, NonFiniteValue or InvalidArgument.

@@ -38,8 +38,9 @@
 namespace cdist {
 namespace {
 
-void appendNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, Mesh& out) {
-  const aiMatrix4x4 transform = parent * node.mTransformation;
+void appendNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, bool root_transform, Mesh& out) {
+  const bool skip = !root_transform && &node == scene.mRootNode;
+  const aiMatrix4x4 transform = skip ? parent : parent * node.mTransformation;
   for (unsigned k = 0; k < node.mNumMeshes; ++k) {
     const aiMesh& mesh = *scene.mMeshes[node.mMeshes[k]];
     const auto base = static_cast<std::uint32_t>(out.vertices.size());
@@ -54,7 +55,7 @@ void appendNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& par
         out.triangles.push_back({base + face.mIndices[0], base + face.mIndices[j - 1], base + face.mIndices[j]});
     }
   }
-  for (unsigned c = 0; c < node.mNumChildren; ++c) appendNode(scene, *node.mChildren[c], transform, out);
+  for (unsigned c = 0; c < node.mNumChildren; ++c) appendNode(scene, *node.mChildren[c], transform, root_transform, out);
 }
 
 std::string lowerExtension(const std::string& path) {
@@ -108,7 +109,7 @@ void requireText(const std::string& path, std::string_view head) {
   }
 }
 
-Mesh loadWithAssimp(const std::string& path) {
+Mesh loadWithAssimp(const std::string& path, bool root_transform) {
   Assimp::Importer importer;
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   // No post-processing: it would drop point sets and merge or reorder vertices.
@@ -122,7 +123,7 @@ Mesh loadWithAssimp(const std::string& path) {
   if (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)
     throw Error(ErrorCode::UnreadableFile, path + ": cannot read the model: the scene is incomplete");
   Mesh mesh;
-  appendNode(*scene, *scene->mRootNode, aiMatrix4x4(), mesh);
+  appendNode(*scene, *scene->mRootNode, aiMatrix4x4(), root_transform, mesh);
   return mesh;
 }
 
@@ -142,7 +143,9 @@ void validateMesh(const Mesh& mesh, const std::string& what) {
                                                     std::to_string(index) + " of " + std::to_string(n));
 }
 
-Mesh loadMesh(const std::string& path) {
+Mesh loadMesh(const std::string& path) { return loadMesh(path, MeshLoadOptions{}); }
+
+Mesh loadMesh(const std::string& path, const MeshLoadOptions& options) {
   const std::string ext = lowerExtension(path);
   Reader reader = Reader::Assimp;
   std::string data;
@@ -166,7 +169,7 @@ Mesh loadMesh(const std::string& path) {
     mesh = detail::readOff(path, std::move(data));
   } else {
     if (ext == ".obj") requireText(path, data);
-    mesh = loadWithAssimp(path);
+    mesh = loadWithAssimp(path, options.root_transform);
   }
   try {
     validateMesh(mesh, path);

@@ -13,4 +13,4 @@ target_include_directories(cdist_robot PUBLIC
 # CDIST_HAS_ROBOT lets the CLI's cmd_robot.cpp compile only when it is linked with this target.
 target_compile_definitions(cdist_robot INTERFACE CDIST_HAS_ROBOT=1)
 target_link_libraries(cdist_robot PUBLIC cdist::core
-  PRIVATE urdfdom::urdfdom_model assimp::assimp $<BUILD_INTERFACE:cdist_warnings>)
+  PRIVATE urdfdom::urdfdom_model $<BUILD_INTERFACE:cdist_warnings>)

@@ -1,14 +1,9 @@
 // Point sets of URDF collision elements: box corners, circumscribing polytopes of cylinders
-// and spheres, and mesh vertices read with assimp.
+// and spheres, and mesh vertices read with cdist::loadMesh.
 #include "link_geometry.hpp"
 
 #include <cdist/error.hpp>
 #include <cdist/mesh.hpp>
-#include <cdist/text_file.hpp>
-
-#include <assimp/Importer.hpp>
-#include <assimp/config.h>
-#include <assimp/scene.h>
 
 #include <array>
 #include <cmath>
@@ -101,43 +96,17 @@ ElementPoints spherePoints(double radius) {
 
 double sphereModelExcess() { return 1.0 / unitGeodesic().inradius; }
 
-namespace {
-
-// Appends the meshes of `node` and its descendants; the node's own transform is applied
-// unless it is the scene root (ROS geometric_shapes resets the root's transform).
-void appendNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, const Vec3& scale,
-                ElementPoints& out) {
-  const aiMatrix4x4 transform = &node == scene.mRootNode ? parent : parent * node.mTransformation;
-  for (unsigned k = 0; k < node.mNumMeshes; ++k) {
-    const aiMesh& mesh = *scene.mMeshes[node.mMeshes[k]];
-    const auto first = static_cast<std::uint32_t>(out.points.size());
-    for (unsigned i = 0; i < mesh.mNumVertices; ++i) {
-      const aiVector3D p = transform * mesh.mVertices[i];
-      out.points.emplace_back(scale.x() * p.x, scale.y() * p.y, scale.z() * p.z);
-    }
-    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
-      const aiFace& face = mesh.mFaces[f];
-      if (face.mNumIndices < 3) continue;
-      out.triangles += face.mNumIndices - 2;
-      for (unsigned i = 2; i < face.mNumIndices; ++i)  // a polygon as a fan of triangles
-        out.faces.push_back({first + face.mIndices[0], first + face.mIndices[i - 1], first + face.mIndices[i]});
-    }
-  }
-  for (unsigned c = 0; c < node.mNumChildren; ++c) appendNode(scene, *node.mChildren[c], transform, scale, out);
-}
-
-}  // namespace
-
 ElementPoints loadMeshPoints(const std::string& path, const Vec3& scale) {
-  openInputFile(path, "mesh file", false);  // the clear error first; assimp opens it by name (a regular file)
-  Assimp::Importer importer;
-  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  const aiScene* scene = importer.ReadFile(path, 0);
-  if (scene == nullptr || scene->mRootNode == nullptr)
-    throw Error(ErrorCode::UnreadableFile, path + ": cannot read the mesh: " + importer.GetErrorString());
+  // cdist's own reader (PLY and OFF in double precision, strict about truncation; other
+  // formats through assimp), without the scene root's transform, as ROS reads URDF meshes.
+  MeshLoadOptions options;
+  options.root_transform = false;
+  const Mesh mesh = loadMesh(path, options);
   ElementPoints out;
-  appendNode(*scene, *scene->mRootNode, aiMatrix4x4(), scale, out);
-  validateMesh(Mesh{out.points, {}}, path);
+  out.points.reserve(mesh.vertices.size());
+  for (const Vec3& p : mesh.vertices) out.points.push_back(p.cwiseProduct(scale));
+  out.triangles = mesh.triangles.size();
+  out.faces = mesh.triangles;
   return out;
 }
 

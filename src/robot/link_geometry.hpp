@@ -30,8 +30,9 @@ double sphereModelExcess();
 /// Number of sides of the cylinder model's polygon.
 constexpr int kCylinderSides = 32;
 
-/// Reads a mesh file with assimp, every mesh of the scene placed by its nodes below the
-/// root; the root node's transform and COLLADA's up-axis rotation are ignored (as ROS does).
+/// Reads a mesh file with cdist::loadMesh (PLY and OFF in double precision), every mesh of
+/// the scene placed by its nodes below the root; the root node's transform and COLLADA's
+/// up-axis rotation are ignored (as ROS does). Scales each coordinate.
 /// @throws Error FileNotFound, UnreadableFile, EmptyModel, NonFiniteValue (naming the file).
 ElementPoints loadMeshPoints(const std::string& path, const Vec3& scale);
 

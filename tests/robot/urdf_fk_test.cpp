@@ -168,6 +168,36 @@ TEST(UrdfFk, MeshPathsPackagesAndScale) {
   EXPECT_THROW(loadUrdf(urdf, options), Error);
 }
 
+// Link meshes are read like cdist::loadMesh reads models: PLY and OFF in double precision
+// (assimp, which they went through before, rounds to float: 1000.00003 became 1000, and a
+// link touching an obstacle at 1e-5 was proved free), and a truncated PLY is refused.
+TEST(UrdfFk, LinkMeshesAreReadInDoublePrecision) {
+  TempDir dir;
+  const char* head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
+                     "property double z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  dir.write("m/tri.ply", std::string(head) + "1000.00003 0 0\n1000.00003 1 0\n1000.00003 0 1\n3 0 1 2\n");
+  dir.write("m/cut.ply", std::string(head) + "1000.00003 0 0\n1000.00003 1 0\n");
+  const std::string urdf = dir.write("r.urdf", R"(<robot name="r">
+    <link name="a"><collision><geometry><mesh filename="m/tri.ply" scale="1 2 3"/></geometry></collision></link>
+  </robot>)");
+  const RobotModel m = loadUrdf(urdf);
+  const auto& a = m.links()[m.linkIndex("a")];
+  ASSERT_EQ(a.points.size(), 3u);
+  EXPECT_EQ(a.points[0].x(), 1000.00003);
+  EXPECT_EQ(a.points[2], Vec3(1000.00003, 0, 3));
+  EXPECT_EQ(a.triangles, 1u);
+  const std::string cut = dir.write("cut.urdf", R"(<robot name="r">
+    <link name="a"><collision><geometry><mesh filename="m/cut.ply"/></geometry></collision></link>
+  </robot>)");
+  try {
+    loadUrdf(cut);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::UnreadableFile);
+    EXPECT_NE(std::string(e.what()).find("cut.ply"), std::string::npos) << e.what();
+  }
+}
+
 namespace {
 struct RealModel {
   const char* urdf;
