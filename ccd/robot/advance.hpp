@@ -168,6 +168,8 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
         exact = false;
         lower = std::max(lower, slab_lower);
         ++count.slab_checks;
+        // The closest pair computed so far may be this turn's hulls (a free answer reports it).
+        if (hull.upper - inflation < closest.distance) closest = hullWitness();
       }
     }
     // The convex covers (convex_cover.hpp) of a non-convex mesh, under the slab's rule: a

@@ -74,6 +74,25 @@ TEST_F(CcdRobotCli, FreeMeshEnvironmentTrajectoryBoundAndOutputFile) {
   EXPECT_EQ(nlohmann::json::parse(mesh.out)["status"], "initial_contact");
 }
 
+// A free answer settled by hull slabs alone (an open triangle turning beside a small box,
+// 5e-3 away) reports the closest pair it computed: points 5e-3 apart, not zeros.
+TEST_F(CcdRobotCli, FreeAnswerSettledBySlabsReportsItsClosestPoints) {
+  writeFile(dir / "tri.obj", "v 0 0 0\nv 0 0.1 0\nv 0 0 0.1\nf 1 2 3\n");
+  writeFile(dir / "plate.urdf", R"(<robot name="r"><link name="base"/>
+    <link name="plate"><collision><geometry><mesh filename="tri.obj"/></geometry></collision></link>
+    <joint name="j" type="continuous"><parent link="base"/><child link="plate"/><axis xyz="1 0 0"/></joint></robot>)");
+  writeFile(dir / "box.json", R"({"obstacles": [{"box": [0.01, 0.01, 0.01], "pose": [0.01, 0.02, 0.02, 1, 0, 0, 0]}]})");
+  const CliRun r = run({"ccd-robot", "--urdf", "plate.urdf", "--env", "box.json", "--from", "0", "--to", "0.5"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "free");
+  EXPECT_EQ(j["distance_calls"], 0);
+  const Vec3 a(j["point_a"][0], j["point_a"][1], j["point_a"][2]), b(j["point_b"][0], j["point_b"][1], j["point_b"][2]);
+  EXPECT_NEAR((b - a).norm(), 5e-3, 1e-6);
+  EXPECT_NEAR(a.x(), 0.0, 1e-12);  // on the triangle's plane
+  EXPECT_NEAR(b.x(), 5e-3, 1e-12);  // on the box's face
+}
+
 TEST_F(CcdRobotCli, SelfCollision) {
   // Folding the elbow drives the forearm into the base (non-adjacent); the far sphere only.
   writeFile(dir / "far.json", R"({"obstacles": [{"sphere": 0.1, "pose": [-2, -2, 0, 1, 0, 0, 0]}]})");
