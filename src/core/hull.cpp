@@ -60,19 +60,23 @@ void addVertex(ConvexHull& hull, const std::vector<Vec3>& input, std::size_t ind
 
 // Convex polygon of coplanar points (Andrew's monotone chain in plane coordinates).
 void planarHull(const std::vector<Vec3>& centred, const std::vector<Vec3>& input, const Vec3& u, const Vec3& v,
-                double extent, ConvexHull& hull) {
+                ConvexHull& hull) {
   const std::size_t n = centred.size();
   std::vector<std::pair<double, double>> uv(n);
   for (std::size_t i = 0; i < n; ++i) uv[i] = {centred[i].dot(u), centred[i].dot(v)};
   std::vector<std::uint32_t> order(n);
   std::iota(order.begin(), order.end(), 0u);
   std::sort(order.begin(), order.end(), [&](auto a, auto b) { return uv[a] < uv[b]; });
-  // Is b not strictly left of the line o → a? Points within kFlatness × extent of the line
-  // count as on it (rounding would otherwise make every point of a straight edge a corner).
+  // Is b not strictly left of the line o → a? A cross product within its own rounding error
+  // counts as 0 (rounding would otherwise make every point of a straight edge a corner). The
+  // tolerance is that of one evaluation only: a geometric one (points within a distance of
+  // the line) let a chain of pops drift, each point dropped against the previous survivor,
+  // and an arc of 2000 points lost all but 3 (a DISP error 70× the contract's).
   auto notLeft = [&](std::uint32_t o, std::uint32_t a, std::uint32_t b) {
     const double ax = uv[a].first - uv[o].first, ay = uv[a].second - uv[o].second;
-    const double cross = ax * (uv[b].second - uv[o].second) - ay * (uv[b].first - uv[o].first);
-    return cross <= kFlatness * extent * std::sqrt(ax * ax + ay * ay);
+    const double bx = uv[b].first - uv[o].first, by = uv[b].second - uv[o].second;
+    const double cross = ax * by - ay * bx;
+    return cross <= 8 * 0x1p-53 * (std::abs(ax * by) + std::abs(ay * bx));
   };
   std::vector<std::uint32_t> chain(2 * n);
   std::size_t k = 0;
@@ -96,9 +100,13 @@ void planarHull(const std::vector<Vec3>& centred, const std::vector<Vec3>& input
 }
 
 // Solid hull by Qhull of the points centred[ids[k]]; hull vertices refer to input[ids[k]].
-// Returns false (with the hull untouched) if Qhull fails.
+// `centred` may be the centred points under an invertible linear map M with det M > 0 (a
+// thin model stretched across, see computeConvexHull): hull vertices, facets and their
+// orientation are those of the input, since such maps keep convex combinations and
+// orientation, and a facet's normal in input coordinates is Mᵀ n' (n' Qhull's). `to_input_normal`
+// is Mᵀ. Returns false (with the hull untouched) if Qhull fails.
 bool solidHull(const std::vector<Vec3>& centred_all, const std::vector<std::uint32_t>& ids,
-               const std::vector<Vec3>& input, ConvexHull& hull) {
+               const std::vector<Vec3>& input, ConvexHull& hull, const Mat3& to_input_normal = Mat3::Identity()) {
   std::vector<Vec3> centred(ids.size());
   for (std::size_t k = 0; k < ids.size(); ++k) centred[k] = centred_all[ids[k]];
   std::vector<coordT> coords(3 * centred.size());
@@ -125,18 +133,22 @@ bool solidHull(const std::vector<Vec3>& centred_all, const std::vector<std::uint
     edges.reserve(3 * static_cast<std::size_t>(qh->num_facets));
     FORALLfacets {
       std::array<std::uint32_t, 3> tri{};
+      std::array<int, 3> point{};  // Qhull's point ids, for the orientation in its coordinates
       int k = 0;
       FOREACHvertex_(facet->vertices) {
-        if (k < 3) tri[k] = static_cast<std::uint32_t>(hull_index[qh_pointid(qh, vertex->point)]);
+        if (k < 3) {
+          point[k] = qh_pointid(qh, vertex->point);
+          tri[k] = static_cast<std::uint32_t>(hull_index[point[k]]);
+        }
         ++k;
       }
       if (k != 3) continue;
       const Vec3 normal(facet->normal[0], facet->normal[1], facet->normal[2]);
-      const Vec3 e1 = hull.vertices[tri[1]] - hull.vertices[tri[0]];
-      const Vec3 e2 = hull.vertices[tri[2]] - hull.vertices[tri[0]];
+      const Vec3 e1 = centred[point[1]] - centred[point[0]];
+      const Vec3 e2 = centred[point[2]] - centred[point[0]];
       if (e1.cross(e2).dot(normal) < 0) std::swap(tri[1], tri[2]);
       hull.facets.push_back(tri);
-      hull.facet_normals.push_back(normal.normalized());
+      hull.facet_normals.push_back((to_input_normal * normal).normalized());
       for (int a = 0; a < 3; ++a) {
         const auto i = tri[a], j = tri[(a + 1) % 3];
         edges.push_back({std::min(i, j), std::max(i, j)});
@@ -257,11 +269,33 @@ ConvexHull computeConvexHull(const std::vector<Vec3>& points) {
   for (const auto& p : c) d3 = std::max(d3, std::abs(normal.dot(p - c[i0])));
   if (d3 <= kFlatness * length) {
     hull.dimension = 2;
-    planarHull(c, points, axis, normal.cross(axis), length, hull);
+    planarHull(c, points, axis, normal.cross(axis), hull);
     return hull;
   }
   hull.dimension = 3;
-  if (!solidHull(c, cullInterior(c, length), points, hull)) {
+  // A thin model (a slab or a needle, thinner than kThin of its length across some direction)
+  // is stretched across before Qhull sees it: in its own frame (axis, second, normal) the thin
+  // extents are scaled up to about the length. Convex-hull vertices and facets do not change
+  // under such a map, but Qhull's precision does: on a slab 1e-13…4e-13 of its size thick it
+  // returned hulls that missed rim vertices by up to 1e-3 of the size, with no error.
+  constexpr double kThin = 1e-6;
+  const Vec3 second = normal.cross(axis);  // (axis, second, normal) is right-handed
+  double d_second = 0;
+  for (const auto& p : c) d_second = std::max(d_second, std::abs(second.dot(p - c[i0])));
+  bool built = false;
+  if (d3 < kThin * length || d_second < kThin * length) {
+    Mat3 frame;  // rows: the frame's axes, each scaled so that its extent is about `length`
+    frame.row(0) = axis.transpose();
+    frame.row(1) = second.transpose() * (d_second < kThin * length ? length / d_second : 1.0);
+    frame.row(2) = normal.transpose() * (d3 < kThin * length ? length / d3 : 1.0);
+    // Relative to a point of the model, so that no offset is stretched with it.
+    std::vector<Vec3> stretched(c.size());
+    for (std::size_t i = 0; i < c.size(); ++i) stretched[i] = frame * (c[i] - c[i0]);
+    built = solidHull(stretched, cullInterior(stretched, length), points, hull, frame.transpose());
+  } else {
+    built = solidHull(c, cullInterior(c, length), points, hull);
+  }
+  if (!built) {
     // Qhull refused (precision trouble on a nearly degenerate input): keep every distinct
     // point. DISP stays exact (a superset of the hull), walking falls back to a scan.
     hull = ConvexHull{};

@@ -159,7 +159,20 @@ TEST(Hull, CoplanarPointsGiveAConvexPolygon) {
   for (int i = 0; i < 300; ++i) p.push_back(origin + r(rng) * u + r(rng) * v);
   const ConvexHull hull = computeConvexHull(p);
   EXPECT_EQ(hull.dimension, 2);
-  EXPECT_EQ(hull.vertices.size(), 4u);  // the square's corners; edge points are not vertices
+  // The square's corners, and perhaps some of its edge points: they are collinear only to the
+  // rounding of the tilted coordinates, and a point that rounding puts outside the edge is kept
+  // (a superset of the hull leaves every DISP exact; dropping points on a distance tolerance
+  // is what let a slowly bending boundary lose its corners, see SlowlyBendingPolygon below).
+  EXPECT_GE(hull.vertices.size(), 4u);
+  EXPECT_LE(hull.vertices.size(), 40u);
+  for (int corner : {0, 10, 110, 120}) {
+    const bool found = std::find(hull.source_index.begin(), hull.source_index.end(), corner) != hull.source_index.end();
+    EXPECT_TRUE(found) << "corner " << corner;
+  }
+  for (const Vec3& x : hull.vertices) {  // on the square's boundary
+    const double a = (x - origin).dot(u), b = (x - origin).dot(v);
+    EXPECT_LE(std::min({std::abs(a), std::abs(a - 2), std::abs(b), std::abs(b - 2)}), 1e-12);
+  }
   expectValidHull(p, hull);
   for (std::uint32_t i = 0; i < hull.vertices.size(); ++i)
     EXPECT_EQ(hull.neighbor_offsets[i + 1] - hull.neighbor_offsets[i], 2u);
@@ -246,6 +259,80 @@ TEST(Hull, NearlyFlatInput) {
     expectValidHull(p, hull);
     expectTheorem1(p, hull, 300, 13);
   }
+}
+
+// The largest gap, over many directions d, between max d·p over the points and over the hull
+// vertices, relative to the model's size: 0 when no vertex was lost.
+double supportGap(const std::vector<Vec3>& points, const ConvexHull& hull, std::mt19937_64& rng,
+                  const std::vector<Vec3>& extra_directions = {}) {
+  std::normal_distribution<double> n;
+  std::vector<Vec3> dirs = extra_directions;
+  for (int k = 0; k < 200; ++k) dirs.push_back(Vec3(n(rng), n(rng), n(rng)).normalized());
+  double worst = 0;
+  for (const Vec3& d : dirs) {
+    double all = -1e300, on_hull = -1e300;
+    for (const Vec3& p : points) all = std::max(all, d.dot(p));
+    for (const Vec3& v : hull.vertices) on_hull = std::max(on_hull, d.dot(v));
+    worst = std::max(worst, all - on_hull);
+  }
+  return worst / modelSize(points);
+}
+
+// Slabs barely thicker than the flatness threshold: Qhull returned hulls of these that missed
+// rim vertices by up to 1e-3 of the size (exit code 0); they are now stretched across first.
+// A circle of 3000 points jittered off its plane, turned; and an exactly planar ring moved
+// 3000 away, which the translation's rounding alone makes 3-d.
+TEST(Hull, ThinSlabsKeepEveryRimVertex) {
+  std::mt19937_64 rng(40);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  for (double thickness : {1.05e-13, 1.5e-13, 2e-13, 3e-13, 1e-12, 1e-9, 1e-7}) {
+    for (int seed = 0; seed < 3; ++seed) {
+      const Mat3 turn = randomPose(rng, 0.0).linear();
+      std::vector<Vec3> p, in_plane;
+      for (int k = 0; k < 3000; ++k) {
+        const double a = 2 * M_PI * k / 3000;
+        p.push_back(turn * Vec3(std::cos(a), std::sin(a), thickness * u(rng)));
+      }
+      for (int k = 0; k < 64; ++k) in_plane.push_back(turn * Vec3(std::cos(0.1 * k), std::sin(0.1 * k), 0));
+      const ConvexHull hull = computeConvexHull(p);
+      SCOPED_TRACE("thickness " + std::to_string(thickness) + " seed " + std::to_string(seed));
+      EXPECT_LE(supportGap(p, hull, rng, in_plane), 1e-13) << hull.vertices.size() << " vertices";
+      expectValidHull(p, hull);
+      expectTheorem1(p, hull, 50, 41);
+    }
+  }
+  for (int seed = 0; seed < 6; ++seed) {
+    const Vec3 offset = randomPose(rng, 0.0).linear() * Vec3(3000, 0, 0);
+    const Mat3 turn = randomPose(rng, 0.0).linear();
+    std::vector<Vec3> p;
+    for (int k = 0; k < 3000; ++k) p.push_back(offset + turn * Vec3(std::cos(2 * M_PI * k / 3000), std::sin(2 * M_PI * k / 3000), 0));
+    const ConvexHull hull = computeConvexHull(p);
+    SCOPED_TRACE("ring 3000 away, seed " + std::to_string(seed));
+    EXPECT_LE(supportGap(p, hull, rng), 1e-13);
+    expectTheorem1(p, hull, 50, 42);
+  }
+}
+
+// A polygon whose boundary bends very slowly: 2000 points on an arc of 1.6e-10 rad, every one
+// a corner, with the arc's centre and one more point. The planar hull's collinearity test used
+// a distance tolerance that let a chain of pops drift: it kept 3 of the 2002 corners (a DISP
+// error of 1.6e-10 of the size, 160× the contract's).
+TEST(Hull, SlowlyBendingPolygonKeepsItsCorners) {
+  std::vector<Vec3> p{Vec3(0, 0, 0)};
+  const double phi0 = 6.1145878974796739;
+  for (int k = 0; k < 2000; ++k) p.push_back(Vec3(std::cos(phi0 + k * 0.8e-13), std::sin(phi0 + k * 0.8e-13), 0));
+  p.push_back(Vec3(2.2325472138656268, 0.38885722562146868, 0));
+  const ConvexHull hull = computeConvexHull(p);
+  EXPECT_EQ(hull.dimension, 2);
+  expectValidHull(p, hull);
+  std::mt19937_64 rng(43);
+  // The directions across the arc, where a lost corner shows.
+  std::vector<Vec3> across;
+  for (int k = 0; k < 64; ++k) {
+    const double a = phi0 + 1.6e-10 * k / 63.0;
+    across.push_back(Vec3(std::cos(a), std::sin(a), 0));
+  }
+  EXPECT_LE(supportGap(p, hull, rng, across), 1e-13) << hull.vertices.size() << " vertices";
 }
 
 TEST(Hull, NearlyCollinearInput) {
