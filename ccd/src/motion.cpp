@@ -55,8 +55,8 @@ Motion Motion::screw(const Pose& start, const Vec3& axis_point, const Vec3& axis
   requireFinite(axis_direction, "axis direction");
   if (!std::isfinite(angle)) throw Error(ErrorCode::NonFiniteValue, "motion angle is not finite");
   if (!std::isfinite(translation)) throw Error(ErrorCode::NonFiniteValue, "motion translation is not finite");
-  const double n = axis_direction.norm();
-  if (!(n > 1e-300)) throw Error(ErrorCode::InvalidArgument, "the screw axis direction is zero");
+  const double n = axis_direction.stableNorm();  // no overflow or underflow for any finite length
+  if (!(n > 0)) throw Error(ErrorCode::InvalidArgument, "the screw axis direction is zero");
   const Vec3 u = axis_direction / n;
   Motion m;
   m.kind_ = MotionKind::Screw;

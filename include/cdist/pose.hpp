@@ -16,7 +16,8 @@ using Pose = Eigen::Isometry3d;
 /// Builds a pose from a translation and a quaternion (scalar first: w, x, y, z). The
 /// quaternion need not be of unit length; it is normalised.
 /// @throws Error (NonFiniteValue) if any number is NaN or infinite,
-///         Error (InvalidArgument) if the quaternion is zero (or too small to normalise).
+///         Error (InvalidArgument) if the quaternion is zero (any other finite length is
+///         normalised, 1e-300 and 1e300 included).
 Pose makePose(const Vec3& translation, double qw, double qx, double qy, double qz);
 
 /// Builds a pose from seven numbers `x y z qw qx qy qz` (the file format of FORMATS.md).

@@ -11,9 +11,10 @@ Pose makePose(const Vec3& translation, double qw, double qx, double qy, double q
   if (!std::isfinite(qw) || !std::isfinite(qx) || !std::isfinite(qy) || !std::isfinite(qz))
     throw Error(ErrorCode::NonFiniteValue, "pose quaternion is not finite");
   Eigen::Quaterniond q(qw, qx, qy, qz);
-  const double norm = q.norm();
-  // Below this the direction of the quaternion is noise (and squaring it would underflow).
-  if (!(norm > 1e-150)) throw Error(ErrorCode::InvalidArgument, "pose quaternion is zero");
+  // stableNorm: the plain norm squares the components, so 1e160 overflowed (the quaternion
+  // became the identity) and 1e-160 underflowed; any finite non-zero length is a rotation.
+  const double norm = q.coeffs().stableNorm();
+  if (!(norm > 0)) throw Error(ErrorCode::InvalidArgument, "pose quaternion is zero");
   q.coeffs() /= norm;
   Pose pose = Pose::Identity();
   pose.linear() = q.toRotationMatrix();

@@ -211,7 +211,7 @@ void RigidModel::dispBatch(const Pose& q0, const Pose* q1, std::size_t count, Di
 }
 
 double RigidModel::maxDistanceToLine(const Vec3& point, const Vec3& direction, std::uint32_t* vertex) const {
-  const double n = direction.norm();
+  const double n = direction.stableNorm();  // any finite length: 1e200 and 1e-200 too
   const Vec3 a = point - impl_->centre;
   const Candidate c = n > 0 ? impl_->tree.farthestFromLine(a, direction / n) : impl_->tree.farthestFromPoint(a);
   if (vertex) *vertex = impl_->hull.source_index[c.index];

@@ -204,7 +204,7 @@ void RobotModel::checkJointVector(const double* q, std::size_t size) const {
         throw Error(ErrorCode::NonFiniteValue, what_ + ": the value of joint '" + joint.name + "' is NaN or infinite");
     if (joint.type == JointType::Floating) {
       const double* v = q + joint.value_index;
-      if (!(std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]) > 1e-150))
+      if (!(Eigen::Vector4d(v[3], v[4], v[5], v[6]).stableNorm() > 0))
         throw Error(ErrorCode::InvalidArgument, what_ + ": the quaternion of floating joint '" + joint.name + "' is zero");
     }
   }
@@ -233,7 +233,9 @@ Pose RobotModel::jointMotion(int index, const double* q) const {
   if (joint.type == JointType::Fixed) return motion;
   if (joint.type == JointType::Floating) {
     const double* v = q + joint.value_index;
-    motion.linear() = Eigen::Quaterniond(v[3], v[4], v[5], v[6]).normalized().toRotationMatrix();
+    Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
+    q.coeffs() /= q.coeffs().stableNorm();  // any finite non-zero length (normalized() squares)
+    motion.linear() = q.toRotationMatrix();
     motion.translation() = Vec3(v[0], v[1], v[2]);
     return motion;
   }

@@ -229,6 +229,22 @@ TEST(DispMethods, MaxDistanceToNearAndFarLinesEqualsBruteForce) {
   }
 }
 
+// Directions and quaternions of any finite length: their plain norms squared the components,
+// so a quaternion of length 1e160 became the identity (a DISP of 2 came out 0) and a line
+// direction of 1e200 or 1e-200 measured the distance to the point instead.
+TEST(DispMethods, DirectionsAndQuaternionsOfAnyLengthAreNormalised) {
+  const std::vector<Vec3> pts = {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 2, 0), Vec3(0, 0, 3)};
+  RigidModel model(pts);
+  const double eta = model.maxDistanceToLine(Vec3::Zero(), Vec3::UnitZ());
+  for (double length : {1e-300, 1e-200, 1e-160, 1e155, 1e200, 1e300}) {
+    EXPECT_DOUBLE_EQ(model.maxDistanceToLine(Vec3::Zero(), length * Vec3::UnitZ()), eta) << length;
+    const Pose half_turn = makePose(Vec3::Zero(), 0, 0, 0, length);  // π about z
+    EXPECT_NEAR((half_turn.linear() - Vec3(-1, -1, 1).asDiagonal().toDenseMatrix()).norm(), 0.0, 4e-15) << length;
+    EXPECT_NEAR(model.disp(Pose::Identity(), half_turn).disp, 4.0, 1e-14) << length;  // (0, 2, 0) → (0, −2, 0)
+  }
+  EXPECT_THROW(makePose(Vec3::Zero(), 0, 0, 0, 0), Error);
+}
+
 // Points that tie in single precision: a regular prism around the query line puts every
 // vertex at distance 1, except three up to 1 + 4e-9 — differences float cannot see (2^-24 ≈
 // 6e-8) but the answer must: the double-precision decision has to look at every close one.
