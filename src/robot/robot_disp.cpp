@@ -143,12 +143,19 @@ double RobotDisp::bound(const LinkBound& b, const Pose& p0, const Pose& p1, Cull
 RobotDispResult RobotDisp::dispAtPoses(const Pose* p0, const Pose* p1, Workspace& ws, RobotDispMethod method,
                                        const CullOptions& cull) const {
   RobotDispResult result;
+  // On a tie the link that comes first in the model's order wins, whatever the order of
+  // evaluation (so every method and cull order names the same link); a link whose bound only
+  // ties the best is skipped only if it comes later.
   auto evaluate = [&](int i, DispMethod m) {
     const int k = bounds_[i].link;
     // An unmoved link gives exactly 0: RigidModel::disp guarantees it for identical placements.
     const DispResult r = rigid_[i].disp(p0[k], p1[k], m);
     ++result.links_evaluated;
-    if (r.disp > result.disp || result.link < 0) result.disp = r.disp, result.link = k, result.vertex = r.vertex;
+    if (result.link < 0 || r.disp > result.disp || (r.disp == result.disp && k < result.link))
+      result.disp = r.disp, result.link = k, result.vertex = r.vertex;
+  };
+  auto cannotWin = [&](int i, double bound_of_i) {
+    return result.link >= 0 && (bound_of_i < result.disp || (bound_of_i == result.disp && bounds_[i].link > result.link));
   };
   if (method == RobotDispMethod::Brute || method == RobotDispMethod::Hull) {
     const DispMethod m = method == RobotDispMethod::Brute ? DispMethod::Brute : DispMethod::Hull;
@@ -166,9 +173,9 @@ RobotDispResult RobotDisp::dispAtPoses(const Pose* p0, const Pose* p1, Workspace
     std::sort(ws.order.begin(), ws.order.begin() + long(n), [&](int a, int b) { return ws.bounds[a] > ws.bounds[b]; });
     for (std::size_t r = 0; r < n; ++r) {
       const int i = ws.order[r];
-      if (result.link >= 0 && ws.bounds[i] <= result.disp) break;  // no later link can win either
-      if (two_stage && result.link >= 0 &&
-          bound(bounds_[i], p0[bounds_[i].link], p1[bounds_[i].link], CullBound::Box) <= result.disp)
+      if (result.link >= 0 && ws.bounds[i] < result.disp) break;  // no later link can win either
+      if (cannotWin(i, ws.bounds[i])) continue;
+      if (two_stage && cannotWin(i, bound(bounds_[i], p0[bounds_[i].link], p1[bounds_[i].link], CullBound::Box)))
         continue;
       evaluate(i, DispMethod::Auto);
     }
@@ -177,9 +184,9 @@ RobotDispResult RobotDisp::dispAtPoses(const Pose* p0, const Pose* p1, Workspace
   const std::vector<int>& order = cull.order == CullOrder::FarFirst ? far_first_ : base_first_;
   for (int i : order) {
     const Pose &a = p0[bounds_[i].link], &b = p1[bounds_[i].link];
-    if (result.link >= 0 && cull.bound != CullBound::Box && bound(bounds_[i], a, b, CullBound::Sphere) <= result.disp)
+    if (result.link >= 0 && cull.bound != CullBound::Box && cannotWin(i, bound(bounds_[i], a, b, CullBound::Sphere)))
       continue;
-    if (result.link >= 0 && cull.bound != CullBound::Sphere && bound(bounds_[i], a, b, CullBound::Box) <= result.disp)
+    if (result.link >= 0 && cull.bound != CullBound::Sphere && cannotWin(i, bound(bounds_[i], a, b, CullBound::Box)))
       continue;
     evaluate(i, DispMethod::Auto);
   }

@@ -79,6 +79,29 @@ TEST(RobotDisp, ExactOnRealArms) {
   }
 }
 
+// Ties name the first tied link in the model's order with every method, cull order and
+// bound (base-first culling used to name the later one); when nothing moves, the first link
+// with geometry. Two identical boxes on one link chain: l1 and, fixed to it, l2.
+TEST(RobotDisp, TiesNameTheFirstLinkWithEveryMethod) {
+  const RobotDisp robot(loadUrdfString(R"(<robot name="tie"><link name="base"/>
+    <link name="l1"><collision><origin xyz="0.3 0 0"/><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link>
+    <link name="l2"><collision><origin xyz="0.3 0 0"/><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link>
+    <joint name="j" type="continuous"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/></joint>
+    <joint name="fix" type="fixed"><parent link="l1"/><child link="l2"/></joint></robot>)",
+                                       "tie.urdf"));
+  const int l1 = robot.model().linkIndex("l1");
+  auto ws = robot.makeWorkspace();
+  for (double turn : {1.0, 0.0})
+    for (auto method : {RobotDispMethod::Brute, RobotDispMethod::Hull, RobotDispMethod::Cull, RobotDispMethod::Auto})
+      for (auto order : {CullOrder::ByBound, CullOrder::FarFirst, CullOrder::BaseFirst})
+        for (auto bound : {CullBound::SphereBox, CullBound::Box, CullBound::Sphere}) {
+          const double q0 = 0.0, q1 = turn;
+          const auto r = robot.disp(&q0, &q1, ws, method, {order, bound});
+          EXPECT_EQ(r.link, l1) << "turn " << turn << " " << toString(method) << " " << toString(order) << " "
+                                << toString(bound);
+        }
+}
+
 TEST(RobotDisp, RejectsBadJointVectors) {
   const RobotDisp robot(loadUrdfString(test_util::kAllJointsUrdf, "/nonexistent/all.urdf"));
   EXPECT_THROW(robot.disp(std::vector<double>(12, 0.0), std::vector<double>(13, 0.0)), Error);

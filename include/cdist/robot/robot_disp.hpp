@@ -58,7 +58,7 @@ struct CullOptions {
 /// The answer of one articulated DISP query.
 struct RobotDispResult {
   double disp = 0.0;          ///< the DISP, ≥ 0
-  int link = -1;              ///< index into RobotModel::links() of a link realising it (-1: no geometry at all)
+  int link = -1;              ///< index into RobotModel::links() of a link realising it, the first in that order on a tie (-1: no geometry at all)
   std::uint32_t vertex = 0;   ///< index into that link's points of a vertex realising it
   int links_evaluated = 0;    ///< links whose exact DISP was computed (the rest were culled)
 };
