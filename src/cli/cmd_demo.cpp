@@ -77,8 +77,12 @@ Pose screwMotion(const Vec3& point, const Vec3& direction, double angle, double 
   return screwToPose(screw);
 }
 
-double relativeDifference(double a, double b) {
-  const double scale = std::max({std::abs(a), std::abs(b), 1e-300});
+// |a − b| relative to the larger of the two, or to `size` when both are smaller: the
+// contract of the DISP methods (relative 1e-12, or 1e-12 of the model's size). A motion that
+// leaves the model in place gives DISP 0 in closed form but the exact DISP of the rounded
+// poses, ~1e-17, when computed.
+double relativeDifference(double a, double b, double size) {
+  const double scale = std::max({std::abs(a), std::abs(b), size, 1e-300});
   return std::abs(a - b) / scale;
 }
 
@@ -118,7 +122,7 @@ void motionsSection(const DemoContext& ctx) {
     const double eta = model.maxDistanceToLine(m.point, m.direction);
     const double formula = std::sqrt(2.0 * (1.0 - std::cos(m.angle)) * eta * eta + m.shift * m.shift);
     const DispResult brute = model.disp(q0, q1, DispMethod::Brute);
-    worst = std::max({worst, relativeDifference(r.disp, formula), relativeDifference(r.disp, brute.disp)});
+    worst = std::max({worst, relativeDifference(r.disp, formula, size), relativeDifference(r.disp, brute.disp, size)});
     // A pure translation has no meaningful axis distance: every point moves by d.
     const std::string eta_text = m.angle == 0.0 ? "-" : strf("%.6g", eta);
     ctx.out << strf("  %-52s %12s %12.6g %12.6g  %s\n", m.name.c_str(), eta_text.c_str(), formula, r.disp,
@@ -170,7 +174,7 @@ void methodsSection(const DemoContext& ctx) {
     Row row{method, {}, 0.0};
     for (std::size_t i = 0; i < n; ++i)
       row.max_difference =
-          std::max(row.max_difference, relativeDifference(model.disp(q0[i], q1[i], method).disp, reference[i].disp));
+          std::max(row.max_difference, relativeDifference(model.disp(q0[i], q1[i], method).disp, reference[i].disp, size));
     row.timing = timeBatch(
         [&] {
           double sum = 0.0;

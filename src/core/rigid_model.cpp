@@ -12,6 +12,7 @@
 
 #include "body_screw.hpp"
 #include "candidate.hpp"
+#include "centre_offset.hpp"
 #include "gauss_walk.hpp"
 #include "point_scan.hpp"
 #include "ssv_tree.hpp"
@@ -69,6 +70,7 @@ DispMethod parseDispMethod(const std::string& name) {
 struct RigidModel::Impl {
   std::vector<Vec3> vertices;   // as given
   Vec3 centre = Vec3::Zero();   // subtracted from every point below
+  double size = 0.0;            // the hull's largest bounding-box side (for centreOffset)
   PointArrays all;              // centred model vertices
   ConvexHull hull;              // as given (uncentred)
   PointArrays hull_points;      // centred hull vertices
@@ -85,12 +87,12 @@ struct RigidModel::Impl {
 Candidate RigidModel::Impl::run(const Pose& q0, const Pose& q1, DispMethod method) const {
   if (method == DispMethod::Brute || method == DispMethod::Hull || method == DispMethod::Auto) {
     const Mat3 M = q1.linear() - q0.linear();
-    const Vec3 b = q1.translation() - q0.translation() + M * centre;
+    const Vec3 b = detail::centreOffset(q0, q1, M, centre, size);
     return (method == DispMethod::Brute ? all : hull_points).maxDisplacementSq(M, b);
   }
   // Axis, Walk, Ssv: the vertex farthest from the screw axis (Eq. 3), in body coordinates.
-  const detail::BodyScrew screw(q0, q1, centre);
-  const Mat3 M = screw.Rb - Mat3::Identity();
+  const detail::BodyScrew screw(q0, q1, centre, size);
+  const Mat3& M = screw.D;
   if (!screw.usable_axis) {
     // No rotation (every point moves by tb), or one so small that the axis is out of
     // floating-point range: the displacement form is the stable one.
@@ -125,6 +127,7 @@ RigidModel::RigidModel(std::vector<Vec3> points, const RigidModelOptions& option
   Vec3 lo = impl->hull.vertices[0], hi = lo;
   for (const auto& p : impl->hull.vertices) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   impl->centre = 0.5 * (lo + hi);
+  impl->size = (hi - lo).cwiseAbs().maxCoeff();
   std::vector<Vec3> centred(impl->hull.vertices.size());
   for (std::size_t i = 0; i < centred.size(); ++i) centred[i] = impl->hull.vertices[i] - impl->centre;
   impl->hull_points = PointArrays(centred);
@@ -227,9 +230,18 @@ const PreprocessStats& RigidModel::stats() const { return impl_->stats; }
 
 DispResult dispBruteForce(const std::vector<Vec3>& points, const Pose& q0, const Pose& q1) {
   DispResult result;
+  if (points.empty()) return result;
+  // q1 p − q0 p = (R1 − R0)(p − c) + (q1(c) − q0(c)) about the bounding box's centre c, the
+  // second term compensated (centre_offset.hpp): for a model far from its frame's origin the
+  // plain q1 p − q0 p lost ~1e-16 of the distance from the origin.
+  Vec3 lo = points[0], hi = lo;
+  for (const auto& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const Vec3 c = 0.5 * (lo + hi);
+  const Mat3 M = q1.linear() - q0.linear();
+  const Vec3 b = detail::centreOffset(q0, q1, M, c, (hi - lo).cwiseAbs().maxCoeff());
   double best = -1;
   for (std::size_t i = 0; i < points.size(); ++i) {
-    const double d = (q1 * points[i] - q0 * points[i]).squaredNorm();
+    const double d = (M * (points[i] - c) + b).squaredNorm();
     if (d > best) best = d, result.vertex = static_cast<std::uint32_t>(i);
   }
   result.disp = std::sqrt(std::max(0.0, best));

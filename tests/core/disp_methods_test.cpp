@@ -229,6 +229,83 @@ TEST(DispMethods, MaxDistanceToNearAndFarLinesEqualsBruteForce) {
   }
 }
 
+// Quad precision where the compiler has it, for a reference independent of double's rounding.
+#if defined(__SIZEOF_FLOAT128__)
+__extension__ typedef __float128 Quad;
+#else
+typedef long double Quad;
+#endif
+
+// ‖q1 p − q0 p‖² over the points, every product and sum in quad precision from the poses'
+// own numbers.
+double quadDispSq(const std::vector<Vec3>& pts, const Pose& q0, const Pose& q1) {
+  Quad best = 0;
+  for (const Vec3& p : pts) {
+    Quad sum = 0;
+    for (int i = 0; i < 3; ++i) {
+      Quad d = Quad(q1.translation()[i]) - Quad(q0.translation()[i]);
+      for (int j = 0; j < 3; ++j) d += (Quad(q1.linear()(i, j)) - Quad(q0.linear()(i, j))) * Quad(p[j]);
+      sum += d * d;
+    }
+    best = std::max(best, sum);
+  }
+  return double(best);
+}
+
+// Models 1e3 to 1e9 from their frame's origin meet the contract itself — relative 1e-12, or
+// 1e-12 of the model's size — against a quad-precision reference: a pure translation (the
+// body-frame screw formed R0ᵀR1 − I, ~1e-16 whatever the motion: 1.5e-11 off at 1e6), turns
+// about the model's centre (the centre's displacement cancelled in double: 1.8e-10 off at 1e6,
+// brute force included) and random placements.
+TEST(DispMethods, ModelsFarFromTheOriginMeetTheContract) {
+  std::mt19937_64 rng(77);
+  std::normal_distribution<double> N;
+  for (double far : {1e3, 1e6, 1e9}) {
+    const Vec3 offset = Vec3(N(rng), N(rng), N(rng)).normalized() * far;
+    std::vector<Vec3> pts = randomCloud(500, rng);
+    for (Vec3& p : pts) p += offset;
+    RigidModel model(pts);
+    const double size = modelSize(pts);
+    int failures = 0;
+    for (int i = 0; i < 300 && failures < 5; ++i) {
+      const Mat3 r0 = makePose(Vec3::Zero(), N(rng), N(rng), N(rng), N(rng)).linear();
+      Pose q0 = Pose::Identity(), q1 = Pose::Identity();
+      q0.linear() = r0;
+      q0.translation() = Vec3(N(rng), N(rng), N(rng));
+      if (i % 3 == 0) {  // the same rotation, translated by about 1
+        q1.linear() = r0;
+        q1.translation() = q0.translation() + Vec3(N(rng), N(rng), N(rng));
+      } else if (i % 3 == 1) {  // a turn about the model's centre, from tiny to large
+        const double angle = std::pow(10.0, -8.0 + 8.5 * std::uniform_real_distribution<double>(0, 1)(rng));
+        const Mat3 turn = Eigen::AngleAxisd(angle, Vec3(N(rng), N(rng), N(rng)).normalized()).toRotationMatrix();
+        q1.linear() = turn * r0;
+        const Vec3 world_centre = q0 * offset;
+        q1.translation() = world_centre - q1.linear() * offset;
+      } else {
+        q1 = makePose(Vec3(N(rng), N(rng), N(rng)), N(rng), N(rng), N(rng), N(rng));
+      }
+      const double ref = std::sqrt(quadDispSq(pts, q0, q1));
+      const double tol = 1e-12 * std::max(ref, size);
+      const double brute = dispBruteForce(pts, q0, q1).disp;
+      if (std::abs(brute - ref) > tol) {
+        ADD_FAILURE() << "far " << far << " pair " << i << ": dispBruteForce " << brute << ", quad " << ref;
+        ++failures;
+      }
+      for (auto m : {DispMethod::Brute, DispMethod::Hull, DispMethod::Axis, DispMethod::Walk, DispMethod::Ssv,
+                     DispMethod::Auto}) {
+        const auto r = model.disp(q0, q1, m);
+        const double realised = std::sqrt(quadDispSq({pts[r.vertex]}, q0, q1));
+        if (std::abs(r.disp - ref) > tol || std::abs(realised - ref) > tol) {
+          ADD_FAILURE() << "far " << far << " pair " << i << " (kind " << i % 3 << "): " << toString(m) << " gives "
+                        << r.disp << " (vertex realises " << realised << "), quad " << ref << ", relative "
+                        << std::abs(r.disp - ref) / std::max(ref, size);
+          ++failures;
+        }
+      }
+    }
+  }
+}
+
 // Directions and quaternions of any finite length: their plain norms squared the components,
 // so a quaternion of length 1e160 became the identity (a DISP of 2 came out 0) and a line
 // direction of 1e200 or 1e-200 measured the distance to the point instead.
