@@ -185,8 +185,10 @@ class CcdChecker {
   /// The safety margin subtracted from a computed distance of the bodies at these poses to
   /// make it a lower bound: 1e-10 × E, E = ‖t_A‖ + ‖t_B‖ + the bodies' bounding-ball centres'
   /// norms and radii (floating-point rounding of the closed-form triangle distances), plus
-  /// 1e-7 × E on the mesh–cylinder path (FCL's GJK, run with tolerance 1e-9 × E). Primitive
-  /// pairs are certified by a support-function gap instead. See docs/ccd.md.
+  /// 1e-7 × E_pair on the mesh–cylinder path (FCL's GJK, run with tolerance 1e-9 × E_pair in the
+  /// mesh's frame, E_pair = ‖t_B − t_A‖ + the same centres and radii: the pair's own extent, not its
+  /// distance from the origin). Primitive pairs are certified by a support-function gap
+  /// instead. See docs/ccd.md.
   double distanceMargin(const Pose& qa, const Pose& qb) const;
 
   /// The bodies.
