@@ -12,14 +12,9 @@
 
 #include <cdist/pose.hpp>
 
-namespace cdist::detail {
+#include "two_sum.hpp"
 
-// a + b = s + e exactly (Knuth's TwoSum).
-inline void twoSum(double a, double b, double& s, double& e) {
-  s = a + b;
-  const double bb = s - a;
-  e = (a - (s - bb)) + (b - bb);
-}
+namespace cdist::detail {
 
 /// b = (t1 − t0) + dR·c, with dR = R1 − R0 as computed by the caller (its entries' rounding
 /// errors are recomputed here), for a model of the given size (its bounding box's largest side).

@@ -17,16 +17,11 @@
 
 #include <cdist/pose.hpp>
 
+#include "two_sum.hpp"
+
 namespace cdist::detail {
 
 namespace sign_details {
-
-// a + b = s + e exactly (Knuth's TwoSum; round-to-nearest, no multiplication to contract).
-inline void twoSum(double a, double b, double& s, double& e) {
-  s = a + b;
-  const double bb = s - a;
-  e = (a - (s - bb)) + (b - bb);
-}
 
 // Exact sign of n·w (−1, 0, +1). Both vectors are scaled by 2^500 first (exact), so that the
 // error term of each product is representable unless the product is below 2^-2074.
