@@ -31,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "ccd/test_helpers.hpp"
 #include "ccd_truth/ground_truth.hpp"
 #include "query_runs.hpp"
 #include "support/mesh_paths.hpp"
@@ -77,13 +78,12 @@ Tally run(const std::vector<Query>& queries, const std::vector<truth::TruthResul
 
 Pose at(const Vec3& p) { return Pose(Eigen::Translation3d(p)); }
 
-// Appends the 12 triangles of the box [lo, hi] to m.
+// Appends the closed box mesh [lo, hi] (testing::boxMesh) to m.
 void addBox(Mesh& m, const Vec3& lo, const Vec3& hi) {
+  const Mesh box = cdist::ccd::testing::boxMesh(hi - lo, 0.5 * (lo + hi));
   const auto base = static_cast<std::uint32_t>(m.vertices.size());
-  for (int i = 0; i < 8; ++i) m.vertices.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
-  const std::uint32_t faces[12][3] = {{0, 2, 6}, {0, 6, 4}, {1, 5, 7}, {1, 7, 3}, {0, 4, 5}, {0, 5, 1},
-                                      {2, 3, 7}, {2, 7, 6}, {0, 1, 3}, {0, 3, 2}, {4, 6, 7}, {4, 7, 5}};
-  for (const auto& f : faces) m.triangles.push_back({base + f[0], base + f[1], base + f[2]});
+  m.vertices.insert(m.vertices.end(), box.vertices.begin(), box.vertices.end());
+  for (const auto& t : box.triangles) m.triangles.push_back({base + t[0], base + t[1], base + t[2]});
 }
 
 }  // namespace

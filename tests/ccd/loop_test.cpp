@@ -22,9 +22,8 @@
 namespace cdist::ccd {
 namespace {
 
+using testing::at;
 using testing::kPi;
-
-Pose at(double x, double y, double z) { return Pose(Eigen::Translation3d(x, y, z)); }
 
 
 CcdOptions options(BoundKind bound, double tolerance = 1e-6, int iterations = 100000) {

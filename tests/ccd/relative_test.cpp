@@ -20,11 +20,10 @@
 namespace cdist::ccd {
 namespace {
 
+using testing::at;
 using testing::kPi;
 using testing::randomPose;
 using testing::randomVec;
-
-Pose at(double x, double y, double z) { return Pose(Eigen::Translation3d(x, y, z)); }
 
 // B's motion, given A's: the kinds of pairs the bound is for, and independent ones.
 Motion partnerMotion(std::mt19937_64& rng, const Motion& a, const Pose& start_b, int kind) {

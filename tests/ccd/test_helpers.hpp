@@ -42,6 +42,9 @@ inline double bruteMeshRound(const Body& mesh, const Pose& qm, const Body& round
   return std::max(0.0, std::sqrt(best) - round.parameters().x());
 }
 
+/// The pose translated by (x, y, z), not rotated.
+inline Pose at(double x, double y, double z) { return Pose(Eigen::Translation3d(x, y, z)); }
+
 inline Vec3 randomVec(std::mt19937_64& rng, double scale = 1.0) {
   std::normal_distribution<double> n;
   return Vec3(n(rng), n(rng), n(rng)) * scale;
