@@ -8,7 +8,6 @@
 #include <numeric>
 
 #include "lane_compaction.hpp"
-#include "simd_lanes.hpp"
 
 namespace cdist::detail {
 namespace {
@@ -85,14 +84,8 @@ float roundUp(double x) {
 
 SsvTree::SsvTree(const std::vector<Vec3>& points) : points_(points) {
   if (points.empty()) return;
-  double extent = 0;
-  for (const auto& p : points) extent = std::max(extent, p.norm());
-  // The float copies are of the points divided by their extent, rounded up to a power of
-  // two (so that a query scales its line by an exact multiplication, not a division), so
-  // that single precision neither overflows nor underflows whatever the model's units.
-  int exponent = 0;
-  if (extent > 0) std::frexp(extent, &exponent);  // extent < 2^exponent
-  inv_scale_ = std::ldexp(1.0, -exponent);
+  // The float copies are of the points times a power of two (float_leaves.hpp).
+  inv_scale_ = floatScale(points);
   std::vector<Vec3> scaled(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) scaled[i] = points[i] * inv_scale_;
   std::vector<std::uint32_t> ids(points.size());
@@ -115,27 +108,17 @@ void SsvTree::addSeeds(const std::vector<Vec3>& scaled) {
           if (d.dot(scaled[s]) > d.dot(scaled[best])) best = s;
         if (std::find(seeds.begin(), seeds.end(), best) == seeds.end()) seeds.push_back(best);
       }
-  while (seeds.size() % 8 != 0) seeds.push_back(seeds.back());
-  for (auto s : seeds) {
-    const float x = float(scaled[s].x()), y = float(scaled[s].y()), z = float(scaled[s].z());
-    sx_.push_back(x), sy_.push_back(y), sz_.push_back(z);
-    sn_.push_back(float(double(x) * x + double(y) * y + double(z) * z));
-  }
+  for (std::size_t s = 0; s < seeds.size(); s += FloatLeaf::kSize)
+    seeds_.push_back(makeFloatLeaf(scaled, seeds.data() + s, std::min<std::size_t>(FloatLeaf::kSize, seeds.size() - s), 1.0));
+  while (seeds.size() % FloatLeaf::kSize != 0) seeds.push_back(seeds.back());  // the padding copies
   seed_ids_ = std::move(seeds);
 }
 
 std::int32_t SsvTree::makeLeaf(const std::vector<std::uint32_t>& ids, std::size_t begin, std::size_t end,
                                const std::vector<Vec3>& pts) {
   const auto leaf = static_cast<std::int32_t>(leaf_points_.size());
-  Leaf& l = leaf_points_.emplace_back();
-  for (int k = 0; k < kLeafSize; ++k) {
-    // Pad with copies of the last point: a copy never changes a maximum.
-    const auto id = ids[std::min(begin + k, end - 1)];
-    const Vec3& p = pts[id];
-    l.x[k] = float(p.x()), l.y[k] = float(p.y()), l.z[k] = float(p.z());
-    l.n[k] = float(double(l.x[k]) * l.x[k] + double(l.y[k]) * l.y[k] + double(l.z[k]) * l.z[k]);
-    original_.push_back(id);
-  }
+  leaf_points_.push_back(makeFloatLeaf(pts, ids.data() + begin, end - begin, 1.0));  // pts: already scaled
+  for (int k = 0; k < kLeafSize; ++k) original_.push_back(ids[std::min(begin + k, end - 1)]);
   return leaf;
 }
 
@@ -182,26 +165,6 @@ std::int32_t SsvTree::build(std::vector<std::uint32_t>& ids, std::size_t begin, 
 Candidate SsvTree::farthestFromLine(const Vec3& a, const Vec3& w) const { return search(a, w, true); }
 Candidate SsvTree::farthestFromPoint(const Vec3& p) const { return search(p, Vec3::Zero(), false); }
 
-namespace {
-
-constexpr double kFloatEpsilon = 0x1p-24;  // unit roundoff of float
-
-inline unsigned laneBits(const Mask4f& m) {
-#if defined(__SSE__)
-  return unsigned(__builtin_ia32_movmskps(reinterpret_cast<Float4>(m)));
-#else
-  return unsigned(m[0] & 1) | unsigned(m[1] & 2) | unsigned(m[2] & 4) | unsigned(m[3] & 8);
-#endif
-}
-
-
-// The lanes of an eight-lane mask as bits, from its two halves.
-inline unsigned laneBits8(const Mask8f& m) {
-  const Mask4f lo = {m[0], m[1], m[2], m[3]}, hi = {m[4], m[5], m[6], m[7]};
-  return laneBits(lo) | laneBits(hi) << 4;
-}
-
-}  // namespace
 
 // The plain double-precision scan, for lines too far away for the float search.
 Candidate SsvTree::scanAll(const Vec3& a, const Vec3& w) const {
@@ -215,26 +178,20 @@ Candidate SsvTree::scanAll(const Vec3& a, const Vec3& w) const {
 
 // The seeds, the level-by-level sweep and the scan of the surviving leaves, all in float;
 // then the double-precision decision among the points that float cannot separate.
-CDIST_SIMD_CLONES Candidate SsvTree::sweep(const Vec3& a, const Vec3& w, const Vec3& as, double a2, std::int32_t* frontier,
+CDIST_SIMD_CLONES Candidate SsvTree::sweep(const Vec3& a, const Vec3& w, const Vec3& as, std::int32_t* frontier,
                                            std::int32_t* next, std::int32_t* leaves) const {
-  // In the float search everything is in units of the model's extent: as = a · inv_scale_, and
-  // a2 = ‖as‖². Every float value of D below, and every culling threshold, is within E of
-  // its exact value: inputs rounded to float (relative 2^-24) and a few float operations on
-  // terms of size ≤ 1 + 2‖as‖ (the analysis gives about 30·2^-24 of that).
-  const double E = 64.0 * kFloatEpsilon * (1.0 + std::sqrt(a2));
-  const float ax = float(as.x()), ay = float(as.y()), az = float(as.z());
-  const float wx = float(w.x()), wy = float(w.y()), wz = float(w.z());
-  const Float8 ax8 = (Float8{} + ax), ay8 = (Float8{} + ay), az8 = (Float8{} + az);
-  const Float8 wx8 = (Float8{} + wx), wy8 = (Float8{} + wy), wz8 = (Float8{} + wz);
-  const Float8 lowest = Float8{} - std::numeric_limits<float>::infinity();
+  // In the float search everything is in units of the model's extent (as = a · inv_scale_),
+  // and every float value of D below, and every culling threshold, is within E of its
+  // exact value (float_leaves.hpp).
+  const FloatLine line(as, w);
+  const double E = line.E;
 
   // Seeds: the best float D and its seed, eight at a time (the slot of each lane's best
   // kept in a counter vector, not converted from the loop index).
-  Float8 seed_d = lowest, seed_slot = Float8{}, slot = {0, 1, 2, 3, 4, 5, 6, 7};
-  for (std::size_t s = 0; s < sx_.size(); s += 8, slot += 8.0f) {
-    const Float8 x = CDIST_CONST_LANES_AT(Float8, &sx_[s]), y = CDIST_CONST_LANES_AT(Float8, &sy_[s]), z = CDIST_CONST_LANES_AT(Float8, &sz_[s]);
-    const Float8 along = wx8 * x + wy8 * y + wz8 * z;
-    const Float8 d = CDIST_CONST_LANES_AT(Float8, &sn_[s]) - along * along - 2.0f * (ax8 * x + ay8 * y + az8 * z);
+  Float8 seed_d = Float8{} - std::numeric_limits<float>::infinity(), seed_slot = Float8{}, slot = {0, 1, 2, 3, 4, 5, 6, 7};
+  for (std::size_t s = 0; s < seeds_.size(); ++s, slot += 8.0f) {
+    Float8 d;
+    line.D(seeds_[s], d);
     const Mask8f better = d > seed_d;
     seed_d = better ? d : seed_d;
     seed_slot = better ? slot : seed_slot;
@@ -253,7 +210,7 @@ CDIST_SIMD_CLONES Candidate SsvTree::sweep(const Vec3& a, const Vec3& w, const V
     // Points must beat r, the distance that the seed's D is known to reach (L ≤ its exact
     // D); the thresholds are lowered by 2E more for the float error of each side.
     const double L = double(seed_d[seed_lane]) - E;
-    const double r = std::sqrt(std::max(0.0, a2 + L));
+    const double r = std::sqrt(std::max(0.0, line.a2 + L));
     const Float8 lowered8 = (Float8{} + float(L - 2.0 * E));
     const Float8 r8 = (Float8{} + float(r)), r_keep8 = (Float8{} + float(r * (1.0 - 1e-6)));
     std::size_t n_frontier = 1;
@@ -264,8 +221,8 @@ CDIST_SIMD_CLONES Candidate SsvTree::sweep(const Vec3& a, const Vec3& w, const V
         const Node& node = nodes_[std::size_t(frontier[f])];
         const Float8 cx = CDIST_CONST_LANES_AT(Float8, node.cx), cy = CDIST_CONST_LANES_AT(Float8, node.cy),
                      cz = CDIST_CONST_LANES_AT(Float8, node.cz), rho = CDIST_CONST_LANES_AT(Float8, node.r);
-        const Float8 along = wx8 * cx + wy8 * cy + wz8 * cz;
-        const Float8 dc = CDIST_CONST_LANES_AT(Float8, node.cc) - along * along - 2.0f * (ax8 * cx + ay8 * cy + az8 * cz);
+        const Float8 along = line.wx * cx + line.wy * cy + line.wz * cz;
+        const Float8 dc = CDIST_CONST_LANES_AT(Float8, node.cc) - along * along - 2.0f * (line.ax * cx + line.ay * cy + line.az * cz);
         // Cannot beat r ⇔ dist(c) + ρ ≤ r ⇔ (ρ ≤ r and D(c) ≤ L − 2ρ r + ρ²).
         const unsigned bits = laneBits8((rho > r_keep8) | (dc > lowered8 - 2.0f * rho * r8 + rho * rho));
         static_assert(kFanout == 8, "a node's children are one eight-lane vector");
@@ -280,50 +237,15 @@ CDIST_SIMD_CLONES Candidate SsvTree::sweep(const Vec3& a, const Vec3& w, const V
     }
   }
 
-  // The surviving leaves, eight points at a time. Per lane: the best float value, the leaf
-  // it came from, and the second best (to know whether the best alone can decide).
-  Float8 top = lowest, second = lowest, top_leaf = Float8{}, leaf_number = Float8{};
-  static_assert(kLeafSize == 8, "a leaf is one vector of eight floats");
-  // D of a leaf's eight points (an output parameter: inlined, it stays in this clone's registers).
-  auto leafD = [&](std::size_t position, Float8& d) {
-    const Leaf& leaf = leaf_points_[std::size_t(leaves[position])];
-    const Float8 x = CDIST_CONST_LANES_AT(Float8, leaf.x), y = CDIST_CONST_LANES_AT(Float8, leaf.y),
-                 z = CDIST_CONST_LANES_AT(Float8, leaf.z);
-    const Float8 along = wx8 * x + wy8 * y + wz8 * z;
-    d = CDIST_CONST_LANES_AT(Float8, leaf.n) - along * along - 2.0f * (ax8 * x + ay8 * y + az8 * z);
-  };
-  for (std::size_t l = 0; l < n_leaves; ++l, leaf_number += 1.0f) {
-    Float8 d;
-    leafD(l, d);
-    const Mask8f better = d > top;
-    second = better ? top : (d > second ? d : second);
-    top = better ? d : top;
-    top_leaf = better ? leaf_number : top_leaf;  // leaf_number = l in every lane
-  }
-  float best_float = top[0];
-  for (int k = 1; k < kLeafSize; ++k) best_float = std::max(best_float, top[k]);
-
-  // The maximum's float value is within 2E of the best float value: decide among those
-  // points in double precision. Usually they are lane winners; when a lane's runner-up is
-  // also that close (near ties, padding copies), every surviving leaf is looked at again.
-  const Float8 cut = (Float8{} + float(double(best_float) - 2.0 * E));
-  auto consider = [&](std::size_t leaf_position, std::size_t k) {
-    const std::uint32_t index = original_[std::size_t(leaves[leaf_position]) * kLeafSize + k];
-    const double d = exactDistanceSq(index, a, w);
-    if (d > best.value) best.value = d, best.index = index;
-  };
-  if (laneBits8(second >= cut) == 0) {
-    for (unsigned bits = laneBits8(top >= cut); bits != 0; bits &= bits - 1) {
-      const auto k = std::size_t(__builtin_ctz(bits));
-      consider(std::size_t(top_leaf[k]), k);
-    }
-  } else {
-    for (std::size_t l = 0; l < n_leaves; ++l) {
-      Float8 d;
-      leafD(l, d);
-      for (unsigned bits = laneBits8(d >= cut); bits != 0; bits &= bits - 1) consider(l, std::size_t(__builtin_ctz(bits)));
-    }
-  }
+  // The surviving leaves, eight points at a time, and the decision in double precision.
+  static_assert(kLeafSize == FloatLeaf::kSize, "a leaf is one vector of eight floats");
+  scanFloatLeaves(
+      n_leaves, [&](std::size_t l) -> const FloatLeaf& { return leaf_points_[std::size_t(leaves[l])]; }, line,
+      [&](std::size_t l, std::size_t k) {
+        const std::uint32_t index = original_[std::size_t(leaves[l]) * kLeafSize + k];
+        const double d = exactDistanceSq(index, a, w);
+        if (d > best.value) best.value = d, best.index = index;
+      });
   return best;
 }
 
@@ -332,20 +254,19 @@ Candidate SsvTree::search(const Vec3& a_in, const Vec3& w, bool is_line) const {
   // Use the point of the line closest to the origin: then dist² = ‖a‖² + D(y).
   const Vec3 a = is_line ? Vec3(a_in - w * w.dot(a_in)) : a_in;
   const Vec3 as = a * inv_scale_;
-  const double a2 = as.squaredNorm();
-  if (!(a2 < kFarLine * kFarLine)) return scanAll(a, w);
+  if (!(as.squaredNorm() < kFarLine * kFarLine)) return scanAll(a, w);
   // Work lists with room for every leaf and node, plus the eight slots that compactLanes
   // writes past the end: on the stack for trees of up to ~1,800 leaves (no thread-local
   // look-up per query), else in per-thread vectors.
   const std::size_t n_leaf_slots = leaf_points_.size() + kFanout, n_node_slots = nodes_.size() + kFanout;
   if (n_leaf_slots + 2 * n_node_slots <= kStackSlots) {
     std::int32_t slots[kStackSlots];
-    return sweep(a, w, as, a2, slots, slots + n_node_slots, slots + 2 * n_node_slots);
+    return sweep(a, w, as, slots, slots + n_node_slots, slots + 2 * n_node_slots);
   }
   static thread_local std::vector<std::int32_t> frontier, next, leaves;
   if (leaves.size() < n_leaf_slots) leaves.resize(n_leaf_slots);
   if (frontier.size() < n_node_slots) frontier.resize(n_node_slots), next.resize(n_node_slots);
-  return sweep(a, w, as, a2, frontier.data(), next.data(), leaves.data());
+  return sweep(a, w, as, frontier.data(), next.data(), leaves.data());
 }
 
 }  // namespace cdist::detail

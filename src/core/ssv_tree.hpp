@@ -29,6 +29,7 @@
 #include <cdist/pose.hpp>
 
 #include "candidate.hpp"
+#include "float_leaves.hpp"
 
 namespace cdist::detail {
 
@@ -49,18 +50,14 @@ class SsvTree {
   std::size_t nodeCount() const { return nodes_.size(); }
 
  private:
-  static constexpr double kFarLine = 1e6;  // ‖a‖ / extent beyond which the scan decides
   static constexpr int kFanout = 8;    // children per node, one 8-float vector
-  static constexpr int kLeafSize = 8;  // points per leaf, one 8-float vector (padded with copies)
+  static constexpr int kLeafSize = FloatLeaf::kSize;  // points per leaf (padded with copies)
   static constexpr std::size_t kStackSlots = 2048;  // work-list entries a query keeps on its stack (8 KB)
 
   struct alignas(32) Node {
     float cx[kFanout], cy[kFanout], cz[kFanout], cc[kFanout], r[kFanout];  // children's spheres; cc = ‖c‖²
     std::int32_t child[kFanout];  // node index, or leaf index if leaf_children
     std::int32_t leaf_children;              // 1: the children are leaves
-  };
-  struct alignas(32) Leaf {
-    float x[kLeafSize], y[kLeafSize], z[kLeafSize], n[kLeafSize];  // n = ‖y‖²
   };
 
   std::int32_t build(std::vector<std::uint32_t>& ids, std::size_t begin, std::size_t end,
@@ -70,7 +67,7 @@ class SsvTree {
   void addSeeds(const std::vector<Vec3>& scaled);
   Candidate search(const Vec3& a, const Vec3& w, bool is_line) const;
   Candidate scanAll(const Vec3& a, const Vec3& w) const;
-  Candidate sweep(const Vec3& a, const Vec3& w, const Vec3& as, double a2, std::int32_t* frontier,
+  Candidate sweep(const Vec3& a, const Vec3& w, const Vec3& as, std::int32_t* frontier,
                   std::int32_t* next, std::int32_t* leaves) const;
   double exactDistanceSq(std::uint32_t index, const Vec3& a, const Vec3& w) const {
     const Vec3 r = points_[index] - a;
@@ -78,9 +75,9 @@ class SsvTree {
   }
 
   std::vector<Node> nodes_;
-  std::vector<Leaf> leaf_points_;         // float copies of the scaled points, kLeafSize per leaf
+  std::vector<FloatLeaf> leaf_points_;    // float copies of the scaled points, kLeafSize per leaf
   std::vector<std::uint32_t> original_;   // leaf slot → constructor index
-  std::vector<float> sx_, sy_, sz_, sn_;  // seed points, a multiple of eight
+  std::vector<FloatLeaf> seeds_;          // float copies of the seed points
   std::vector<std::uint32_t> seed_ids_;   // seed → constructor index
   std::vector<Vec3> points_;              // constructor points (the double-precision values)
   std::int32_t root_ = -1;                // < 0: the root itself is the leaf ~root_

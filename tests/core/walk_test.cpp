@@ -170,6 +170,14 @@ void checkAllLines(const std::vector<Vec3>& points, const std::string& name, int
              "line parallel to a facet");
     if (::testing::Test::HasFatalFailure()) return;
   }
+  // Far from the model (small rotations put the screw axis there): the float scan of the
+  // bands up to 10^6 model sizes, a double-precision scan beyond (float_leaves.hpp).
+  for (double far : {1e2, 1e4, 3e5, 3e6, 1e8}) {
+    for (int i = 0; i < 100; ++i) {
+      checkAll(Vec3(mid + far * size * randomUnit(rng)), randomUnit(rng), "far line");
+      if (::testing::Test::HasFatalFailure()) return;
+    }
+  }
   EXPECT_EQ(GaussMapWalk::scanFallbacks(), fallbacks) << "some walks fell back to a scan";
   for (int k = 0; k < 3; ++k) {
     if (must_walk && walks[k].strategy() != WalkStrategy::Scan) {
