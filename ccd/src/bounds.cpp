@@ -63,7 +63,7 @@ double MotionBound::chord(double sigma) const { return eta > 0 ? 2.0 * std::abs(
 double MotionBound::trajectory(double delta) const {
   // Fact 6: a point's speed is ‖ω × r + v⊥ + v∥‖ ≤ sqrt((|ω| η + |v⊥|)² + |v∥|²), constant.
   const double across = omega * eta + v_perp;
-  return delta * std::sqrt(across * across + v_par * v_par);
+  return delta * std::hypot(across, v_par);  // no overflow of the squares for huge rates
 }
 
 double MotionBound::displacementLimit() const {
@@ -75,15 +75,17 @@ MotionBound motionBound(const Body& body, const Motion& motion) {
   MotionBound bound;
   const Vec3& w = motion.angularVelocity();
   const Vec3& v = motion.velocity();
-  bound.omega = w.norm();
+  // Norms without overflow: an angle beyond ~1.3e154 made w.norm() infinite, u = w / ∞ = 0,
+  // and η of a zero direction 0: a body that turns wildly was bounded as if it did not turn.
+  bound.omega = motion.angle();
   if (!(bound.omega > 0)) {
-    bound.v_par = v.norm();  // a pure translation: every point moves by τ v
+    bound.v_par = v.stableNorm();  // a pure translation: every point moves by τ v
     return bound;
   }
   const Vec3 u = w / bound.omega;
   const double along = u.dot(v);
   bound.v_par = std::abs(along);
-  bound.v_perp = (v - along * u).norm();
+  bound.v_perp = (v - along * u).stableNorm();
   // η is invariant along the motion: measure it at τ = 0, in body coordinates.
   const Pose& q0 = motion.start();
   const Vec3 point = q0.inverse() * motion.center();

@@ -293,7 +293,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
       ++r.swept_checks;
       // Rounding: the margin of these poses, twice, and of the cores' reach (c + v).
       const double rounding =
-          2 * margin + 1e-10 * (motion_a.velocity().norm() + motion_b.velocity().norm() + radius_a + radius_b);
+          2 * margin + 1e-10 * (motion_a.velocity().stableNorm() + motion_b.velocity().stableNorm() + radius_a + radius_b);
       if (swept.lower - radius_a - radius_b - rounding > 0.5 * delta) {
         if (hull_len - inflation < best_distance) {  // the closest pair seen: this turn's hulls
           best_distance = hull_len - inflation;

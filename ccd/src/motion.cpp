@@ -24,7 +24,7 @@ void requireFinite(const Pose& q, const char* what) {
 // exp([w]) for a rotation vector of any length (AngleAxis evaluates sin/cos of the full
 // angle, so several turns are exact up to rounding of the angle itself).
 Mat3 rotationOf(const Vec3& w) {
-  const double angle = w.norm();
+  const double angle = w.stableNorm();  // w.norm() overflows beyond |w| ~ 1.3e154
   if (!(angle > 0)) return Mat3::Identity();
   return Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
 }

@@ -57,15 +57,14 @@ class RelativeMotionBound {
     frame_[1].g1 = b.angularVelocity().cross(-apart1) - dv;
     // Rounding of these few products and sums, far above what they lose: a relative 1e-9 on
     // K and an absolute 1e-12 of the sizes involved.
-    slack_ = 1e-12 * ((a.angularVelocity().norm() + b.angularVelocity().norm()) *
-                          (apart0.norm() + dv.norm() + 1.0) +
-                      a.velocity().norm() + b.velocity().norm());
+    slack_ = 1e-12 * ((a.angle() + b.angle()) * (apart0.stableNorm() + dv.stableNorm() + 1.0) +
+                      a.velocity().stableNorm() + b.velocity().stableNorm());
     const double whole_interval = bound_a.trajectory(1.0) + bound_b.trajectory(1.0);
     double best = std::numeric_limits<double>::infinity();
     for (const Frame& f : frame_) best = std::min(best, std::max(f.g0.norm(), f.g1.norm()));
     // Without the rotation term, K(0) is already too big: skip the point queries below.
     if (!(bound(best) < whole_interval)) return;
-    const double spin_rate = spin.norm();
+    const double spin_rate = spin.stableNorm();
     if (spin_rate > 0) {
       frame_[0].spin = spin_rate * reach(body_b, b, spin);
       frame_[1].spin = spin_rate * reach(body_a, a, spin);
@@ -109,7 +108,7 @@ class RelativeMotionBound {
   static double reach(const Body& body, const Motion& m, const Vec3& spin) {
     const Pose to_body = m.start().inverse(Eigen::Isometry);
     const Vec3 centre = to_body * m.center();
-    if (m.angularVelocity().isZero(0.0)) return body.maxDistanceToLine(centre, to_body.linear() * spin.normalized());
+    if (m.angularVelocity().isZero(0.0)) return body.maxDistanceToLine(centre, to_body.linear() * spin.stableNormalized());
     return body.maxDistanceToLine(centre, Vec3::Zero());
   }
 

@@ -29,7 +29,7 @@ struct SlabMotion {
   Vec3 axis = Vec3::Zero();
   Vec3 velocity = Vec3::Zero();
   SlabMotion(const MotionBound& b, const Motion& m) : bound(b), velocity(m.velocity()) {
-    const double w = m.angularVelocity().norm();
+    const double w = m.angle();
     if (w > 0) axis = m.angularVelocity() / w;
   }
 };

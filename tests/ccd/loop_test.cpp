@@ -103,6 +103,36 @@ TEST(Loop, RotatingBarHitsAWall) {
   }
 }
 
+TEST(Loop, AnglesBeyondTheRangeOfASquaredNormStillHit) {
+  // |ω|² overflows beyond ~1.3e154: with ω.norm() the bound took the spin for no rotation
+  // and reported this contact free. Up to 1e300 the contact is found; at the top of the
+  // floating range (|ω|·η overflows) the loop may give up, but never answers free.
+  for (double angle : {1e20, 1e100, 1.6e154, 1e155, 1e200, 1e300}) {
+    const BarScene scene(1.9, angle);
+    const double truth = scene.trueToc();
+    for (BoundKind bound : kBounds) {
+      for (const CcdOptions& o : {options(bound), plain(bound)}) {
+        const CcdResult r = scene.checker.query(scene.bar(), scene.wall(), o);
+        ASSERT_EQ(r.status, CcdStatus::Contact) << angle << " " << toString(bound);
+        EXPECT_LE(r.toc, truth) << angle << " " << toString(bound);
+      }
+    }
+    // Linear-angular motions and a spinning obstacle take the same bounds.
+    const Motion spin = Motion::linearAngular(Pose::Identity(), Vec3::Zero(), Vec3::Zero(), Vec3(0, 0, angle));
+    const CcdResult r = scene.checker.query(spin, scene.wall(), options(BoundKind::Displacement));
+    ASSERT_EQ(r.status, CcdStatus::Contact) << angle;
+    EXPECT_LE(r.toc, truth) << angle;
+    const CcdChecker swapped(scene.checker.b(), scene.checker.a());
+    const CcdResult s = swapped.query(scene.wall(), spin, options(BoundKind::Displacement));
+    ASSERT_EQ(s.status, CcdStatus::Contact) << angle;
+    EXPECT_LE(s.toc, truth) << angle;
+  }
+  const BarScene top(1.9, 1.7e308);
+  for (BoundKind bound : kBounds)
+    for (const CcdOptions& o : {options(bound), plain(bound)})
+      EXPECT_NE(top.checker.query(top.bar(), top.wall(), o).status, CcdStatus::Free) << toString(bound);
+}
+
 TEST(Loop, FastSpinNearAWallIsProvenFree) {
   // The corner's circle has radius ρ = 2.0025; the wall is at 2.05: free for any spin.
   for (double turns : {1.0, 10.0}) {

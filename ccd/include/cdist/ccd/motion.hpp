@@ -88,8 +88,9 @@ class Motion {
   const Vec3& velocity() const { return velocity_; }
   /// ω: the rotation vector over the whole interval (world); |ω| is the total angle.
   const Vec3& angularVelocity() const { return angular_velocity_; }
-  /// |ω|: the total angle turned over the interval, radians, ≥ 0.
-  double angle() const { return angular_velocity_.norm(); }
+  /// |ω|: the total angle turned over the interval, radians, ≥ 0 (finite for every finite ω:
+  /// computed without overflow).
+  double angle() const { return angular_velocity_.stableNorm(); }
   /// True if the body does not move (v = ω = 0).
   bool isStatic() const { return velocity_.isZero(0.0) && angular_velocity_.isZero(0.0); }
 
