@@ -27,8 +27,23 @@ void checkXmlNesting(const std::string& xml, const std::string& where, int max_d
     } else {
       const bool closing = xml.compare(i, 2, "</") == 0;
       const std::size_t tag_line = std::size_t(line);
-      if (!skipPast(i, ">")) return;  // (attribute values cannot hold a raw '<' or '>' in well-formed XML)
-      const bool empty = !closing && i >= 2 && xml[i - 2] == '/';
+      // The tag ends at the first '>' outside quotes: an attribute value may hold a raw '>'
+      // (well-formed XML allows it), and `<x a="/>">` is a start tag, not an empty element.
+      bool empty = false;
+      char quote = 0;
+      for (++i; i < xml.size(); ++i) {
+        const char c = xml[i];
+        line += c == '\n';
+        if (quote) {
+          if (c == quote) quote = 0;
+        } else if (c == '"' || c == '\'') {
+          quote = c;
+        } else if (c == '>') {
+          empty = !closing && xml[i - 1] == '/';
+          break;
+        }
+      }
+      if (i++ >= xml.size()) return;  // unterminated: the parser reports it
       if (closing) {
         --depth;
       } else if (!empty && ++depth > max_depth) {

@@ -92,6 +92,14 @@ TEST(UrdfErrors, DeepNestingIsRejectedBeforeParsing) {
   for (int i = 0; i < 50000; ++i) xml += "<a>";
   for (int i = 0; i < 50000; ++i) xml += "</a>";
   expectError(xml + "</robot>", ErrorCode::UnreadableFile, {"bad.urdf:3", "nest deeper than 256"});
+  // A raw '>' inside an attribute value (allowed in XML) does not end the tag: `<x a="/>">`
+  // is a start tag, not an empty element (it hid the nesting, and the parser overflowed).
+  for (const char* tag : {"<x a=\"/>\">", "<x a='/>'>", "<x a=\"'\" b='\"/>'>"}) {
+    std::string quoted = "<robot name=\"r\">\n<link name=\"a\"/>\n";
+    for (int i = 0; i < 50000; ++i) quoted += tag;
+    for (int i = 0; i < 50000; ++i) quoted += "</x>";
+    expectError(quoted + "</robot>", ErrorCode::UnreadableFile, {"bad.urdf:3", "nest deeper than 256"});
+  }
   // Comments, CDATA, declarations and empty elements do not count as levels.
   std::string fine = "<?xml version=\"1.0\"?>\n<!DOCTYPE robot>\n<robot name=\"r\"><!-- <a><a> --><![CDATA[<b><b>]]>";
   for (int i = 0; i < 300; ++i) fine += "<link name=\"l" + std::to_string(i) + "\"/>";
