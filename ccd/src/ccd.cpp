@@ -56,9 +56,18 @@ CcdChecker::CcdChecker(Body a, Body b) : impl_(std::make_shared<Impl>(std::move(
 const Body& CcdChecker::a() const { return impl_->a; }
 const Body& CcdChecker::b() const { return impl_->b; }
 
-Separation CcdChecker::separation(const Pose& qa, const Pose& qb) const { return impl_->distance(qa, qb, true); }
+// The poses go to FCL, which asserts (aborts) or answers NaN on non-finite numbers.
+Separation CcdChecker::separation(const Pose& qa, const Pose& qb) const {
+  requireFinitePose(qa, "pose of A");
+  requireFinitePose(qb, "pose of B");
+  return impl_->distance(qa, qb, true);
+}
 
-double CcdChecker::distanceMargin(const Pose& qa, const Pose& qb) const { return impl_->distance.margin(qa, qb); }
+double CcdChecker::distanceMargin(const Pose& qa, const Pose& qb) const {
+  requireFinitePose(qa, "pose of A");
+  requireFinitePose(qb, "pose of B");
+  return impl_->distance.margin(qa, qb);
+}
 
 namespace {
 

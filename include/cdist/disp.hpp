@@ -83,6 +83,7 @@ class RigidModel {
   /// DISP between two configurations.
   /// @param[in] q0, q1  the two configurations (body to world)
   /// @param[in] method  how to compute it; every method gives the same value
+  /// @throws Error (NonFiniteValue) if a pose holds a NaN or infinite number.
   DispResult disp(const Pose& q0, const Pose& q1, DispMethod method = DispMethod::Auto) const;
 
   /// DISP from one configuration to many (a planner's nearest-neighbour query).
@@ -92,12 +93,14 @@ class RigidModel {
   /// @param[in]  max_threads  0: batches of a few thousand queries or more are split over
   ///             the hardware threads; 1: everything on the calling thread (e.g. inside a
   ///             planner's own thread pool); n: at most n threads.
+  /// @throws Error (NonFiniteValue) as disp; out[] is then partly written.
   void dispBatch(const Pose& q0, const Pose* q1, std::size_t count, DispResult* out,
                  DispMethod method = DispMethod::Auto, unsigned max_threads = 0) const;
 
   /// η: the largest distance of the model (body coordinates) to the line through `point`
   /// along `direction` (need not be unit; a zero direction means distance to the point).
   /// @param[out] vertex  if not null, receives the index of a vertex realising it.
+  /// @throws Error (NonFiniteValue) if the point or the direction is not finite.
   double maxDistanceToLine(const Vec3& point, const Vec3& direction,
                            std::uint32_t* vertex = nullptr) const;
 
@@ -121,6 +124,7 @@ class RigidModel {
 };
 
 /// DISP by definition over every vertex, without preprocessing (the reference for tests).
+/// @throws Error (NonFiniteValue) if a pose holds a NaN or infinite number.
 DispResult dispBruteForce(const std::vector<Vec3>& points, const Pose& q0, const Pose& q1);
 
 }  // namespace cdist

@@ -24,6 +24,11 @@ Pose makePose(const Vec3& translation, double qw, double qx, double qy, double q
 /// @throws Error as makePose.
 Pose makePose(const double xyz_wxyz[7]);
 
+/// Checks that a pose holds only finite numbers (its rotation and translation).
+/// @param[in] what  how the message names the pose, e.g. "q0"
+/// @throws Error (NonFiniteValue) "<what> is not finite" if any is NaN or infinite.
+void requireFinitePose(const Pose& q, const char* what);
+
 /// The relative motion taking the placement q0 to q1, acting on world points:
 /// p ↦ R p + t with R = R1 R0ᵀ and t = t1 − R t0, so that q1 = relativeMotion(q0, q1) * q0.
 Pose relativeMotion(const Pose& q0, const Pose& q1);

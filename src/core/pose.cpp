@@ -2,8 +2,13 @@
 #include <cdist/pose.hpp>
 
 #include <cmath>
+#include <string>
 
 namespace cdist {
+
+void requireFinitePose(const Pose& q, const char* what) {
+  if (!q.matrix().topRows<3>().allFinite()) throw Error(ErrorCode::NonFiniteValue, std::string(what) + " is not finite");
+}
 
 Pose makePose(const Vec3& translation, double qw, double qx, double qy, double qz) {
   if (!translation.allFinite())

@@ -184,6 +184,9 @@ RigidModel::RigidModel(std::vector<Vec3> points, const RigidModelOptions& option
 }
 
 DispResult RigidModel::disp(const Pose& q0, const Pose& q1, DispMethod method) const {
+  // A NaN pose would drop out of every comparison and come out as DISP 0.
+  requireFinitePose(q0, "q0");
+  requireFinitePose(q1, "q1");
   const DispMethod m = method == DispMethod::Auto ? impl_->auto_method : method;
   // Identical placements: exactly 0 by every method (the axis forms would otherwise see the
   // rounding of R0ᵀR0 as a tiny rotation and answer ~1e-16).
@@ -214,6 +217,8 @@ void RigidModel::dispBatch(const Pose& q0, const Pose* q1, std::size_t count, Di
 }
 
 double RigidModel::maxDistanceToLine(const Vec3& point, const Vec3& direction, std::uint32_t* vertex) const {
+  if (!point.allFinite()) throw Error(ErrorCode::NonFiniteValue, "the line's point is not finite");
+  if (!direction.allFinite()) throw Error(ErrorCode::NonFiniteValue, "the line's direction is not finite");
   const double n = direction.stableNorm();  // any finite length: 1e200 and 1e-200 too
   const Vec3 a = point - impl_->centre;
   const Candidate c = n > 0 ? impl_->tree.farthestFromLine(a, direction / n) : impl_->tree.farthestFromPoint(a);
@@ -229,6 +234,8 @@ DispMethod RigidModel::autoMethod() const { return impl_->auto_method; }
 const PreprocessStats& RigidModel::stats() const { return impl_->stats; }
 
 DispResult dispBruteForce(const std::vector<Vec3>& points, const Pose& q0, const Pose& q1) {
+  requireFinitePose(q0, "q0");
+  requireFinitePose(q1, "q1");
   DispResult result;
   if (points.empty()) return result;
   // q1 p − q0 p = (R1 − R0)(p − c) + (q1(c) − q0(c)) about the bounding box's centre c, the

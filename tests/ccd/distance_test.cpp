@@ -5,10 +5,13 @@
 // matches the reference, and the witness points are that far apart. Also: a mesh inside a
 // solid box is in contact; a sphere inside a closed mesh is not (meshes are surfaces).
 #include <cdist/ccd/ccd.hpp>
+#include <cdist/error.hpp>
 #include <cdist/mesh.hpp>
 
 #include <fcl/narrowphase/distance.h>
 #include <gtest/gtest.h>
+
+#include <limits>
 
 #include "body_impl.hpp"
 #include "closest_points.hpp"
@@ -286,6 +289,27 @@ TEST(HullGap, ClimbingEqualsScanning) {
       if (i % 3 == 0) hint = static_cast<std::uint32_t>(rng() % points.x.size());  // cold starts too
       const std::uint32_t climbed = points.support(n, hint), scanned = points.scan(n);
       EXPECT_NEAR(n.dot(points.point(climbed)), n.dot(points.point(scanned)), 1e-12 * (1 + n.norm())) << i;
+    }
+  }
+}
+
+TEST(Distance, NonFinitePosesAreRefusedBeforeFcl) {
+  // FCL's sphere–box test asserted (aborted the process) on a NaN translation, and box–box
+  // answered NaN: an integrator's NaN must come back as a typed error.
+  const double kNaN = std::numeric_limits<double>::quiet_NaN(), kInf = std::numeric_limits<double>::infinity();
+  for (const CcdChecker& checker : {CcdChecker(Body::sphere(0.5), Body::box(Vec3(1, 1, 1))),
+                                    CcdChecker(Body::box(Vec3(1, 1, 1)), Body::box(Vec3(1, 2, 1))),
+                                    CcdChecker(Body::mesh(knot()), Body::capsule(0.3, 1.0))}) {
+    for (double bad : {kNaN, kInf}) {
+      Pose q = Pose::Identity();
+      q.translation().x() = bad;
+      Pose r = Pose::Identity();
+      r.linear()(1, 2) = bad;
+      for (const Pose& p : {q, r}) {
+        EXPECT_THROW(checker.separation(p, Pose::Identity()), Error);
+        EXPECT_THROW(checker.separation(Pose::Identity(), p), Error);
+        EXPECT_THROW(checker.distanceMargin(p, Pose::Identity()), Error);
+      }
     }
   }
 }

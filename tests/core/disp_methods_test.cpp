@@ -6,6 +6,7 @@
 
 #include "support/mesh_paths.hpp"
 
+#include <limits>
 #include <random>
 
 using namespace cdist;
@@ -394,4 +395,38 @@ TEST(DispMethods, ModelsInExtremeUnitsEqualBruteForceOrAreRefused) {
   EXPECT_THROW(RigidModel{scaled(1e200)}, Error);
   EXPECT_THROW(RigidModel{scaled(1e-200)}, Error);
   EXPECT_NO_THROW(RigidModel{std::vector<Vec3>(5, Vec3::Zero())});  // a single point: size 0 is fine
+}
+
+TEST(DispMethods, NonFinitePosesAndLinesAreRefused) {
+  // A NaN drops out of every comparison: DISP came out 0, as if q0 and q1 were equal.
+  std::mt19937_64 rng(41);
+  const auto points = randomCloud(200, rng);
+  const RigidModel model(points);
+  const double kNaN = std::numeric_limits<double>::quiet_NaN(), kInf = std::numeric_limits<double>::infinity();
+  for (double bad : {kNaN, kInf, -kInf}) {
+    for (int entry = 0; entry < 12; ++entry) {  // every number of the rotation and translation
+      Pose q = randomPose(rng, 1.0);
+      q.matrix()(entry % 3, entry / 3) = bad;
+      for (DispMethod m : {DispMethod::Auto, DispMethod::Brute, DispMethod::Hull, DispMethod::Axis, DispMethod::Walk,
+                           DispMethod::Ssv}) {
+        EXPECT_THROW(model.disp(q, Pose::Identity(), m), Error);
+        EXPECT_THROW(model.disp(Pose::Identity(), q, m), Error);
+      }
+      DispResult out[2];
+      const Pose q1[2] = {Pose::Identity(), q};
+      EXPECT_THROW(model.dispBatch(Pose::Identity(), q1, 2, out), Error);
+      EXPECT_THROW(dispBruteForce(points, q, Pose::Identity()), Error);
+    }
+    EXPECT_THROW(model.maxDistanceToLine(Vec3(bad, 0, 0), Vec3::UnitZ()), Error);
+    EXPECT_THROW(model.maxDistanceToLine(Vec3::Zero(), Vec3(0, bad, 1)), Error);
+  }
+  try {
+    Pose q = Pose::Identity();
+    q.translation().x() = kNaN;
+    model.disp(Pose::Identity(), q);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::NonFiniteValue);
+    EXPECT_STREQ(e.what(), "q1 is not finite");
+  }
 }

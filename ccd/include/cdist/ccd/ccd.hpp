@@ -173,13 +173,16 @@ class CcdChecker {
 
   /// Conservative advancement of A moving by `motion_a` and B by `motion_b` over [0, 1].
   /// @throws Error InvalidArgument for tolerance ≤ 0 or not finite, max_iterations < 1, or
-  ///         a tolerance not above 2 × distanceMargin() of this scene.
+  ///         a tolerance not above 4 × distanceMargin() of this scene (checked where the loop
+  ///         first needs an exact distance: a query that never comes near contact does not
+  ///         look at the margin, so a scene far from the origin may pass one query and not the next).
   CcdResult query(const Motion& motion_a, const Motion& motion_b, const CcdOptions& options = {}) const;
   /// The same, starting from (and updating) `warm`, the state the previous query of this
   /// pair ended with (see CcdWarmStart).
   CcdResult query(const Motion& motion_a, const Motion& motion_b, const CcdOptions& options, CcdWarmStart& warm) const;
 
   /// The exact distance of A at pose qa and B at pose qb, with its certified lower bound.
+  /// @throws Error NonFiniteValue if a pose holds a NaN or infinite number (also distanceMargin).
   Separation separation(const Pose& qa, const Pose& qb) const;
 
   /// The safety margin subtracted from a computed distance of the bodies at these poses to
