@@ -71,12 +71,17 @@ double CcdChecker::distanceMargin(const Pose& qa, const Pose& qb) const {
 
 namespace {
 
-void setWitness(CcdResult& r, const Vec3& pa, const Vec3& pb, const Vec3& ca, const Vec3& cb) {
+// The witness points and the normal (ccd.hpp): from pa to pb; where they coincide — also
+// to rounding, when the sign of pb − pa would be noise — along `core` (from A's core to B's,
+// for inflated shapes that overlap), else from A's bounding centre ca to B's cb.
+void setWitness(CcdResult& r, const Vec3& pa, const Vec3& pb, const Vec3& ca, const Vec3& cb,
+                const Vec3& core = Vec3::Zero()) {
   r.point_a = pa;
   r.point_b = pb;
+  const double noise = 1e-13 * (pa.stableNorm() + pb.stableNorm());
   Vec3 d = pb - pa;
-  if (!(d.norm() > 0)) d = cb - ca;
-  const double n = d.norm();
+  if (!(d.stableNorm() > noise)) d = core.stableNorm() > noise ? core : Vec3(cb - ca);
+  const double n = d.stableNorm();
   r.normal = n > 0 ? Vec3(d / n) : Vec3::Zero();
 }
 
@@ -243,8 +248,16 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
     const double hull_len = hd.norm();
     auto hullWitness = [&] {
       // Closest points of the cores' hulls, moved out by the inflation radii to the surfaces.
+      // Where the inflated surfaces overlap those would cross (and the normal turn round):
+      // both are then the point between them, and the normal runs from A's core to B's.
+      // Where the cores' hulls overlap, GJK's points are two arbitrary points inside: both
+      // are their midpoint, and the normal runs between the bounding centres.
       const Vec3 u = hull_len > 0 ? Vec3(hd / hull_len) : Vec3::Zero();
-      setWitness(r, hull.hull_a + ia.inflation * u, hull.hull_b - ib.inflation * u, wa, wb);
+      const Vec3 pa = hull.hull_a + ia.inflation * u, pb = hull.hull_b - ib.inflation * u;
+      const bool cores_apart = hull.upper > 0;
+      if (cores_apart && hull_len >= inflation) return setWitness(r, pa, pb, wa, wb);
+      const Vec3 middle = 0.5 * (pa + pb);
+      setWitness(r, middle, middle, wa, wb, cores_apart ? hd : Vec3::Zero());
     };
     if (hull_is_distance && hull.upper - inflation <= delta) {
       // GJK's iterate is a pair of real points of the bodies within δ: contact.

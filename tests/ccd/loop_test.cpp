@@ -198,6 +198,25 @@ TEST(Loop, FarApartIsSettledByTheBoundingBallsAlone) {
   EXPECT_EQ(r.hull_calls, 0);
 }
 
+TEST(Loop, InitialContactNormalPointsFromAToB) {
+  // B overlaps A from the +x side: the normal must point along +x (for inflated shapes the
+  // points moved out from the cores crossed, and the normal came out −x).
+  const Body shapes_a[] = {Body::sphere(0.5), Body::sphere(0.5), Body::capsule(0.5, 1.0), Body::box(Vec3(1, 1, 1)),
+                           Body::mesh(testing::boxMesh(Vec3(1, 1, 1)))};
+  const Body shapes_b[] = {Body::sphere(0.5), Body::box(Vec3(1, 1, 1)), Body::box(Vec3(1, 1, 1)), Body::box(Vec3(1, 1, 1)),
+                           Body::sphere(0.5)};
+  for (int k = 0; k < 5; ++k) {
+    const CcdChecker checker(shapes_a[k], shapes_b[k]);
+    for (double overlap : {0.05, 0.1, 0.3}) {
+      const Motion b = Motion::stationary(at(1.0 - overlap, 0.01, 0.02));
+      const CcdResult r = checker.query(Motion::stationary(Pose::Identity()), b, options(BoundKind::Displacement));
+      ASSERT_EQ(r.status, CcdStatus::InitialContact) << k << " " << overlap;
+      EXPECT_GT(r.normal.x(), 0.9) << k << " " << overlap << ": normal " << r.normal.transpose();
+      EXPECT_NEAR(r.normal.norm(), 1.0, 1e-12) << k;
+    }
+  }
+}
+
 TEST(Loop, InitialContact) {
   const CcdChecker checker(Body::box(Vec3(1, 1, 1)), Body::box(Vec3(1, 1, 1)));
   const Motion moving = Motion::linearAngular(Pose::Identity(), Vec3::Zero(), Vec3(10, 0, 0), Vec3::Zero());

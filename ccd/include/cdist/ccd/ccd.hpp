@@ -131,8 +131,11 @@ struct CcdResult {
   /// bounding balls alone, the balls' centres).
   Vec3 point_a = Vec3::Zero();
   Vec3 point_b = Vec3::Zero();
-  /// Unit vector from point_a towards point_b; when they coincide (touching/overlapping),
-  /// the direction from A's bounding centre to B's; zero if that is undefined as well.
+  /// Unit vector from point_a towards point_b. When they coincide (touching or overlapping;
+  /// also within 1e-13 of their coordinates, where the direction would be rounding noise):
+  /// for inflated shapes (sphere, capsule) whose cores are apart, the direction from A's
+  /// core (centre point or segment) to B's, else from A's bounding centre to B's; zero if
+  /// that is undefined as well.
   Vec3 normal = Vec3::Zero();
   double seconds = 0.0;  ///< wall-clock time of the query
 };
