@@ -91,6 +91,40 @@ TEST(RobotCcdChain, EveryJointTypeAgreesWithGroundTruth) {
   EXPECT_GE(tally.free, 5);
 }
 
+TEST(RobotCcdChain, FloatingQuaternionsOfAnyLengthGiveTheSameAnswer) {
+  // The quaternion of a floating joint need not be unit: scaled by 1e-200 or 1e200 at both
+  // ends it is the same motion (the squares of the antiparallel test underflowed or
+  // overflowed, and the segment was refused as passing through zero).
+  const robot::RobotModel model = robot::loadUrdfString(robot::test_util::kAllJointsUrdf, "/nonexistent/all.urdf");
+  const std::vector<BoxObstacle> boxes = {{Vec3(0.3, 0.3, 1.5), at(1.2, 0.4, 0.3)},
+                                          {Vec3(1.5, 0.1, 0.4), at(0.0, -1.0, 0.5)}};
+  const RobotCcd ccd(model, ccdObstacles(boxes));
+  const int quat = model.joints()[model.links()[model.linkIndex("float_link")].parent_joint].value_index + 3;
+  std::mt19937_64 rng(23);
+  RobotCcdOptions options;
+  options.check_limits = false;  // random joint vectors, as in the test above
+  int contacts = 0;
+  for (int i = 0; i < 20; ++i) {
+    auto q0 = robot::test_util::randomJoints(model, rng, 0.5);
+    auto q1 = q0;
+    const auto step = robot::test_util::randomJoints(model, rng, 0.3);
+    for (std::size_t c = 0; c < q1.size(); ++c) q1[c] += step[c];
+    if (Eigen::Vector4d(q0[quat], q0[quat + 1], q0[quat + 2], q0[quat + 3]).norm() < 0.3) continue;  // near zero
+    const auto reference = ccd.query(q0, q1, options);
+    contacts += reference.status == ccd::CcdStatus::Contact;
+    for (double scale : {1e-200, 1e200}) {
+      auto s0 = q0, s1 = q1;
+      for (int c = 0; c < 4; ++c) s0[quat + c] *= scale, s1[quat + c] *= scale;
+      const auto scaled = ccd.query(s0, s1, options);
+      EXPECT_EQ(scaled.status, reference.status) << i << " " << scale;
+      if (reference.status == ccd::CcdStatus::Contact) {
+        EXPECT_NEAR(scaled.toc, reference.toc, 1e-9) << i << " " << scale;
+      }
+    }
+  }
+  EXPECT_GE(contacts, 2);
+}
+
 TEST(RobotCcdChain, ThinPlateBetweenTwoSamplesOfADiscreteChecker) {
   // A 1 cm thin arm swings 3 rad about the base joint; its tip moves ~3.9 cm per 1 % of the
   // edge. A 2 mm plate stands across the tip's path where the arm is at τ = 0.505, halfway

@@ -189,7 +189,8 @@ class RobotCcd {
   /// A workspace for this robot.
   Workspace makeWorkspace() const;
 
-  /// CCD of the segment from q0 to q1, without checking the joint vectors.
+  /// CCD of the segment from q0 to q1, without checking the joint vectors (nor rescaling a
+  /// floating joint's quaternions, which should then have lengths within about 1e±100).
   /// @param[in] q0, q1  model().jointVectorSize() values each
   /// @param[in,out] ws  from makeWorkspace()
   /// @throws Error InvalidArgument for a bad tolerance or budget (as CcdChecker::query).
