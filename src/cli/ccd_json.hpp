@@ -6,7 +6,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include <string>
+
 namespace cdist::cli {
+
+/// The JSON text of a result on one line. Names from the input (links, obstacles: file
+/// paths) need not be valid UTF-8; their invalid bytes become U+FFFD rather than an
+/// exception (which ended the command as an internal failure).
+inline std::string jsonText(const nlohmann::ordered_json& j) {
+  return j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+}
 
 /// [x, y, z].
 inline nlohmann::ordered_json vecJson(const Vec3& v) { return nlohmann::ordered_json::array({v.x(), v.y(), v.z()}); }

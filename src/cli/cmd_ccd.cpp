@@ -57,7 +57,7 @@ int runCcd(const CcdCliOptions& cli) {
   out["cover_calls"] = r.cover_calls;
   out["reused_steps"] = r.reused_steps;
   out["relative_steps"] = r.relative_steps;
-  std::cout << out.dump() << std::endl;
+  std::cout << jsonText(out) << std::endl;
   if (!std::cout) throw Error(ErrorCode::UnreadableFile, "cannot write the result to stdout");
   return kExitOk;
 }

@@ -108,7 +108,7 @@ int runCcdRobot(const CcdRobotOptions& cli) {
   out["bound"] = cli.bound;
   out["ball_checks"] = r.ball_checks;
   out["self_pairs"] = ccd.selfPairs().size();
-  writeResult(cli.output, out.dump() + "\n");
+  writeResult(cli.output, jsonText(out) + "\n");
   return kExitOk;
 }
 

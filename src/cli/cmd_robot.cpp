@@ -62,8 +62,9 @@ robot::CullOptions cullOptions(const RobotOptions& options) {
 int runJoints(const RobotOptions& options) {
   const robot::RobotModel model = robot::loadUrdf(options.urdf, urdfPackageOptions(options.packages));
   std::ostringstream out;
-  for (int j : model.actuatedJoints()) out << model.joints()[j].name << '\n';
-  std::cout << out.str();
+  // One name per line: a name holding a line break is escaped (as in messages).
+  for (int j : model.actuatedJoints()) out << escapeControl(model.joints()[j].name) << '\n';
+  writeResult("", out.str());  // a failed write to stdout is an error, as for the other commands
   return kExitOk;
 }
 
@@ -110,7 +111,7 @@ int runDispRobot(const RobotOptions& options) {
   }
   std::ostringstream out;
   out << std::setprecision(17) << "disp,link\n";
-  for (const auto& r : results) out << r.disp << ',' << (r.link >= 0 ? robot.model().links()[r.link].name : "") << '\n';
+  for (const auto& r : results) out << r.disp << ',' << (r.link >= 0 ? csvField(robot.model().links()[r.link].name) : "") << '\n';
 
   nlohmann::ordered_json timing;
   if (options.timing) {

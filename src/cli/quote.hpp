@@ -30,6 +30,15 @@ inline std::string escapeControl(const std::string& text) {
   return out;
 }
 
+/// `text` as one CSV field (RFC 4180): in double quotes, with its quotes doubled, when it
+/// holds a comma, a double quote, a newline or a carriage return; else unchanged.
+inline std::string csvField(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string out = "\"";
+  for (const char ch : text) out += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return out + "\"";
+}
+
 /// `text` in single quotes for a message: cut to its first 40 bytes (then followed by its
 /// length), control characters escaped (escapeControl).
 inline std::string quoted(const std::string& text) {

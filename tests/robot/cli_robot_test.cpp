@@ -5,6 +5,7 @@
 #include <cdist/robot/urdf.hpp>
 
 #include <iomanip>
+#include <sstream>
 
 #include "cli/cli_run.hpp"
 #include "robot_test_util.hpp"
@@ -20,6 +21,55 @@ TEST_F(RobotCli, JointsInFileOrder) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, "planar_base\nfree\nshoulder\nslide\nspin\n");
   EXPECT_EQ(r.err, "");
+}
+
+TEST_F(RobotCli, JointsFailedStdoutWriteIsAnError) {
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  writeFile(dir / "all.urdf", robot::test_util::kAllJointsUrdf);
+  const int status = std::system(("cd " + shellQuote(dir.string()) + " && " + shellQuote(binary()) +
+                                  " joints --urdf all.urdf >/dev/full 2>err.txt")
+                                     .c_str());
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2);
+  EXPECT_NE(readFile(dir / "err.txt").find("cannot write the result to stdout"), std::string::npos);
+}
+
+TEST_F(RobotCli, LinkNamesWithCommasAreQuotedCsvFields) {
+  // Every link a comma (and one a quote) in its name: each row must still be two CSV fields.
+  std::string urdf = robot::test_util::kAllJointsUrdf;
+  for (const std::string name : {"base", "float_link", "follower", "slider", "tool", "upper", "wrist"}) {
+    const std::string renamed = name == "tool" ? "to,o\"l" : name + ",x";
+    for (const std::string attr : {"link name=\"", "link=\""}) {
+      for (std::size_t at = urdf.find(attr + name + "\""); at != std::string::npos; at = urdf.find(attr + name + "\"", at + 1))
+        urdf.replace(at + attr.size(), name.size(), name == "tool" ? "to,o&quot;l" : renamed);
+    }
+  }
+  writeFile(dir / "comma.urdf", urdf);
+  const robot::RobotDisp robot(robot::loadUrdfString(urdf, (dir / "comma.urdf").string()));
+  std::mt19937_64 rng(8);
+  std::ostringstream csv;
+  csv << std::setprecision(17);
+  for (int i = 0; i < 30; ++i) {
+    const auto q0 = robot::test_util::randomJoints(robot.model(), rng), q1 = robot::test_util::randomJoints(robot.model(), rng);
+    for (std::size_t k = 0; k < q0.size() + q1.size(); ++k) csv << (k ? "," : "") << (k < q0.size() ? q0[k] : q1[k - q0.size()]);
+    csv << "\n";
+  }
+  writeFile(dir / "pairs.csv", csv.str());
+  const CliRun r = run({"disp-robot", "--urdf", "comma.urdf", "--joints", "pairs.csv"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_EQ(line, "disp,link");
+  int rows = 0;
+  while (std::getline(lines, line)) {
+    ++rows;
+    const std::size_t comma = line.find(',');
+    ASSERT_NE(comma, std::string::npos) << line;
+    const std::string link = line.substr(comma + 1);
+    EXPECT_TRUE(link == "\"to,o\"\"l\"" || (link.size() > 4 && link.front() == '"' && link.substr(link.size() - 3) == ",x\""))
+        << line;
+  }
+  EXPECT_EQ(rows, 30);
 }
 
 TEST_F(RobotCli, DispRobotMatchesLibrary) {

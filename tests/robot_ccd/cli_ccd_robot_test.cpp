@@ -57,6 +57,20 @@ TEST_F(CcdRobotCli, ContactMatchesLibrary) {
   EXPECT_LT(lib.toc, 0.6);
 }
 
+TEST_F(CcdRobotCli, NamesThatAreNotUtf8StillGiveValidJson) {
+  // A link named with a byte that is not UTF-8 ended the command as an internal failure
+  // (exit 1, a JSON library message); its bytes are now replaced by U+FFFD.
+  std::string urdf = kArmUrdf;
+  for (std::size_t at = urdf.find("\"fore\""); at != std::string::npos; at = urdf.find("\"fore\"", at + 1))
+    urdf.replace(at, 6, "\"fore\xff\"");
+  writeFile(dir / "odd.urdf", urdf);
+  const CliRun r = run({"ccd-robot", "--urdf", "odd.urdf", "--env", "env.json", "--from", "0,0", "--to", "1.5,0"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "contact");
+  EXPECT_EQ(j["link"], "fore\xef\xbf\xbd");
+}
+
 TEST_F(CcdRobotCli, FreeMeshEnvironmentTrajectoryBoundAndOutputFile) {
   writeFile(dir / "post.obj", kBoxObj);  // the same post, at the origin of the mesh file: inside the base
   const CliRun free = run({"ccd-robot", "--urdf", "arm.urdf", "--env", "env.json", "--from", "-1,0", "--to", "-0.5,0.5",
