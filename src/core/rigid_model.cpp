@@ -103,13 +103,10 @@ Candidate RigidModel::Impl::run(const Pose& q0, const Pose& q1, DispMethod metho
   Candidate c = method == DispMethod::Axis   ? hull_points.maxDistanceToLineSq(a, w)
                 : method == DispMethod::Walk ? walk.maxDistanceToLineSq(a, w)
                                              : tree.farthestFromLine(a, w);
-  if (method == DispMethod::Ssv) {
-    // Report the value in the displacement-vector form, exactly as Hull computes it.
-    c.value = (M * hull_points.point(c.index) + screw.tb).squaredNorm();
-  } else {
-    const double r = std::sqrt(std::max(0.0, c.value)) * screw.two_sin_half;  // Eq. 3
-    c.value = r * r + screw.translation * screw.translation;
-  }
+  // The value in the displacement-vector form, exactly as Hull computes it, not Eq. 3's
+  // (2 sin(θ/2) r)² + d²: 2 sin(θ/2) comes from the antisymmetric part of R0ᵀ(R1 − R0), whose
+  // absolute rounding of ~1e-16 is a relative 1e-16/θ (3e-10 at θ = 1e-8).
+  c.value = (M * hull_points.point(c.index) + screw.tb).squaredNorm();
   return c;
 }
 

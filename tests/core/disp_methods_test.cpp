@@ -430,3 +430,30 @@ TEST(DispMethods, NonFinitePosesAndLinesAreRefused) {
     EXPECT_STREQ(e.what(), "q1 is not finite");
   }
 }
+
+TEST(DispMethods, SmallPureRotationsMeetTheRelativeContract) {
+  // For θ → 0 the screw's 2 sin(θ/2) carries a relative error of ~1e-16/θ: Axis and Walk
+  // reported Eq. 3's value and were 3e-10 off at θ = 1e-8. The relative contract (not only
+  // the absolute one) must hold for every method.
+  std::vector<Vec3> box;
+  for (int i = 0; i < 8; ++i) box.emplace_back(i & 1 ? 3.0 : -2.0, i & 2 ? 1.5 : -4.0, i & 4 ? 2.5 : -1.0);
+  std::mt19937_64 rng(43);
+  const std::vector<Vec3> models[] = {box, randomCloud(300, rng)};
+  std::normal_distribution<double> N;
+  for (const auto& points : models) {
+    const RigidModel model(points);
+    for (double theta : {1e-3, 1e-5, 1e-8, 1e-10, 1e-12}) {
+      for (int k = 0; k < 20; ++k) {
+        const Pose q0 = randomPose(rng, 1.0);
+        const Vec3 axis = Vec3(N(rng), N(rng), N(rng)).normalized(), point(N(rng), N(rng), N(rng));
+        Pose turn = Pose::Identity();  // a pure rotation about a line through `point`
+        turn.linear() = Eigen::AngleAxisd(theta, axis).toRotationMatrix();
+        turn.translation() = point - turn.linear() * point;
+        const Pose q1 = turn * q0;
+        const double brute = dispBruteForce(points, q0, q1).disp;
+        for (DispMethod m : {DispMethod::Auto, DispMethod::Hull, DispMethod::Axis, DispMethod::Walk, DispMethod::Ssv})
+          EXPECT_LE(std::abs(model.disp(q0, q1, m).disp - brute), 1e-12 * brute) << toString(m) << " θ " << theta;
+      }
+    }
+  }
+}
