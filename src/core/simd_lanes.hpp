@@ -37,8 +37,10 @@ template <> struct Unaligned<Double4> { typedef double type __attribute__((vecto
 }  // namespace cdist::detail
 
 // A build that already targets AVX2 (e.g. -march=native) needs no clones; GCC 12 also stops
-// with an internal compiler error on these clones under -march=native with AVX-512.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__AVX2__)
+// with an internal compiler error on these clones under -march=native with AVX-512. Under
+// ThreadSanitizer the clones' resolver (an ifunc, run while the program is relocated, before
+// the sanitizer's runtime is up) is instrumented and crashes at start-up: no clones there.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__AVX2__) && !defined(__SANITIZE_THREAD__)
 #define CDIST_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
 // The same choice made by hand, for loops whose lane width differs between the two versions
 // (the point scans). The environment variable CDIST_NO_X86_64_V3 (any value) makes those take
