@@ -12,6 +12,7 @@
 #include <string>
 
 #include "ccd_json.hpp"
+#include "loop_options.hpp"
 #include "command.hpp"
 
 namespace cdist::cli {
@@ -33,10 +34,7 @@ int runCcd(const CcdCliOptions& cli) {
   options.swept_sets = !cli.no_swept_sets;
   options.reuse_distances = !cli.no_reuse;
   options.relative_motion = !cli.no_relative;
-  if (cli.tolerance && !(std::isfinite(*cli.tolerance) && *cli.tolerance > 0))
-    throw Error(ErrorCode::InvalidArgument, "--tolerance must be a positive number");
-  if (cli.max_iterations && (*cli.max_iterations < 1 || *cli.max_iterations > 2147483647LL))
-    throw Error(ErrorCode::InvalidArgument, "--max-iterations must be an integer from 1 to 2147483647");
+  checkLoopOptions(cli.tolerance, cli.max_iterations);
   const ccd::Scene scene = ccd::loadScene(cli.scene);
   // The scene reader accepts "obstacles" for `cdist ccd-robot`; ignoring them here would
   // report "free" for a scene in which an obstacle is hit.

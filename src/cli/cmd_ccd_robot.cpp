@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "ccd_json.hpp"
+#include "loop_options.hpp"
 #include "command.hpp"
 #include "package_options.hpp"
 #include "output_file.hpp"
@@ -69,10 +70,7 @@ int runCcdRobot(const CcdRobotOptions& cli) {
     options.bound = robot::BoundForm::Trajectory;
   else
     throw Error(ErrorCode::InvalidArgument, "unknown --bound " + quoted(cli.bound) + " (expected displacement or trajectory)");
-  if (cli.tolerance && !(std::isfinite(*cli.tolerance) && *cli.tolerance > 0))
-    throw Error(ErrorCode::InvalidArgument, "--tolerance must be a positive number");
-  if (cli.max_iterations && (*cli.max_iterations < 1 || *cli.max_iterations > 2147483647LL))
-    throw Error(ErrorCode::InvalidArgument, "--max-iterations must be an integer >= 1");
+  checkLoopOptions(cli.tolerance, cli.max_iterations);
   const std::vector<double> q0 = parseJointVector(cli.from, "--from");
   const std::vector<double> q1 = parseJointVector(cli.to, "--to");
   ccd::SelfCollisionSetup self;
