@@ -1,7 +1,7 @@
 #pragma once
 // Internal: points in blocks of eight single-precision values, and the exact scan for the
-// one farthest from a line over a list of such blocks — the last stage of the SSV search
-// (ssv_tree.hpp) and the whole query of the silhouette bands (gauss_walk_bands.hpp).
+// one farthest from a line over a list of such blocks — the seeds and the last stage of the
+// SSV search (ssv_tree.hpp).
 //
 // The points are stored divided by a power of two 2^k ≥ their largest norm, so that float
 // neither overflows nor underflows whatever the model's units and a query scales its line by

@@ -48,10 +48,8 @@
 // per silhouette vertex (≈ 35 ns here; on the dragon's 2,536 hull vertices: 97 silhouette
 // vertices, ≈ 3.5 µs against ≈ 5 µs for a scan). Its fast path, SilhouetteBands
 // (gauss_walk_bands.hpp), precomputes per cube-map cell of directions ω the union of the
-// silhouettes over the cell, and a query scans that list in single precision, eight vertices
-// per instruction, and decides in double (≈ 280 vertices; ≈ 0.16 µs on the dragon when the
-// band is in cache, ≈ 0.27 µs for random directions, against ≈ 0.5 µs for the former
-// double-precision scan of an index list and ≈ 1.4 µs for a scan of the whole hull). The walk never beats both: where the silhouette is a
+// silhouettes over the cell, and a query scans that list (≈ 280 vertices, ≈ 0.7–0.9 µs on
+// the dragon: 5–7× faster than the scan). The walk never beats both: where the silhouette is a
 // large part of the hull (tiny or prism-like hulls) a plain scan, at ≈ 1.5 ns per vertex, is
 // faster still. So WalkStrategy::Auto uses the bands unless they average more than half the
 // hull, and scans there; Walk remains selectable (and tested) as the paper's method.

@@ -4,8 +4,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "simd_lanes.hpp"
-
 namespace cdist::detail {
 namespace {
 
@@ -14,15 +12,6 @@ Vec3 faceDirection(int axis, double s, double t) {
   Vec3 d;
   d[axis] = 1.0, d[(axis + 1) % 3] = s, d[(axis + 2) % 3] = t;
   return d.normalized();
-}
-
-// The squared distance of p to the line through a along w, as the walk's scan evaluates it.
-// Not inlined into the SIMD clone below, whose FMA contraction would round it differently
-// (‖r‖² − along² cancels when the line runs far along the model).
-__attribute__((noinline)) double lineDistanceSq(const Vec3& p, const Vec3& a, const Vec3& w) {
-  const Vec3 r = p - a;
-  const double along = r.dot(w);
-  return r.squaredNorm() - along * along;
 }
 
 }  // namespace
@@ -55,12 +44,7 @@ SilhouetteBands::SilhouetteBands(const ConvexHull& hull, int cells, std::size_t 
     for (std::uint32_t k = count[v]; k < count[v + 1]; ++k) radius[v] = std::max(radius[v], (cone[k] - mean[v]).norm());
   }
 
-  inv_scale_ = floatScale(hull.vertices);
-  vertices_ = hull.vertices;
   offset_.assign(3 * cells * cells + 1, 0);
-  leaf_offset_.assign(3 * cells * cells + 1, 0);
-  std::vector<std::uint32_t> band;
-  std::size_t entries = 0;
   const double step = 2.0 / cells;
   for (int axis = 0; axis < 3; ++axis)
     for (int i = 0; i < cells; ++i)
@@ -72,7 +56,6 @@ SilhouetteBands::SilhouetteBands(const ConvexHull& hull, int cells, std::size_t 
         for (double s : {s0, s0 + step})
           for (double t : {t0, t0 + step}) chord = std::max(chord, (faceDirection(axis, s, t) - c).norm());
         const double delta = chord * (1 + 1e-9) + 1e-9;  // slack for rounding in normals and cells
-        band.clear();
         for (std::size_t v = 0; v < nv; ++v) {
           const double mc = mean[v].dot(c);
           if (std::abs(mc) > radius[v] + delta) continue;
@@ -81,27 +64,20 @@ SilhouetteBands::SilhouetteBands(const ConvexHull& hull, int cells, std::size_t 
             const double d = cone[k].dot(c);
             lo = std::min(lo, d), hi = std::max(hi, d);
           }
-          if (count[v] == count[v + 1] || (lo <= delta && hi >= -delta)) band.push_back(static_cast<std::uint32_t>(v));
+          if (count[v] == count[v + 1] || (lo <= delta && hi >= -delta)) index_.push_back(static_cast<std::uint32_t>(v));
         }
-        entries += band.size();
-        if (entries > max_entries) {
+        if (index_.size() > max_entries) {
           *this = SilhouetteBands();
           return;
         }
-        // The band as float leaves of eight vertices each (the last padded with copies).
-        for (std::size_t b = 0; b < band.size(); b += FloatLeaf::kSize) {
-          const std::size_t n = std::min<std::size_t>(FloatLeaf::kSize, band.size() - b);
-          leaves_.push_back(makeFloatLeaf(hull.vertices, band.data() + b, n, inv_scale_));
-          for (std::size_t k = 0; k < FloatLeaf::kSize; ++k) original_.push_back(band[b + std::min(k, n - 1)]);
-        }
-        const std::size_t cell = (axis * cells + i) * cells + j;
-        offset_[cell + 1] = static_cast<std::uint32_t>(entries);
-        leaf_offset_[cell + 1] = static_cast<std::uint32_t>(leaves_.size());
+        offset_[(axis * cells + i) * cells + j + 1] = static_cast<std::uint32_t>(index_.size());
       }
+  x_.resize(nv), y_.resize(nv), z_.resize(nv);
+  for (std::size_t v = 0; v < nv; ++v) x_[v] = hull.vertices[v].x(), y_[v] = hull.vertices[v].y(), z_[v] = hull.vertices[v].z();
 }
 
 double SilhouetteBands::averageBand() const {
-  return offset_.empty() ? 0.0 : double(offset_.back()) / double(offset_.size() - 1);
+  return offset_.empty() ? 0.0 : double(index_.size()) / double(offset_.size() - 1);
 }
 
 std::size_t SilhouetteBands::cellOf(const Vec3& w) const {
@@ -115,26 +91,20 @@ std::size_t SilhouetteBands::cellOf(const Vec3& w) const {
   return static_cast<std::size_t>((axis * cells_ + cell(w[(axis + 1) % 3])) * cells_ + cell(w[(axis + 2) % 3]));
 }
 
-// The band's float leaves scanned, then the double-precision decision (float_leaves.hpp).
-CDIST_SIMD_CLONES Candidate SilhouetteBands::maxDistanceToLineSq(const Vec3& a_in, const Vec3& w_in) const {
-  // The float analysis needs a unit direction (callers' may be off by rounding only).
-  const Vec3 w = std::abs(w_in.squaredNorm() - 1.0) <= 1e-12 ? w_in : Vec3(w_in / w_in.stableNorm());
+Candidate SilhouetteBands::maxDistanceToLineSq(const Vec3& a, const Vec3& w) const {
   const std::size_t c = cellOf(w);
-  const Vec3 as = (a_in - w * w.dot(a_in)) * inv_scale_;  // the line's point closest to the origin, scaled
-  const std::uint32_t first = leaf_offset_[c], count = leaf_offset_[c + 1] - first;
+  const double ax = a.x(), ay = a.y(), az = a.z(), wx = w.x(), wy = w.y(), wz = w.z();
+  const double* x = x_.data();
+  const double* y = y_.data();
+  const double* z = z_.data();
   Candidate best;
-  auto consider = [&](std::size_t l, std::size_t k) {  // in double, from the line as given
-    const std::uint32_t index = original_[(first + l) * FloatLeaf::kSize + k];
-    const double d = lineDistanceSq(vertices_[index], a_in, w);
-    if (d > best.value) best.value = d, best.index = index;
-  };
-  if (!(as.squaredNorm() < kFarLine * kFarLine)) {  // too far for float: every slot in double
-    for (std::size_t l = 0; l < count; ++l)
-      for (std::size_t k = 0; k < FloatLeaf::kSize; ++k) consider(l, k);
-    return best;
+  for (std::uint32_t k = offset_[c], end = offset_[c + 1]; k < end; ++k) {
+    const std::uint32_t i = index_[k];
+    const double rx = x[i] - ax, ry = y[i] - ay, rz = z[i] - az;
+    const double along = rx * wx + ry * wy + rz * wz;
+    const double d = rx * rx + ry * ry + rz * rz - along * along;
+    if (d > best.value) best.value = d, best.index = i;
   }
-  scanFloatLeaves(
-      count, [&](std::size_t l) -> const FloatLeaf& { return leaves_[first + l]; }, FloatLine(as, w), consider);
   return best;
 }
 

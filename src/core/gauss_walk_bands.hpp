@@ -12,11 +12,9 @@
 //     min_f n_f·c ≤ δ  and  max_f n_f·c ≥ −δ
 // include every vertex satisfying (*) for any ω of the cell: the cell's band, the union of
 // the silhouettes of its directions. A query scans the band of ω's cell: exact, with no sign
-// decisions at all (degenerate directions need no perturbation). Each band is stored as
-// contiguous float leaves of eight vertices, scanned like the SSV tree's leaves and decided
-// in double precision (float_leaves.hpp): no index look-up, eight vertices per instruction.
-// 16 × 16 cells per face give bands of ≈ 280 of the dragon's 2,536 hull vertices (≈ 4.6 MB
-// with the padding, 20 bytes per entry; built in ≈ 10 ms; see the walk test).
+// decisions at all (degenerate directions need no perturbation), and a short loop over a
+// contiguous index list with no pointer chasing. 16 × 16 cells per face give bands of ≈ 280
+// of the dragon's 2,536 hull vertices (0.8 MB, built in ≈ 10 ms; see the walk test).
 //
 // The argument needs only that each vertex's normal cone is spanned by its facets' normals,
 // which holds for the closed convex surface GaussMapWalk checks before building bands.
@@ -28,7 +26,6 @@
 #include <cdist/hull.hpp>
 
 #include "candidate.hpp"
-#include "float_leaves.hpp"
 
 namespace cdist::detail {
 
@@ -45,27 +42,22 @@ class SilhouetteBands {
   bool valid() const { return !offset_.empty(); }
   /// Average number of vertices per band.
   double averageBand() const;
-  /// Total entries of all bands, padding included (memory: 20 bytes each).
-  std::size_t entries() const { return original_.size(); }
+  /// Total entries of all bands (memory: 4 bytes each).
+  std::size_t entries() const { return index_.size(); }
 
   /// Number of vertices in the band of direction w.
   std::size_t bandSize(const Vec3& w) const { const auto c = cellOf(w); return offset_[c + 1] - offset_[c]; }
 
   /// The largest squared distance of a hull vertex to the line through a along unit w, and
-  /// its index into hull.vertices. Exact (the double-precision maximum, as a scan finds it).
-  /// Requires valid().
+  /// its index into hull.vertices. Exact (equal to a scan). Requires valid().
   Candidate maxDistanceToLineSq(const Vec3& a, const Vec3& w) const;
 
  private:
   std::size_t cellOf(const Vec3& w) const;
 
   int cells_ = 0;
-  double inv_scale_ = 1;                      // the float leaves hold vertices · inv_scale_
-  std::vector<Vec3> vertices_;                 // hull vertices, for the double-precision decision
-  std::vector<std::uint32_t> offset_;          // cell c's band has offset_[c+1] − offset_[c] vertices
-  std::vector<std::uint32_t> leaf_offset_;     // ... in leaves_[leaf_offset_[c] .. leaf_offset_[c+1])
-  std::vector<FloatLeaf> leaves_;              // every band's vertices, eight per leaf
-  std::vector<std::uint32_t> original_;        // leaf slot → hull vertex index
+  std::vector<double> x_, y_, z_;             // hull vertices, structure of arrays
+  std::vector<std::uint32_t> offset_, index_;  // band of cell c: index_[offset_[c] .. offset_[c+1])
 };
 
 }  // namespace cdist::detail
