@@ -147,6 +147,8 @@ TEST_F(AuditCli, UsageErrorsAreOneLineNamingTheProblem) {
   expectOneError(run({"frobnicate"}), {"frobnicate"});
   expectOneError(run({"disp", "--mesh", "tet.obj"}), {"--poses", "required"});
   expectOneError(run({"disp", "--mesh", "tet.obj", "--poses", "p.csv", "--poses", "p.csv"}), {"--poses"});
+  // A repeated flag too (it was accepted silently).
+  expectOneError(run({"disp", "--mesh", "tet.obj", "--poses", "p.csv", "--timing", "--timing"}), {"--timing"});
   // No arguments at all: the usage, then the error, on stderr.
   const CliRun none = run({});
   EXPECT_EQ(none.exit_code, 2);
