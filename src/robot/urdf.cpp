@@ -247,8 +247,13 @@ std::string resolveMeshPath(const std::string& uri, const std::string& urdf_path
   for (const auto& c : candidates)
     if (isFile(c)) return c.lexically_normal().string();
   std::string tried;
-  for (const auto& c : candidates) tried += (tried.empty() ? "" : ", ") + c.lexically_normal().string();
-  fail(ErrorCode::FileNotFound, urdf_path + ": mesh '" + uri + "' not found (tried " + tried +
+  bool directory = false;  // a candidate exists, but as a folder: say so rather than "not found"
+  for (const auto& c : candidates) {
+    tried += (tried.empty() ? "" : ", ") + c.lexically_normal().string();
+    std::error_code ec;
+    directory = directory || fs::is_directory(c, ec);
+  }
+  fail(ErrorCode::FileNotFound, urdf_path + ": mesh '" + uri + (directory ? "' is a directory, not a file (tried " : "' not found (tried ") + tried +
                                     (uri.rfind(package, 0) == 0 ? "; use --package NAME=DIR or CDIST_PACKAGE_PATH" : "") + ")");
 }
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "robot_test_util.hpp"
 #include "support/mesh_paths.hpp"
@@ -74,6 +75,11 @@ TEST(UrdfErrors, MissingMesh) {
   expectError("<robot name=\"r\"><link name=\"a\"><collision><geometry><mesh filename=\"meshes/m.stl\"/>"
               "</geometry></collision></link></robot>",
               ErrorCode::FileNotFound, {"meshes/m.stl", "/nonexistent/meshes/m.stl"});
+  // A folder where the mesh should be: said so, not "not found".
+  const std::string folder = std::filesystem::temp_directory_path().string();
+  expectError("<robot name=\"r\"><link name=\"a\"><collision><geometry><mesh filename=\"" + folder +
+                  "\"/></geometry></collision></link></robot>",
+              ErrorCode::FileNotFound, {folder, "is a directory, not a file"});
 }
 
 TEST(UrdfErrors, NotXmlNotUrdfAndUrdfdomRejections) {
