@@ -30,4 +30,7 @@ install(FILES ${PROJECT_BINARY_DIR}/cdistConfig.cmake ${PROJECT_BINARY_DIR}/cdis
 # A relocatable .pc file: the prefix is found from the file's own folder.
 file(RELATIVE_PATH CDIST_PC_RELATIVE_PREFIX "${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig" "${CMAKE_INSTALL_PREFIX}")
 configure_file(${PROJECT_SOURCE_DIR}/cmake/cdist.pc.in ${PROJECT_BINARY_DIR}/cdist.pc @ONLY)
-install(FILES ${PROJECT_BINARY_DIR}/cdist.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+# The CCD library's: FCL's own .pc adds -std=c++11 to the flags, so a consumer puts its
+# -std=c++17 after them (README).
+configure_file(${PROJECT_SOURCE_DIR}/cmake/cdist-ccd.pc.in ${PROJECT_BINARY_DIR}/cdist-ccd.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/cdist.pc ${PROJECT_BINARY_DIR}/cdist-ccd.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -41,6 +41,14 @@ elseif(MODE STREQUAL "pkgconfig")
   run_step("building the pkg-config consumer" ${CXX} -std=c++17 ${cflags} "${SOURCE_DIR}/consumer/consumer.cpp"
     -o "${WORK_DIR}/consumer-pc" ${libs})
   run_step("running the pkg-config consumer" "${WORK_DIR}/consumer-pc")
+  # The CCD library (cdist-ccd.pc; FCL's flags carry -std=c++11: ours comes after them).
+  run_step("pkg-config --cflags cdist-ccd" ${PKG_CONFIG} --cflags cdist-ccd)
+  separate_arguments(cflags UNIX_COMMAND "${step_output}")
+  run_step("pkg-config --libs cdist-ccd" ${PKG_CONFIG} --static --libs cdist-ccd)
+  separate_arguments(libs UNIX_COMMAND "${step_output}")
+  run_step("building the pkg-config CCD consumer" ${CXX} ${cflags} -std=c++17 "${SOURCE_DIR}/consumer/ccd_consumer.cpp"
+    -o "${WORK_DIR}/ccd-consumer-pc" ${libs})
+  run_step("running the pkg-config CCD consumer" "${WORK_DIR}/ccd-consumer-pc")
 else()
   message(FATAL_ERROR "MODE must be cmake or pkgconfig")
 endif()
