@@ -25,10 +25,18 @@ int main(int argc, char** argv) {
   });
   std::vector<cdist::cli::Subcommand> subcommands;
   for (auto& command : cdist::cli::commands()) subcommands.push_back(command.setup(app));
-  // A flag given twice is a usage error, like a repeated option with a value (docs/cli.md).
+  // A flag given twice is a usage error, like a repeated option with a value (docs/cli.md);
+  // so is an empty value (`--tolerance ""` was taken as not given, `--output ""` as stdout:
+  // an unset shell variable should not silently change what a command does).
+  const CLI::Validator not_empty([](std::string& value) { return value.empty() ? std::string("an empty value") : std::string(); },
+                                 "", "not empty");
   for (const auto& sub : subcommands)
-    for (CLI::Option* option : sub.app->get_options())
-      if (option->get_expected_max() == 0) option->multi_option_policy(CLI::MultiOptionPolicy::Throw);
+    for (CLI::Option* option : sub.app->get_options()) {
+      if (option->get_expected_max() == 0)
+        option->multi_option_policy(CLI::MultiOptionPolicy::Throw);
+      else
+        option->check(not_empty);
+    }
   if (argc <= 1) {
     // No arguments: the usage (on stderr, as for any bad usage) says what there is to run.
     std::cerr << app.help() << "cdist: error: a subcommand is required\n";

@@ -149,6 +149,10 @@ TEST_F(AuditCli, UsageErrorsAreOneLineNamingTheProblem) {
   expectOneError(run({"disp", "--mesh", "tet.obj", "--poses", "p.csv", "--poses", "p.csv"}), {"--poses"});
   // A repeated flag too (it was accepted silently).
   expectOneError(run({"disp", "--mesh", "tet.obj", "--poses", "p.csv", "--timing", "--timing"}), {"--timing"});
+  // An empty value is not a missing option (an unset shell variable): `--output ""` wrote to
+  // stdout, `--tolerance ""` took the default.
+  expectOneError(run({"disp", "--mesh", "tet.obj", "--poses", "p.csv", "--output", ""}), {"--output", "empty"});
+  expectOneError(run({"disp", "--mesh", "", "--poses", "p.csv"}), {"--mesh", "empty"});
   // No arguments at all: the usage, then the error, on stderr.
   const CliRun none = run({});
   EXPECT_EQ(none.exit_code, 2);
