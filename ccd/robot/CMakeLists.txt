@@ -11,6 +11,6 @@ set_target_properties(cdist_robot_ccd PROPERTIES EXPORT_NAME robot_ccd OUTPUT_NA
 # ../src: the rigid layer's internals the loop uses each turn (PairDistance, hullGap, pointToBody).
 target_include_directories(cdist_robot_ccd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/../src)
 # CDIST_HAS_ROBOT_CCD lets the CLI's cmd_ccd_robot.cpp compile only when it links this target.
-target_compile_definitions(cdist_robot_ccd INTERFACE CDIST_HAS_ROBOT_CCD=1)
+target_compile_definitions(cdist_robot_ccd INTERFACE $<BUILD_INTERFACE:CDIST_HAS_ROBOT_CCD=1>)  # not exported to users
 target_link_libraries(cdist_robot_ccd PUBLIC cdist::robot cdist::ccd
   PRIVATE nlohmann_json::nlohmann_json $<BUILD_INTERFACE:cdist_warnings>)

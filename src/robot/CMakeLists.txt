@@ -11,6 +11,6 @@ target_include_directories(cdist_robot PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # CDIST_HAS_ROBOT lets the CLI's cmd_robot.cpp compile only when it is linked with this target.
-target_compile_definitions(cdist_robot INTERFACE CDIST_HAS_ROBOT=1)
+target_compile_definitions(cdist_robot INTERFACE $<BUILD_INTERFACE:CDIST_HAS_ROBOT=1>)  # not exported to users
 target_link_libraries(cdist_robot PUBLIC cdist::core
   PRIVATE urdfdom::urdfdom_model $<BUILD_INTERFACE:cdist_warnings>)
