@@ -63,7 +63,9 @@ double MotionBound::chord(double sigma) const { return eta > 0 ? 2.0 * std::abs(
 double MotionBound::trajectory(double delta) const {
   // Fact 6: a point's speed is ‖ω × r + v⊥ + v∥‖ ≤ sqrt((|ω| η + |v⊥|)² + |v∥|²), constant.
   const double across = omega * eta + v_perp;
-  return delta * std::hypot(across, v_par);  // no overflow of the squares for huge rates
+  // hypot (slower) only where the squares would overflow: huge rates.
+  const double speed = across < 1e150 && v_par < 1e150 ? std::sqrt(across * across + v_par * v_par) : std::hypot(across, v_par);
+  return delta * speed;
 }
 
 double MotionBound::displacementLimit() const {

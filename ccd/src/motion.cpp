@@ -24,7 +24,8 @@ void requireFinite(const Pose& q, const char* what) {
 // exp([w]) for a rotation vector of any length (AngleAxis evaluates sin/cos of the full
 // angle, so several turns are exact up to rounding of the angle itself).
 Mat3 rotationOf(const Vec3& w) {
-  const double angle = w.stableNorm();  // w.norm() overflows beyond |w| ~ 1.3e154
+  double angle = w.norm();  // overflows beyond |w| ~ 1.3e154: then the scaled (slower) norm
+  if (!(angle > 1e-150 && angle < 1e150)) angle = w.stableNorm();
   if (!(angle > 0)) return Mat3::Identity();
   return Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
 }
