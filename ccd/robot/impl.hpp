@@ -3,13 +3,31 @@
 // obstacle) pair and per (element, element) pair of each self-collision pair.
 #include <cdist/ccd/robot_ccd.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <utility>
-
 #include <vector>
 
 #include "distance.hpp"  // ccd/src: the rigid layer's PairDistance
 
 namespace cdist::ccd {
+
+namespace detail {
+
+/// Scales a floating joint's quaternions a and b (4 values each, both ends of a segment) by
+/// one power of two (exact) to a largest component in [0.5, 1). The joint moves along
+/// a + τ (b − a), whose rotations do not change when a and b are scaled alike; the squares
+/// that the antiparallel test and the bounds form then neither underflow (1e-200) nor
+/// overflow (1e200). All zero: unchanged.
+inline void scaleQuaternionPair(double* a, double* b) {
+  double largest = 0;
+  for (int c = 0; c < 4; ++c) largest = std::max({largest, std::abs(a[c]), std::abs(b[c])});
+  int exponent = 0;
+  std::frexp(largest, &exponent);  // largest in [2^(exponent-1), 2^exponent)
+  for (int c = 0; c < 4; ++c) a[c] = std::ldexp(a[c], -exponent), b[c] = std::ldexp(b[c], -exponent);
+}
+
+}  // namespace detail
 
 struct RobotCcd::Impl {
   /// One loop of the query: one collision element of a link against one obstacle

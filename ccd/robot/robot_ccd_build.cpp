@@ -78,14 +78,10 @@ void RobotCcd::checkSegment(const std::vector<double>& q0, const std::vector<dou
   for (int j : m.actuatedJoints()) {
     const robot::Joint& joint = m.joints()[j];
     if (joint.type != robot::JointType::Floating) continue;
-    // Both scaled by their largest component, so that the squares below neither underflow
-    // (1e-200) nor overflow (1e200): the test is scale-free.
-    double a[4], b[4], scale = 0;
-    for (int c = 0; c < 4; ++c) {
-      a[c] = q0[joint.value_index + 3 + c], b[c] = q1[joint.value_index + 3 + c];
-      scale = std::max({scale, std::abs(a[c]), std::abs(b[c])});
-    }
-    for (int c = 0; c < 4 && scale > 0; ++c) a[c] /= scale, b[c] /= scale;
+    // Scaled alike (the test is scale-free), so that its squares stay in range.
+    double a[4], b[4];
+    for (int c = 0; c < 4; ++c) a[c] = q0[joint.value_index + 3 + c], b[c] = q1[joint.value_index + 3 + c];
+    detail::scaleQuaternionPair(a, b);
     double aa = 0, ab = 0, bb = 0;
     for (int c = 0; c < 4; ++c) aa += a[c] * a[c], ab += a[c] * b[c], bb += b[c] * b[c];
     const double dd = aa - 2 * ab + bb;  // ‖b − a‖²

@@ -88,19 +88,13 @@ RobotCcdResult RobotCcd::query(const double* q0, const double* q1, Workspace& ws
 RobotCcdResult RobotCcd::query(const std::vector<double>& q0, const std::vector<double>& q1,
                                const RobotCcdOptions& options) const {
   checkSegment(q0, q1, options.check_limits);
-  // A floating joint's quaternion moves as a + τ (b − a), the same rotations for a and b
-  // scaled alike: both are scaled by one power of two (exact) to a largest component in
-  // [0.5, 1), so that the bounds' squares neither underflow (1e-200) nor overflow (1e200).
+  // Floating joints' quaternions of any length: scaled into range for the bounds.
   std::vector<double> s0 = q0, s1 = q1;
   for (int j : model().actuatedJoints()) {
     const robot::Joint& joint = model().joints()[j];
     if (joint.type != robot::JointType::Floating) continue;
     const std::size_t at = std::size_t(joint.value_index) + 3;
-    double largest = 0;
-    for (std::size_t c = at; c < at + 4; ++c) largest = std::max({largest, std::abs(s0[c]), std::abs(s1[c])});
-    int exponent = 0;
-    std::frexp(largest, &exponent);  // largest in [2^(exponent-1), 2^exponent)
-    for (std::size_t c = at; c < at + 4; ++c) s0[c] = std::ldexp(s0[c], -exponent), s1[c] = std::ldexp(s1[c], -exponent);
+    detail::scaleQuaternionPair(s0.data() + at, s1.data() + at);
   }
   Workspace ws = makeWorkspace();
   return query(s0.data(), s1.data(), ws, options);
