@@ -21,11 +21,17 @@ void requireFinite(const Pose& q, const char* what) {
   if (!q.matrix().allFinite()) throw Error(ErrorCode::NonFiniteValue, std::string("motion ") + what + " is not finite");
 }
 
+// |w| for any finite w: the plain norm, fast, where its squares stay in range (it overflows
+// beyond ~1.3e154), Eigen's scaled stableNorm outside.
+double rotationAngle(const Vec3& w) {
+  const double n = w.norm();
+  return n > 1e-150 && n < 1e150 ? n : w.stableNorm();
+}
+
 // exp([w]) for a rotation vector of any length (AngleAxis evaluates sin/cos of the full
 // angle, so several turns are exact up to rounding of the angle itself).
 Mat3 rotationOf(const Vec3& w) {
-  double angle = w.norm();  // overflows beyond |w| ~ 1.3e154: then the scaled (slower) norm
-  if (!(angle > 1e-150 && angle < 1e150)) angle = w.stableNorm();
+  const double angle = rotationAngle(w);
   if (!(angle > 0)) return Mat3::Identity();
   return Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
 }
@@ -40,6 +46,8 @@ const char* toString(MotionKind kind) noexcept {
   }
   return "unknown";
 }
+
+double Motion::angle() const { return rotationAngle(angular_velocity_); }
 
 Motion Motion::stationary(const Pose& start) {
   requireFinite(start, "start pose");

@@ -90,10 +90,7 @@ class Motion {
   const Vec3& angularVelocity() const { return angular_velocity_; }
   /// |ω|: the total angle turned over the interval, radians, ≥ 0 (finite for every finite ω:
   /// computed without overflow).
-  double angle() const {
-    const double n = angular_velocity_.norm();  // fast; Eigen's stableNorm where the squares leave the range
-    return n > 1e-150 && n < 1e150 ? n : angular_velocity_.stableNorm();
-  }
+  double angle() const;
   /// True if the body does not move (v = ω = 0).
   bool isStatic() const { return velocity_.isZero(0.0) && angular_velocity_.isZero(0.0); }
 
