@@ -192,10 +192,7 @@ TEST_F(AuditCli, TimingLineThatCannotBeWrittenIsAnError) {
   // Before: exit 0 although the --timing line was lost.
   if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
   writeFile(dir / "p.csv", "0,0,0,1,0,0,0,1,2,2,1,0,0,0\n");
-  const int status = std::system(("cd " + shellQuote(dir.string()) + " && " + shellQuote(binary()) +
-                                  " disp --mesh tet.obj --poses p.csv --timing --output o.csv 2>/dev/full")
-                                     .c_str());
-  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2);
+  EXPECT_EQ(runInShell("disp --mesh tet.obj --poses p.csv --timing --output o.csv 2>/dev/full"), 2);
   EXPECT_EQ(readFile(dir / "o.csv"), disp("0,0,0,1,0,0,0,1,2,2,1,0,0,0\n").out);  // the results are complete
 }
 

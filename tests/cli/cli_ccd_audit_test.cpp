@@ -140,10 +140,7 @@ TEST_F(CcdAuditCli, FailedStdoutWriteIsAnError) {
   if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
   writeFile(dir / "scene.json", kSpin);
   const auto err = dir / "err.txt";
-  const int status = std::system(("cd " + shellQuote(dir.string()) + " && " + shellQuote(binary()) +
-                                  " ccd --scene scene.json >/dev/full 2>err.txt")
-                                     .c_str());
-  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2);
+  EXPECT_EQ(runInShell("ccd --scene scene.json >/dev/full 2>err.txt"), 2);
   EXPECT_NE(readFile(err).find("cannot write the result to stdout"), std::string::npos) << readFile(err);
 }
 

@@ -79,6 +79,13 @@ class CliTest : public ::testing::Test {
     return r;
   }
 
+  /// Runs `cdist <command_line>` in `dir` through the shell, its redirections included
+  /// (e.g. "joints --urdf r.urdf >/dev/full 2>err.txt"), and returns the exit code.
+  int runInShell(const std::string& command_line) const {
+    const int status = std::system(("cd " + shellQuote(dir.string()) + " && " + shellQuote(binary_) + " " + command_line).c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
   /// The names of the files in `dir`.
   std::set<std::string> files() const {
     std::set<std::string> names;

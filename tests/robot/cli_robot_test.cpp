@@ -26,10 +26,7 @@ TEST_F(RobotCli, JointsInFileOrder) {
 TEST_F(RobotCli, JointsFailedStdoutWriteIsAnError) {
   if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
   writeFile(dir / "all.urdf", robot::test_util::kAllJointsUrdf);
-  const int status = std::system(("cd " + shellQuote(dir.string()) + " && " + shellQuote(binary()) +
-                                  " joints --urdf all.urdf >/dev/full 2>err.txt")
-                                     .c_str());
-  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2);
+  EXPECT_EQ(runInShell("joints --urdf all.urdf >/dev/full 2>err.txt"), 2);
   EXPECT_NE(readFile(dir / "err.txt").find("cannot write the result to stdout"), std::string::npos);
 }
 
