@@ -32,17 +32,27 @@ double separationAt(const TruthScene& scene, double tau, bool* in_contact) {
   fcl::DistanceResultd dres;
   fcl::distance(scene.a.geometry.get(), ta, scene.b.geometry.get(), tb, dreq, dres);
   double d = dres.min_distance;
+  // A solver's "in contact" (distance ≤ 0; libccd answers −1) that the other solver
+  // contradicts with a positive distance: libccd's GJK does this for some pairs that are well
+  // apart (a capsule 0.014 from a bunny mesh, confirmed by the exact segment–triangle
+  // distance). The discrete collision test, asked with both solvers, decides.
+  bool disputed = false;
   if (usesGjk(scene)) {
     dreq.gjk_solver_type = fcl::GST_LIBCCD;
     fcl::DistanceResultd d2;
     fcl::distance(scene.a.geometry.get(), ta, scene.b.geometry.get(), tb, dreq, d2);
-    d = std::min(d, d2.min_distance);
+    disputed = (d > 0.0) != (d2.min_distance > 0.0);
+    d = disputed ? std::max(d, d2.min_distance) : std::min(d, d2.min_distance);
   }
   bool contact = !(d > 0.0);
-  if (!contact && d < 1e-3) {  // close: ask the discrete collision test as well
-    fcl::CollisionRequestd creq;
-    fcl::CollisionResultd cres;
-    contact = fcl::collide(scene.a.geometry.get(), ta, scene.b.geometry.get(), tb, creq, cres) > 0;
+  if (!contact && (d < 1e-3 || disputed)) {  // close, or disputed: ask the discrete collision test
+    for (auto solver : {fcl::GST_LIBCCD, fcl::GST_INDEP}) {
+      fcl::CollisionRequestd creq;
+      creq.gjk_solver_type = solver;
+      fcl::CollisionResultd cres;
+      contact = contact || fcl::collide(scene.a.geometry.get(), ta, scene.b.geometry.get(), tb, creq, cres) > 0;
+      if (!disputed) break;  // (as before: the default solver alone)
+    }
   }
   if (in_contact) *in_contact = contact;
   return contact ? 0.0 : d;

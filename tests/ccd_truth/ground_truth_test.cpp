@@ -10,7 +10,10 @@
 #include <cstdio>
 #include <fstream>
 
+#include <fcl/narrowphase/distance.h>
+
 #include "ground_truth.hpp"
+#include "support/mesh_paths.hpp"
 
 namespace cdist::truth {
 namespace {
@@ -152,6 +155,49 @@ TEST(GroundTruth, BoxDistanceIsExactAtRotatedPoses) {
     EXPECT_FALSE(contact);
     EXPECT_NEAR(d, 2.0 - 0.5 * (std::abs(std::cos(phi)) + std::abs(std::sin(phi))), 1e-12) << phi;
   }
+}
+
+// libccd's GJK distance answers −1 ("intersecting") for a capsule 0.0138 from the bunny (a
+// pose of ccd_bench's 4π spins, found when the truth reported a collision that FCL's other
+// solver, both collision tests and the exact segment–triangle distance deny). The truth must
+// not take that for contact: the scene is free, the separation there the other solver's.
+TEST(GroundTruth, OneSolversFalseContactIsOverruled) {
+  const std::string path = testing::findRealMesh("bunny_lowres.ply");
+  if (path.empty()) GTEST_SKIP() << testing::missingMeshMessage("bunny_lowres.ply");
+  TruthBody bunny = meshBody(path, 1.0);
+  {  // scaled to bounding radius 1 about its box centre, as ccd_bench does
+    const auto* m = static_cast<const fcl::BVHModel<fcl::OBBRSSd>*>(bunny.geometry.get());
+    Eigen::AlignedBox3d box;
+    for (int i = 0; i < m->num_vertices; ++i) box.extend(m->vertices[i]);
+    double r0 = 0.0;
+    for (int i = 0; i < m->num_vertices; ++i) r0 = std::max(r0, (m->vertices[i] - box.center()).norm());
+    bunny = meshBody(path, 1.0 / r0);
+  }
+  auto pose = [](const Vec3& t, double w, double x, double y, double z) {
+    Pose p = at(t);
+    p.linear() = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
+    return p;
+  };
+  TruthBody capsule = capsuleBody(0.12, 1.6);
+  capsule.pose = pose(Vec3::Zero(), 0.24117404978259799, 0.89002704185186177, -0.38224040087343752, -0.05982656954898069);
+  capsule.motion = screwMotion(Vec3(-0.28536613165239699, -0.07633351359887422, 0.070456327765302765),
+                               Vec3(0.046776081880147445, 0.96729314389400767, -0.2493109944218028), -12.084153694290848, 0.0);
+  bunny.pose = pose(Vec3(-1.9695045832875877, -1.2342292524111307, -0.87997921450704275), -0.48154057175691239,
+                    0.1609965751659532, 0.78820527461980727, 0.34775167231571141);
+  const TruthScene s = scene(capsule, bunny);
+  const double tau = 0.42789005830268678;  // where libccd said −1
+  fcl::DistanceRequestd request;
+  request.distance_tolerance = 1e-13;
+  request.gjk_solver_type = fcl::GST_INDEP;
+  fcl::DistanceResultd indep;
+  fcl::distance(s.a.geometry.get(), s.a.poseAt(tau), s.b.geometry.get(), s.b.poseAt(tau), request, indep);
+  EXPECT_NEAR(indep.min_distance, 0.0138436, 1e-6);
+  bool contact = true;
+  EXPECT_NEAR(separationAt(s, tau, &contact), indep.min_distance, 1e-12);
+  EXPECT_FALSE(contact);
+  const TruthResult r = groundTruth(s);
+  EXPECT_FALSE(r.collides);
+  EXPECT_GT(r.min_distance, 0.01);
 }
 
 TEST(GroundTruth, MeshCubeMatchesBox) {
