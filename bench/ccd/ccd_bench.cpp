@@ -9,8 +9,12 @@
 // and reports by angular speed and class (free far, free near, hit): distance calls, time per
 // query (median, p90), share settled in one step, missed collisions, late times of contact,
 // and the ratios. Writes one CSV row per scene and method (--csv) and a table to stdout.
+// --in-place drops the scenes' slide along the axis (the same scenes otherwise): spins in
+// place, whose configuration repeats every turn; --no-periodicity runs the library's default
+// method without stopping after the first turn (CcdOptions::periodicity), to compare.
 //
 //   ccd_bench [--scale X] [--csv FILE] [--no-fcl-ca] [--no-broadphase] [--seed S] [--pair NAME]
+//             [--in-place] [--no-periodicity]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -184,6 +188,8 @@ int main(int argc, char** argv) {
   bool broadphase = true;
   std::string only_pair;
   std::uint64_t seed = 4;
+  bool in_place = false;     // spins without a slide along the axis (their configuration repeats)
+  bool periodicity = true;   // the default method's CcdOptions::periodicity
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--scale" && i + 1 < argc) scale = std::stod(argv[++i]);
@@ -192,8 +198,11 @@ int main(int argc, char** argv) {
     else if (a == "--no-fcl-ca") fcl_ca = false;
     else if (a == "--no-broadphase") broadphase = false;
     else if (a == "--pair" && i + 1 < argc) only_pair = argv[++i];
+    else if (a == "--in-place") in_place = true;
+    else if (a == "--no-periodicity") periodicity = false;
     else {
-      std::cerr << "usage: ccd_bench [--scale X] [--csv FILE] [--no-fcl-ca] [--no-broadphase] [--seed S] [--pair NAME]\n";
+      std::cerr << "usage: ccd_bench [--scale X] [--csv FILE] [--no-fcl-ca] [--no-broadphase] [--seed S] [--pair NAME]\n"
+                   "                 [--in-place] [--no-periodicity]\n";
       return a == "--help" ? 0 : 2;
     }
   }
@@ -299,6 +308,7 @@ int main(int argc, char** argv) {
             axis_dir = randomUnit(rng);
             axis_point = 0.4 * p.a->radius * Vec3(U(rng) - 0.5, U(rng) - 0.5, U(rng) - 0.5) * 2.0;
             d = p.a->radius * (1.6 * U(rng) - 0.8);
+            if (in_place) d = 0.0;  // (drawn all the same: the scenes stay those of the mix otherwise)
             ts.a.pose = qa;
             ts.b.pose = qb;
             ts.a.motion = truth::screwMotion(axis_point, axis_dir, theta, d);
@@ -326,6 +336,7 @@ int main(int argc, char** argv) {
             o.swept_sets = m == kDefault;
             o.reuse_distances = m == kDefault || m == kReuse;
             o.relative_motion = m == kDefault;  // (B is static here: it would never step longer)
+            o.periodicity = m == kDefault && periodicity;
             o.tolerance = tolerance;
             o.max_iterations = 100000;
             ccd::CcdResult r;

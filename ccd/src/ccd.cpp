@@ -15,6 +15,7 @@
 #include "distance.hpp"
 #include "distance_recall.hpp"
 #include "hull_gap.hpp"
+#include "periodic_motion.hpp"
 #include "relative_bound.hpp"
 #include "slab_bound.hpp"
 #include "swept_core.hpp"
@@ -181,6 +182,10 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
   // the trajectory length of the way back only grows).
   detail::DistanceRecall recall(slab_a, slab_b);
   const bool recalling = options.reuse_distances && options.bound == BoundKind::Displacement && recall.usable();
+  // Where the loop may stop: the end of the first period when the pair's configuration
+  // repeats (periodic_motion.hpp), else τ = 1. "remaining" below is the time up to it.
+  const double horizon = options.periodicity ? detail::periodicHorizon(motion_a, motion_b) : 1.0;
+  if (horizon < 1.0) r.period = horizon;
   for (;;) {
     if (r.iterations + r.reused_steps >= options.max_iterations) {
       r.status = CcdStatus::Unresolved;
@@ -188,7 +193,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
       r.toc = t;
       break;
     }
-    const double remaining = 1.0 - t;
+    const double remaining = horizon - t;
     // Level zero: a distance of about a turn ago, carried to t (distance_recall.hpp).
     if (recalling) {
       detail::DistanceRecall::Recall plain, slab;

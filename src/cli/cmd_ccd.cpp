@@ -26,6 +26,7 @@ struct CcdCliOptions {
   bool no_swept_sets = false;  // --no-swept-sets
   bool no_reuse = false;       // --no-reuse
   bool no_relative = false;    // --no-relative-motion
+  bool no_periodicity = false; // --no-periodicity
 };
 
 int runCcd(const CcdCliOptions& cli) {
@@ -34,6 +35,7 @@ int runCcd(const CcdCliOptions& cli) {
   options.swept_sets = !cli.no_swept_sets;
   options.reuse_distances = !cli.no_reuse;
   options.relative_motion = !cli.no_relative;
+  options.periodicity = !cli.no_periodicity;
   checkLoopOptions(cli.tolerance, cli.max_iterations);
   const ccd::Scene scene = ccd::loadScene(cli.scene);
   // The scene reader accepts "obstacles" for `cdist ccd-robot`; ignoring them here would
@@ -55,6 +57,7 @@ int runCcd(const CcdCliOptions& cli) {
   out["cover_calls"] = r.cover_calls;
   out["reused_steps"] = r.reused_steps;
   out["relative_steps"] = r.relative_steps;
+  out["period"] = r.period > 0 ? nlohmann::ordered_json(r.period) : nlohmann::ordered_json(nullptr);
   std::cout << jsonText(out) << std::endl;
   if (!std::cout) throw Error(ErrorCode::UnreadableFile, "cannot write the result to stdout");
   return kExitOk;
@@ -82,6 +85,9 @@ const RegisterCommand kRegister{Command{[](CLI::App& top) {
                 "the plain loop, whose turns depend on the bound alone: for comparing bounds");
   app->add_flag("--no-relative-motion", options->no_relative,
                 "without the bound of the bodies' motion relative to each other (the bodies' own bounds alone)");
+  app->add_flag("--no-periodicity", options->no_periodicity,
+                "walk through every turn of a body spinning in place next to a static one, instead of stopping after "
+                "the first (its configuration repeats)");
   app->add_option("--max-iterations", options->max_iterations,
                   "budget of loop turns, evaluated and reused (overrides the scene's \"max_iterations\")");
   return Subcommand{app, [options] { return runCcd(*options); }};

@@ -60,7 +60,8 @@ void ccdSection(const DemoContext& ctx) {
              "distance measured a turn earlier (DISP is a distance between configurations, and a spinning model\n"
              "comes back to them; mu, a path length, only grows). Last column: the library's default, lambda with\n"
              "reuse and the swept-set certificate (the spinning model never leaves the cylinder of radius eta\n"
-             "about its axis): its status and loop turns.\n\n";
+             "about its axis; a spin in place also repeats its configuration every turn, so the default never\n"
+             "checks more than the first): its status and loop turns.\n\n";
   ctx.out << row("%-14s %6s | %-8s %7s %5s %5s %8s | %-8s %7s %5s %5s %8s | %5s | %-8s %5s\n", "wall", "turn", "lambda",
                  "toc", "calls", "hull", "ms", "mu", "toc", "calls", "hull", "ms", "reuse", "default", "turns");
   struct Case {
@@ -74,12 +75,14 @@ void ccdSection(const DemoContext& ctx) {
   options.swept_sets = false;  // the plain loop: its turns depend on the bound alone
   options.reuse_distances = false;
   options.relative_motion = false;
+  options.periodicity = false;
   CcdOptions reuse = options;
   reuse.bound = BoundKind::Displacement;
   reuse.reuse_distances = true;
   CcdOptions library_default = reuse;
   library_default.swept_sets = true;
   library_default.relative_motion = true;
+  library_default.periodicity = true;
   for (const Case& k : cases) {
     const Motion wall_at = Motion::stationary(Pose(Eigen::Translation3d(c + Vec3(0, k.gap * eta + 0.05 * size, 0))));
     for (double turns : {0.125, 0.5, 2.0, 10.0}) {

@@ -35,13 +35,14 @@ CcdOptions options(BoundKind bound, double tolerance = 1e-6, int iterations = 10
 }
 
 // The plain conservative-advancement loop (no swept-set certificate, no distance reuse, no
-// relative-motion steps): its turns depend on the bound alone, which is what the tests
+// relative-motion steps, no stop after one period): its turns depend on the bound alone, which is what the tests
 // comparing the two bounds look at.
 CcdOptions plain(BoundKind bound) {
   CcdOptions o = options(bound);
   o.swept_sets = false;
   o.reuse_distances = false;
   o.relative_motion = false;
+  o.periodicity = false;
   return o;
 }
 

@@ -13,6 +13,7 @@
 #include "distance_recall.hpp"
 #include "ground_truth.hpp"
 #include "test_helpers.hpp"
+#include "truth_cases.hpp"
 
 namespace cdist::ccd {
 namespace {
@@ -165,18 +166,11 @@ TEST(DistanceRecallLoop, DriftingSpinHitsAWallAfterSeveralTurns) {
 TEST(DistanceRecallLoop, RandomSpinsAgreeWithTheGroundTruth) {
   std::mt19937_64 rng(43);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const Mesh octa = testing::jaggedOctahedron(rng, 1.0);
-  struct Case {
-    Body body;
-    truth::TruthBody truth;
-  };
-  const std::vector<Case> cases = {{Body::mesh(octa), truth::meshBody(octa)},
-                                   {Body::box(Vec3(0.5, 2.5, 0.3)), truth::boxBody(Vec3(0.5, 2.5, 0.3))},
-                                   {Body::capsule(0.2, 1.6), truth::capsuleBody(0.2, 1.6)}};
+  const std::vector<testing::TruthCase> cases = testing::meshBoxCapsule(rng);
   int hits = 0, frees = 0, reused = 0;
   for (int trial = 0; trial < 90; ++trial) {
-    const Case& a = cases[trial % cases.size()];
-    const Case& b = cases[(trial / 3) % cases.size()];
+    const testing::TruthCase& a = cases[trial % cases.size()];
+    const testing::TruthCase& b = cases[(trial / 3) % cases.size()];
     const CcdChecker checker(a.body, b.body);
     const Pose qa = testing::randomPose(rng, 0.3);
     const Pose qb = testing::randomPose(rng) * Pose(Eigen::Translation3d(2.0 + 0.8 * u(rng), 0, 0));

@@ -76,13 +76,14 @@ TEST_F(CcdAuditCli, ReusedDistancesSpareEvaluationsUnlessTurnedOff) {
   // on, the distances of the first serve again (displacement bound only).
   std::string scene = kSpin;
   scene.replace(scene.find("[0,3,0,1,0,0,0]"), 15, "[0,4.05,0,1,0,0,0]");
-  CliRun r = ccd(scene, {"--no-swept-sets"});
+  // (Without periodicity too: the loop would otherwise stop after the first turn.)
+  CliRun r = ccd(scene, {"--no-swept-sets", "--no-periodicity"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto reused = nlohmann::json::parse(r.out);
-  r = ccd(scene, {"--no-swept-sets", "--no-reuse"});
+  r = ccd(scene, {"--no-swept-sets", "--no-periodicity", "--no-reuse"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto plain = nlohmann::json::parse(r.out);
-  r = ccd(scene, {"--no-swept-sets", "--bound", "trajectory"});
+  r = ccd(scene, {"--no-swept-sets", "--no-periodicity", "--bound", "trajectory"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto mu = nlohmann::json::parse(r.out);
   for (const auto& j : {reused, plain, mu}) EXPECT_EQ(j["status"], "free");
@@ -90,6 +91,33 @@ TEST_F(CcdAuditCli, ReusedDistancesSpareEvaluationsUnlessTurnedOff) {
   EXPECT_EQ(plain["reused_steps"], 0);
   EXPECT_EQ(mu["reused_steps"], 0);
   EXPECT_LT(2 * reused["iterations"].get<int>(), plain["iterations"].get<int>());
+}
+
+TEST_F(CcdAuditCli, ASpinInPlaceStopsAfterItsFirstTurnUnlessTurnedOff) {
+  // The bar and ball of the test above, without the swept set: the bar spins in place next to
+  // a static ball, so its configuration repeats every tenth of the interval ("period"), and
+  // the loop proves one turn only. The key is null for a motion that does not repeat (here
+  // the same spin with a slide along the axis).
+  std::string scene = kSpin;
+  scene.replace(scene.find("[0,3,0,1,0,0,0]"), 15, "[0,4.05,0,1,0,0,0]");
+  CliRun r = ccd(scene, {"--no-swept-sets"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto periodic = nlohmann::json::parse(r.out);
+  r = ccd(scene, {"--no-swept-sets", "--no-periodicity"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto walked = nlohmann::json::parse(r.out);
+  std::string sliding = scene;
+  sliding.replace(sliding.find("\"translation\": 0"), 16, "\"translation\": 0.001");
+  r = ccd(sliding, {"--no-swept-sets"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto slides = nlohmann::json::parse(r.out);
+  for (const auto& j : {periodic, walked, slides}) EXPECT_EQ(j["status"], "free");
+  EXPECT_NEAR(periodic["period"].get<double>(), 0.1, 1e-9);
+  EXPECT_TRUE(walked["period"].is_null());
+  EXPECT_TRUE(slides["period"].is_null());
+  const auto turns = [](const nlohmann::json& j) { return j["iterations"].get<int>() + j["reused_steps"].get<int>(); };
+  EXPECT_LT(5 * turns(periodic), turns(walked));
+  EXPECT_LT(5 * turns(periodic), turns(slides));
 }
 
 TEST_F(CcdAuditCli, APartCarriedWithItsGripperIsFreeInOneTurnUnlessTurnedOff) {

@@ -100,6 +100,14 @@ struct CcdOptions {
   /// bound is seldom the smaller and is then not evaluated. false: the bodies' own bounds
   /// alone (what the bound comparison of bench/ccd measures).
   bool relative_motion = true;
+  /// Stop at the end of the first period when the configuration repeats: one body static
+  /// and the other turning about a world-fixed line (zero velocity: a screw with no
+  /// translation, or linear + angular about a fixed centre) by more than a full turn. Its
+  /// pose then repeats every 2π/|ω| of τ, so a proof over one period proves [0, 1] free, and
+  /// a first contact lies in the first period: a spin of any number of turns costs one turn
+  /// (CcdResult::period). Both bounds. false: the loop walks through every turn (what the
+  /// bound comparison of bench/ccd measures).
+  bool periodicity = true;
 };
 
 /// The answer of a CCD query (the JSON of `cdist ccd`).
@@ -126,6 +134,10 @@ struct CcdResult {
   /// Steps (loop turns or reused steps) that the relative-motion bound made longer than the
   /// bodies' own bounds allowed (CcdOptions::relative_motion).
   int relative_steps = 0;
+  /// The period of the bodies' configuration (in τ) when it repeats within [0, 1]
+  /// (CcdOptions::periodicity): the loop checked [0, period] only, the rest repeating it.
+  /// 0 when the configuration does not repeat or periodicity is off.
+  double period = 0.0;
   /// Closest points of A and B (world): at toc for Contact and InitialContact; otherwise
   /// those of the smallest distance computed during the query (for a query settled by the
   /// bounding balls alone, the balls' centres).
