@@ -5,6 +5,7 @@
 #include <string>
 
 #include "command.hpp"
+#include "number_option.hpp"
 #include "quote.hpp"
 
 namespace cdist::cli {
@@ -30,12 +31,18 @@ int main(int argc, char** argv) {
   // an unset shell variable should not silently change what a command does).
   const CLI::Validator not_empty([](std::string& value) { return value.empty() ? std::string("an empty value") : std::string(); },
                                  "", "not empty");
+  // Numbers are read as everywhere else in the CLI (decimal only: number_option.hpp).
+  const CLI::Validator decimal_number = cdist::cli::decimalNumber(), decimal_integer = cdist::cli::decimalInteger();
   for (const auto& sub : subcommands)
     for (CLI::Option* option : sub.app->get_options()) {
-      if (option->get_expected_max() == 0)
+      if (option->get_expected_max() == 0) {
         option->multi_option_policy(CLI::MultiOptionPolicy::Throw);
-      else
-        option->check(not_empty);
+        continue;
+      }
+      option->check(not_empty);
+      const std::string type = option->get_type_name();
+      if (type == "FLOAT") option->transform(decimal_number);
+      else if (type == "INT" || type == "UINT") option->transform(decimal_integer);
     }
   if (argc <= 1) {
     // No arguments: the usage (on stderr, as for any bad usage) says what there is to run.

@@ -3,7 +3,7 @@
 find_package(nlohmann_json 3 REQUIRED)
 cdist_add_test(cli_disp_test SOURCES cli_disp_test.cpp LIBS cdist::core nlohmann_json::nlohmann_json)
 cdist_add_test(cli_demo_test SOURCES cli_demo_test.cpp LIBS cdist::core)
-cdist_add_test(cli_audit_test SOURCES cli_audit_test.cpp LIBS cdist::core)
+cdist_add_test(cli_audit_test SOURCES cli_audit_test.cpp LIBS cdist::core nlohmann_json::nlohmann_json)
 cdist_add_test(cli_csv_test SOURCES csv_test.cpp ${PROJECT_SOURCE_DIR}/src/cli/pose_csv.cpp
   ${PROJECT_SOURCE_DIR}/src/cli/output_file.cpp LIBS cdist::core)
 # The end-to-end tests run the executable: building them builds it. Its path is also compiled

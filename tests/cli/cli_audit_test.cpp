@@ -3,6 +3,7 @@
 // fields quoted briefly, `--output` through symbolic links, FIFOs and descriptor paths, and
 // usage errors as one "cdist: error:" line. Each test failed before its fix.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -159,6 +160,38 @@ TEST_F(AuditCli, UsageErrorsAreOneLineNamingTheProblem) {
   EXPECT_EQ(none.out, "");
   EXPECT_NE(none.err.find("Subcommands:"), std::string::npos) << none.err;
   EXPECT_NE(none.err.find("cdist: error: a subcommand is required"), std::string::npos) << none.err;
+}
+
+TEST_F(AuditCli, NumericOptionValuesAreDecimalAsInPoseFiles) {
+  // Before: CLI11's own conversions: "--tolerance 0x10" was 16 and "--max-iterations 0x10"
+  // 16, which a pose file refuses; a trailing space was an error and a leading one was not.
+  // A bar spinning ten turns next to a ball it never reaches.
+  writeFile(dir / "scene.json", R"({"a": {"box": [7, 0.2, 0.2], "pose": [0,0,0,1,0,0,0], "motion": {"type": "screw",
+    "axis_point": [0,0,0], "axis_direction": [0,0,1], "angle": 62.83185307179586, "translation": 0}},
+    "b": {"sphere": 0.5, "pose": [0,4.05,0,1,0,0,0]}})");
+  const std::vector<std::string> ccd{"ccd", "--scene", "scene.json", "--no-swept-sets", "--no-periodicity"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = ccd;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run(args);
+  };
+  expectOneError(with({"--tolerance", "0x10"}), {"--tolerance", "\"0x10\" is not a decimal number"});
+  expectOneError(with({"--tolerance", "1e999"}), {"--tolerance", "NaN or infinite"});
+  expectOneError(with({"--tolerance", "nan"}), {"--tolerance", "NaN or infinite"});
+  for (const char* bad : {"0x10", "1e3", "1.0", "0b11", "ten"})
+    expectOneError(with({"--max-iterations", bad}), {"--max-iterations", "is not a decimal integer"});
+  expectOneError(run({"demo", "--pairs", "0x10"}), {"--pairs", "is not a decimal integer"});
+  expectOneError(run({"demo", "--min-time", "0x1"}), {"--min-time", "is not a decimal number"});
+  // Spaces around a value are trimmed, as in a CSV field; "010" is ten, not eight.
+  for (const char* tolerance : {"1e-3 ", " 1e-3", "+1e-3"}) {
+    const CliRun r = with({"--tolerance", tolerance});
+    EXPECT_EQ(r.exit_code, 0) << tolerance << r.err;
+  }
+  const CliRun ten = with({"--max-iterations", "010"});
+  ASSERT_EQ(ten.exit_code, 0) << ten.err;
+  const auto j = nlohmann::json::parse(ten.out);
+  EXPECT_EQ(j["status"], "unresolved");
+  EXPECT_EQ(j["iterations"].get<int>() + j["reused_steps"].get<int>(), 10);
 }
 
 TEST_F(AuditCli, OutputNamingAnInputIsRefused) {
