@@ -13,6 +13,7 @@
 #include <iostream>
 #include <random>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -222,6 +223,17 @@ int main(int argc, char** argv) {
     s.add("knot_vs_sphere_linear_angular", "torus knot translating and spinning 2π toward a sphere",
           placed(mesh(knot), pose(Vec3(-6, 0, 0)), linAng(Vec3(-6, 0, 0), Vec3(7, 0.5, 0), Vec3(0, 0, 2 * kPi))),
           placed(sphere(0.4), pose(Vec3(2, 0, 0))));
+
+    // --- spins in place past a fixture inside the swept cylinder (the configuration repeats) -----
+    // A capsule tilted by 45° spinning 2000 rad (318 turns) about z: at height z its axis is |z|
+    // from the spin axis. A small box at (0.7, 0, 0.5) is passed at ≈ 0.021 on every turn; one
+    // at (0, 0.56, 0.5) is hit in the first turn.
+    for (const auto& [name, where, what] : std::vector<std::tuple<std::string, Vec3, std::string>>{
+             {"capsule_spin_318_turns_past_fixture", Vec3(0.7, 0, 0.5), "passes a small box at ≈ 0.021 on every turn"},
+             {"capsule_spin_318_turns_hits_fixture", Vec3(0, 0.56, 0.5), "hits a small box in its first turn"}})
+      s.add(name, "tilted capsule spinning 318 turns in place; " + what,
+            placed(capsule(0.05, 2.0), pose(Vec3::Zero(), aa(kPi / 4, Vec3::UnitY())), screw(Vec3::Zero(), Vec3::UnitZ(), 2000.0)),
+            placed(box(Vec3(0.1, 0.1, 0.1)), pose(where)));
 
     // --- randomised primitive pairs (fixed seed) --------------------------------------------------
     const std::vector<std::function<ordered_json()>> shapes = {
