@@ -18,6 +18,12 @@
 /// cannot be certified either way: they are stepped over and the answer is marked `grazing`
 /// (a contact there would be at most ε deep) — the only uncertain case, and it is reported.
 /// Boxes are solids, as in cdist: a body that starts inside one is in contact at τ = 0.
+/// What FCL's answers are trusted for: where FCL runs GJK both of its solvers are asked; when
+/// one says "in contact" and the other gives a positive distance, both collision tests decide,
+/// and if they deny contact the positive distance is used (libccd's GJK answers −1 for some
+/// pairs well apart). A GJK that overstated the distance while both collision tests missed a
+/// contact would go unseen; an audit found no dispute at all in 400,000 poses near the surface
+/// of a capsule or cylinder and a bunny or hand mesh.
 
 #include <cstdint>
 
