@@ -84,6 +84,17 @@ void RobotCcd::checkSegment(const std::vector<double>& q0, const std::vector<dou
     detail::scaleQuaternionPair(a, b);
     double aa = 0, ab = 0, bb = 0;
     for (int c = 0; c < 4; ++c) aa += a[c] * a[c], ab += a[c] * b[c], bb += b[c] * b[c];
+    const std::string joint_between = m.sourceName() + ": the quaternions of floating joint '" + joint.name +
+                                      "' at " + name0 + " and " + name1;
+    // The unit ends' interpolation comes closest to zero at its midpoint, √((1 + â·b̂) / 2).
+    // (A shorter end whose squares underflow here is more than 1e150 shorter: refused below.)
+    if (aa > 0 && bb > 0 && !(0.5 * (1 + ab / (std::sqrt(aa) * std::sqrt(bb))) > 1e-12))
+      throw Error(ErrorCode::InvalidArgument,
+                  joint_between + " are antiparallel: the interpolated quaternion passes through zero (negate one)");
+    // The path a + τ (b − a) itself must stay at least 1e-6 of the longer end away from zero:
+    // its rounding is relative to that length, and the bounds and poses along the segment then
+    // keep their directions to ~1e-10. Ends pointing alike fail this only when their lengths
+    // differ by more than a factor 1e6 (the shorter end is then nearly cancelled out).
     const double dd = aa - 2 * ab + bb;  // ‖b − a‖²
     const double tau = dd > 0 ? std::clamp((aa - ab) / dd, 0.0, 1.0) : 0.0;
     double min_sq = 0;
@@ -92,9 +103,10 @@ void RobotCcd::checkSegment(const std::vector<double>& q0, const std::vector<dou
       min_sq += v * v;
     }
     if (!(min_sq > 1e-12 * std::max(aa, bb)))
-      throw Error(ErrorCode::InvalidArgument, m.sourceName() + ": the quaternion of floating joint '" + joint.name +
-                                                  "' passes through zero between " + name0 + " and " + name1 +
-                                                  " (antiparallel quaternions: negate one of them)");
+      throw Error(ErrorCode::InvalidArgument,
+                  joint_between + " differ too much in length: their interpolation comes within 1e-6 of the longer "
+                                  "one's length of zero, where it loses precision (give them lengths within a factor "
+                                  "1e6, e.g. both unit)");
   }
 }
 

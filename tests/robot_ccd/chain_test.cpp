@@ -125,6 +125,74 @@ TEST(RobotCcdChain, FloatingQuaternionsOfAnyLengthGiveTheSameAnswer) {
   EXPECT_GE(contacts, 2);
 }
 
+TEST(RobotCcdChain, FloatingQuaternionsOfDifferentLengthsAtTheTwoEnds) {
+  // The ends' quaternions need not have the same length either: a + τ (b − a) runs through the
+  // same rotations as the unit ends' interpolation, only with another timing. Lengths within
+  // a factor 1e6 are accepted; beyond, the path nearly cancels the shorter end and loses
+  // precision, which is refused with its own message (it used to be called "antiparallel").
+  const robot::RobotModel model = robot::loadUrdfString(robot::test_util::kAllJointsUrdf, "/nonexistent/all.urdf");
+  const std::vector<BoxObstacle> boxes = {{Vec3(0.3, 0.3, 1.5), at(1.2, 0.4, 0.3)},
+                                          {Vec3(1.5, 0.1, 0.4), at(0.0, -1.0, 0.5)}};
+  const RobotCcd ccd(model, ccdObstacles(boxes));
+  const TruthScene truth(model, truthObstacles(boxes));
+  const int quat = model.joints()[model.links()[model.linkIndex("float_link")].parent_joint].value_index + 3;
+  std::mt19937_64 rng(29);
+  RobotCcdOptions options;
+  options.check_limits = false;
+  Tally tally;
+  int same_rotation = 0;
+  for (int i = 0; i < 40 && same_rotation < 12; ++i) {
+    auto q0 = robot::test_util::randomJoints(model, rng, 0.5);
+    auto q1 = q0;
+    const auto step = robot::test_util::randomJoints(model, rng, 0.3);
+    for (std::size_t c = 0; c < q1.size(); ++c)
+      if (c < std::size_t(quat) || c >= std::size_t(quat) + 4) q1[c] += step[c];
+    if (Eigen::Vector4d(q0[quat], q0[quat + 1], q0[quat + 2], q0[quat + 3]).norm() < 0.3) continue;  // near zero
+    // The floating joint keeps its rotation: a longer or shorter q1 is the same motion.
+    const auto reference = ccd.query(q0, q1, options);
+    ++same_rotation;
+    for (double length : {1e5, 1e-5}) {
+      auto s1 = q1;
+      for (int c = 0; c < 4; ++c) s1[quat + c] *= length;
+      const auto scaled = ccd.query(q0, s1, options);
+      EXPECT_EQ(scaled.status, reference.status) << i << " " << length;
+      if (reference.status == ccd::CcdStatus::Contact) {
+        EXPECT_NEAR(scaled.toc, reference.toc, 1e-9) << i << " " << length;
+      }
+    }
+    // A rotation too, with a 30 times longer end: against the ground truth (same path).
+    auto r1 = q1;
+    for (int c = 0; c < 4; ++c) r1[quat + c] = 30.0 * (q0[quat + c] + step[quat + c]);
+    if (Eigen::Vector4d(r1[quat], r1[quat + 1], r1[quat + 2], r1[quat + 3]).norm() < 3.0) continue;
+    expectBothFormsAgree(ccd, truth, q0, r1, tally, "edge " + std::to_string(i));
+  }
+  EXPECT_EQ(same_rotation, 12);
+  EXPECT_GE(tally.contact + tally.free, 8);
+  // Refused, each with its own message: lengths that differ by more than 1e6 (pointing alike),
+  // and antiparallel ends of any lengths.
+  auto q0 = robot::test_util::randomJoints(model, rng, 0.5), q1 = q0;
+  for (int c = 0; c < 4; ++c) q0[quat + c] = c == 0 ? 1.0 : 0.0;
+  const auto refused = [&](const std::vector<double>& a, const std::vector<double>& b, const std::string& needle) {
+    try {
+      ccd.query(a, b, options);
+      ADD_FAILURE() << "accepted: " << needle;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::InvalidArgument);
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("floating joint 'free'"), std::string::npos) << e.what();
+    }
+  };
+  for (double length : {1e7, 1e-7, 1e200, 1e-200}) {
+    for (int c = 0; c < 4; ++c) q1[quat + c] = c == 0 ? length : 0.0;
+    refused(q0, q1, "differ too much in length");
+    refused(q1, q0, "differ too much in length");
+  }
+  for (double length : {1.0, 1e-3, 1e3}) {
+    for (int c = 0; c < 4; ++c) q1[quat + c] = c == 0 ? -length : (c == 1 ? 1e-9 * length : 0.0);
+    refused(q0, q1, "antiparallel");
+  }
+}
+
 TEST(RobotCcdChain, ThinPlateBetweenTwoSamplesOfADiscreteChecker) {
   // A 1 cm thin arm swings 3 rad about the base joint; its tip moves ~3.9 cm per 1 % of the
   // edge. A 2 mm plate stands across the tip's path where the arm is at τ = 0.505, halfway
