@@ -194,13 +194,19 @@ double JointSegmentBound::largestStep(int link_a, int link_b, double budget, Bou
   bool concave = true;
   double slope = 0;  // d bound / dΔ at Δ = 0 (the trajectory form's constant slope)
   double cubic = 0;  // Σ η r³ / 24: chord(rΔ) ≥ rΔ − (rΔ)³/24 for every Δ ≥ 0
+  double ceiling = 0;  // Σ (translation over max_delta + 2η): no chord exceeds 2η
   each_term([&](const Term& term) {
     concave = concave && !term.floating;
     slope += term.translation_rate + term.rotation_rate * term.eta;
     cubic += term.eta * term.rotation_rate * term.rotation_rate * term.rotation_rate / 24;
+    ceiling += term.translation_rate * max_delta + (term.rotation_rate > 0 ? 2 * term.eta : 0.0);
   });
   if (concave) {
     if (!(slope * max_delta > budget)) return max_delta;  // even the trajectory form fits
+    // A budget of 2η or more for every turning joint: the chord form allows the whole step
+    // however far they turn (Newton's method below would stop where the chords saturate, at
+    // Δr = π, where its derivative vanishes: a joint turning several times crept by π/r).
+    if (form == BoundForm::Chord && !(ceiling > budget) && sum(max_delta) <= budget) return max_delta;
     double lo = budget / slope;
     // Near an obstacle the steps are small and chord ≈ arc: when the cubic lower bound of the
     // chord form already exceeds the budget at lo (1 + 10⁻³), the chord root is below that,

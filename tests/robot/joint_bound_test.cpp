@@ -267,6 +267,33 @@ TEST(JointBound, SingleRevoluteJointIsTight) {
   EXPECT_EQ(bound.largestStep(upper, 1e9, BoundForm::Chord, 1.0), 1.0);
 }
 
+TEST(JointBound, SaturatedChordGivesTheWholeStep) {
+  // A continuous joint turns 50 rad: the chord bound saturates at Δ = π/50 and stays there, so
+  // a budget at or above it allows the whole segment. Newton's method stopped at the
+  // saturation point (its derivative is 0 there), and a loop near an obstacle crept along by
+  // π/50 per turn.
+  const RobotDisp robot(loadUrdfString(R"(<robot name="spinner">
+    <link name="base"/>
+    <link name="arm"><collision><origin xyz="0.5 0 0"/><geometry><box size="1 0.1 0.1"/></geometry></collision></link>
+    <joint name="spin" type="continuous"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/></joint>
+  </robot>)", "/nonexistent/spinner.urdf"));
+  const std::vector<double> q0 = {0.0}, q1 = {50.0};
+  JointSegmentBound bound(robot);
+  bound.prepare(q0.data(), q1.data(), 0.0);
+  const int arm = robot.model().linkIndex("arm");
+  const double saturated = bound.chord(arm, 1.0);
+  const double pi = 3.14159265358979323846;
+  EXPECT_NEAR(bound.chord(arm, pi / 50), saturated, 1e-12);
+  for (double budget : {saturated, 1.5 * saturated}) {
+    EXPECT_EQ(bound.largestStep(arm, budget, BoundForm::Chord, 1.0), 1.0) << budget;
+    EXPECT_EQ(bound.largestStep(arm, -1, budget, BoundForm::Chord, 0.7), 0.7) << budget;
+  }
+  // Below the saturated value the step ends before it.
+  const double step = bound.largestStep(arm, 0.9 * saturated, BoundForm::Chord, 1.0);
+  EXPECT_LT(step, pi / 50);
+  EXPECT_LE(bound.chord(arm, step), 0.9 * saturated);
+}
+
 TEST(JointBound, FloatingQuaternionThroughZeroStaysConservative) {
   const RobotDisp robot(loadUrdfString(test_util::kAllJointsUrdf, "/nonexistent/all.urdf"));
   std::vector<double> q0(13, 0.0), q1(13, 0.0);
