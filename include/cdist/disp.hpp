@@ -83,6 +83,8 @@ class RigidModel {
   /// DISP between two configurations.
   /// @param[in] q0, q1  the two configurations (body to world)
   /// @param[in] method  how to compute it; every method gives the same value
+  /// @return DISP and a vertex realising it; DISP is +∞ when it exceeds the double range
+  ///         (finite translations beyond about 1e154 apart), which `cdist disp` reports as an error.
   /// @throws Error (NonFiniteValue) if a pose holds a NaN or infinite number.
   DispResult disp(const Pose& q0, const Pose& q1, DispMethod method = DispMethod::Auto) const;
 

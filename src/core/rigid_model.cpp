@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <thread>
 
@@ -188,6 +189,11 @@ DispResult RigidModel::disp(const Pose& q0, const Pose& q1, DispMethod method) c
   // Identical placements: exactly 0 by every method (the axis forms would otherwise see the
   // rounding of R0ᵀR0 as a tiny rotation and answer ~1e-16).
   if (q0.matrix() == q1.matrix()) return DispResult{0.0, impl_->hull.source_index[0]};
+  // Translations whose difference overflows: so does every point's displacement (model
+  // coordinates are within 1e150), and DISP is +∞. Caught here because the axis forms would
+  // multiply that ∞ by a rotation's zero entries, and the NaN would lose every comparison (0).
+  if (!(q1.translation() - q0.translation()).allFinite())
+    return DispResult{std::numeric_limits<double>::infinity(), impl_->hull.source_index[0]};
   const Candidate c = impl_->run(q0, q1, m);
   DispResult result;
   result.disp = std::sqrt(std::max(0.0, c.value));

@@ -431,6 +431,31 @@ TEST(DispMethods, NonFinitePosesAndLinesAreRefused) {
   }
 }
 
+TEST(DispMethods, TranslationsWhoseDifferenceOverflowsGiveInfinity) {
+  // Finite poses 2e308 apart: every displacement overflows, and DISP is +∞ (what `cdist disp`
+  // reports as an overflow). The axis forms multiplied the infinite difference by the
+  // rotation's zeros, and the NaN lost every comparison: DISP came out 0.
+  std::mt19937_64 rng(47);
+  const auto points = randomCloud(200, rng);
+  const RigidModel model(points);
+  for (int trial = 0; trial < 30; ++trial) {
+    // Rotations with zero entries (the identity, a quarter turn) and without.
+    Pose q0 = Pose::Identity(), q1 = Pose::Identity();
+    if (trial % 3 == 1) q1.linear() = Eigen::AngleAxisd(0.5 * M_PI, Vec3::UnitZ()).toRotationMatrix();
+    if (trial % 3 == 2) q0 = randomPose(rng, 1.0), q1 = randomPose(rng, 1.0);
+    q0.translation()[trial % 3] = 1e308, q1.translation()[trial % 3] = -1e308;
+    for (DispMethod m : {DispMethod::Auto, DispMethod::Brute, DispMethod::Hull, DispMethod::Axis, DispMethod::Walk,
+                         DispMethod::Ssv}) {
+      EXPECT_EQ(model.disp(q0, q1, m).disp, std::numeric_limits<double>::infinity()) << toString(m) << " " << trial;
+      EXPECT_EQ(model.disp(q1, q0, m).disp, std::numeric_limits<double>::infinity()) << toString(m) << " " << trial;
+    }
+    EXPECT_EQ(dispBruteForce(points, q0, q1).disp, std::numeric_limits<double>::infinity()) << trial;
+    DispResult out[1];
+    model.dispBatch(q0, &q1, 1, out, DispMethod::Ssv);
+    EXPECT_EQ(out[0].disp, std::numeric_limits<double>::infinity()) << trial;
+  }
+}
+
 TEST(DispMethods, SmallPureRotationsMeetTheRelativeContract) {
   // For θ → 0 the screw's 2 sin(θ/2) carries a relative error of ~1e-16/θ: Axis and Walk
   // reported Eq. 3's value and were 3e-10 off at θ = 1e-8. The relative contract (not only

@@ -57,7 +57,10 @@ struct CullOptions {
 
 /// The answer of one articulated DISP query.
 struct RobotDispResult {
-  double disp = 0.0;          ///< the DISP, ≥ 0
+  /// The DISP, ≥ 0; +∞ when it exceeds the double range (finite joint values or link
+  /// coordinates beyond about 1e154, e.g. a prismatic joint at ±1e308): a status to test for,
+  /// which `cdist disp-robot` reports as an error.
+  double disp = 0.0;
   int link = -1;              ///< index into RobotModel::links() of a link realising it, the first in that order on a tie (-1: no geometry at all)
   std::uint32_t vertex = 0;   ///< index into that link's points of a vertex realising it
   int links_evaluated = 0;    ///< links whose exact DISP was computed (the rest were culled)
