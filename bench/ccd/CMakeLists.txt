@@ -42,3 +42,8 @@ add_executable(ccd_moving_together_bench moving_together_bench.cpp)
 target_include_directories(ccd_moving_together_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/ccd/src)
 target_compile_definitions(ccd_moving_together_bench PRIVATE CDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(ccd_moving_together_bench PRIVATE cdist::ccd cdist_ccd_truth cdist_warnings)
+
+add_executable(ccd_batch_bench batch_bench.cpp)
+target_include_directories(ccd_batch_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(ccd_batch_bench PRIVATE CDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(ccd_batch_bench PRIVATE cdist::ccd cdist_warnings)

@@ -3,18 +3,16 @@
 #include <cdist/error.hpp>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <string>
-#include <thread>
-#include <vector>
 
 #include "body_impl.hpp"
 #include "distance.hpp"
 #include "distance_recall.hpp"
 #include "hull_gap.hpp"
+#include "parallel_for.hpp"
 #include "periodic_motion.hpp"
 #include "relative_bound.hpp"
 #include "slab_bound.hpp"
@@ -425,35 +423,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
   return r;
 }
 
-namespace {
-
-template <class Run>
-void parallelFor(std::size_t count, unsigned threads, const Run& run) {
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::min<std::size_t>(threads, count));
-  if (threads <= 1) {
-    for (std::size_t i = 0; i < count; ++i) run(i);
-    return;
-  }
-  std::atomic<std::size_t> next{0};
-  std::vector<std::exception_ptr> errors(threads);
-  std::vector<std::thread> pool;
-  pool.reserve(threads);
-  for (unsigned w = 0; w < threads; ++w)
-    pool.emplace_back([&, w] {
-      try {
-        for (std::size_t i; (i = next.fetch_add(1)) < count;) run(i);
-      } catch (...) {
-        errors[w] = std::current_exception();
-        next = count;
-      }
-    });
-  for (auto& th : pool) th.join();
-  for (auto& e : errors)
-    if (e) std::rethrow_exception(e);
-}
-
-}  // namespace
+using detail::parallelFor;
 
 void ccdBatch(const CcdChecker& checker, const CcdQuery* queries, std::size_t count, CcdResult* out,
               const CcdOptions& options, unsigned threads) {
@@ -464,6 +434,12 @@ void ccdBatch(const CcdChecker* const* checkers, const CcdQuery* queries, std::s
               const CcdOptions& options, unsigned threads) {
   parallelFor(count, threads,
               [&](std::size_t i) { out[i] = checkers[i]->query(queries[i].a, queries[i].b, options); });
+}
+
+void ccdBatch(const CcdChecker* const* checkers, const CcdQuery* queries, std::size_t count, CcdResult* out,
+              CcdWarmStart* warm, const CcdOptions& options, unsigned threads) {
+  parallelFor(count, threads,
+              [&](std::size_t i) { out[i] = checkers[i]->query(queries[i].a, queries[i].b, options, warm[i]); });
 }
 
 }  // namespace cdist::ccd

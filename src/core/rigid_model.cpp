@@ -208,7 +208,9 @@ void RigidModel::dispBatch(const Pose& q0, const Pose* q1, std::size_t count, Di
   };
   // Large batches are split over the hardware threads (queries are const and independent);
   // below a few thousand queries starting threads would cost more than it saves.
-  const unsigned available = max_threads > 0 ? max_threads : std::max(1u, std::thread::hardware_concurrency());
+  // (Asked once: glibc reads /sys to answer, which costs as much as ~20 queries.)
+  static const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
+  const unsigned available = max_threads > 0 ? max_threads : hardware;
   const std::size_t threads = std::min<std::size_t>(available, count / 2048);
   if (threads <= 1) return range(0, count);
   std::vector<std::thread> workers;

@@ -225,13 +225,26 @@ struct CcdQuery {
   Motion b;  ///< motion of body B
 };
 
-/// Runs many queries of one pair of bodies on all cores (`threads` = 0: the hardware's
-/// concurrency). out[i] is the result of queries[i]; equal to calling query() one by one.
+/// Runs many queries of one pair of bodies on up to `threads` threads (0: the hardware's
+/// concurrency), the calling thread among them. out[i] is the result of queries[i]; equal to
+/// calling query() one by one. Other threads are started only when the batch is worth it:
+/// the calling thread begins alone and starts them once the queries left are estimated to
+/// take longer than about 0.25 ms (starting a thread costs 30–100 µs), so a handful of cheap
+/// queries — a physics step's few pairs — runs at the cost of a plain loop. If a query throws, the
+/// remaining ones are not run, and the first exception is rethrown after every thread has
+/// finished (out[] then holds the results of the queries that ran).
 void ccdBatch(const CcdChecker& checker, const CcdQuery* queries, std::size_t count, CcdResult* out,
               const CcdOptions& options = {}, unsigned threads = 0);
 
-/// Runs queries of many pairs on all cores: out[i] = checkers[i]->query(queries[i], options).
+/// Runs queries of many pairs as above: out[i] = checkers[i]->query(queries[i].a,
+/// queries[i].b, options).
 void ccdBatch(const CcdChecker* const* checkers, const CcdQuery* queries, std::size_t count, CcdResult* out,
               const CcdOptions& options = {}, unsigned threads = 0);
+
+/// A dynamics engine's step over many pairs, each with the warm start it keeps between steps:
+/// out[i] = checkers[i]->query(queries[i].a, queries[i].b, options, warm[i]). The warm[i] must
+/// be distinct objects (each is written by the thread that runs query i).
+void ccdBatch(const CcdChecker* const* checkers, const CcdQuery* queries, std::size_t count, CcdResult* out,
+              CcdWarmStart* warm, const CcdOptions& options = {}, unsigned threads = 0);
 
 }  // namespace cdist::ccd
