@@ -14,6 +14,7 @@
 #include "ccd_json.hpp"
 #include "loop_options.hpp"
 #include "command.hpp"
+#include "option_value.hpp"
 
 namespace cdist::cli {
 namespace {
@@ -31,7 +32,7 @@ struct CcdCliOptions {
 
 int runCcd(const CcdCliOptions& cli) {
   ccd::CcdOptions options;
-  options.bound = ccd::parseBoundKind(cli.bound);  // fail before any work
+  options.bound = parseOptionValue("--bound", cli.bound, ccd::parseBoundKind);  // fail before any work
   options.swept_sets = !cli.no_swept_sets;
   options.reuse_distances = !cli.no_reuse;
   options.relative_motion = !cli.no_relative;
@@ -47,7 +48,15 @@ int runCcd(const CcdCliOptions& cli) {
   options.max_iterations = cli.max_iterations ? static_cast<int>(*cli.max_iterations) : scene.max_iterations;
 
   const ccd::CcdChecker checker(scene.a.body, scene.b.body);
-  const ccd::CcdResult r = checker.query(scene.a.motion, scene.b.motion, options);
+  // The query's own errors (a tolerance below the rounding margin at the scene's coordinates)
+  // name the scene.
+  const ccd::CcdResult r = [&] {
+    try {
+      return checker.query(scene.a.motion, scene.b.motion, options);
+    } catch (const Error& e) {
+      throw Error(e.code(), cli.scene + ": " + e.what());
+    }
+  }();
 
   nlohmann::ordered_json out = ccdResultJson(r);
   // Extensions (FORMATS.md allows new keys): which bound ran, cheap hull-bound evaluations.

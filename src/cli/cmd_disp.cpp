@@ -14,6 +14,7 @@
 
 #include "command.hpp"
 #include "model_file.hpp"
+#include "option_value.hpp"
 #include "output_file.hpp"
 #include "pose_csv.hpp"
 #include "timing.hpp"
@@ -42,7 +43,7 @@ std::string formatResults(const RigidModel& model, const std::vector<DispResult>
 }
 
 int runDisp(const DispOptions& options) {
-  const DispMethod method = parseDispMethod(options.method);  // fail before any work
+  const DispMethod method = parseOptionValue("--method", options.method, parseDispMethod);  // fail before any work
   checkOutput(options.output, {{"--mesh", options.mesh}, {"--poses", options.poses}});
   const Mesh mesh = loadMesh(options.mesh);
   const std::vector<PosePair> pairs = readPosePairs(options.poses);

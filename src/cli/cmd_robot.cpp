@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "option_value.hpp"
 #include "package_options.hpp"
 #include "output_file.hpp"
 #include "pose_csv.hpp"
@@ -69,24 +70,16 @@ int runJoints(const RobotOptions& options) {
 }
 
 int runDispRobot(const RobotOptions& options) {
-  const RobotDispMethod method = robot::parseRobotDispMethod(options.method);  // fail before any work
+  const RobotDispMethod method =
+      parseOptionValue("--method", options.method, robot::parseRobotDispMethod);  // fail before any work
   const robot::CullOptions cull = cullOptions(options);
   checkOutput(options.output, {{"--urdf", options.urdf}, {"--joints", options.joints}});
   const double t0 = monotonicSeconds();
-  const RobotDisp robot = [&] {
-    robot::RobotModel model = robot::loadUrdf(options.urdf, urdfPackageOptions(options.packages));
-    // The rigid models of the links name a vertex beyond 1e150, not the file.
-    try {
-      return RobotDisp(std::move(model));
-    } catch (const Error& e) {
-      throw Error(e.code(), options.urdf + ": " + e.what());
-    }
-  }();
+  const RobotDisp robot(robot::loadUrdf(options.urdf, urdfPackageOptions(options.packages)));
   const double preprocess_s = monotonicSeconds() - t0;
   const std::size_t n = robot.model().jointVectorSize();
   const std::vector<CsvRow> rows =
       readNumericCsv(options.joints, 2 * n, "two joint vectors of " + std::to_string(n) + " values each");
-  if (rows.empty()) throw Error(ErrorCode::InvalidArgument, options.joints + ": no joint pairs in the file");
   for (const CsvRow& row : rows) {
     try {
       robot.model().checkJointVector(row.values.data(), n);
@@ -138,7 +131,7 @@ int runDispRobot(const RobotOptions& options) {
     timing["dof"] = robot.model().degreesOfFreedom();
     timing["cull_order"] = toString(cull.order);
     timing["cull_bound"] = toString(cull.bound);
-    timing["mean_links_evaluated"] = double(evaluated) / double(rows.size());
+    timing["mean_links_evaluated"] = double(evaluated) / double(rows.size());  // NaN (null) for no rows
     timing["repeats"] = t.repeats;
   }
   writeResult(options.output, out.str());

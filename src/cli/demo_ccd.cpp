@@ -38,7 +38,17 @@ void ccdSection(const DemoContext& ctx) {
   const bool has_triangles = !ctx.mesh.triangles.empty();
   // A point set has no triangles for FCL to measure: its bounding cube (side ≥ 1) stands in.
   const double cube = std::max(modelSize(ctx.mesh.vertices), 1.0);
-  const Body model = has_triangles ? Body::mesh(ctx.mesh) : Body::box(Vec3::Constant(cube));
+  // The scene is built about the model's bounding-box centre: the story is the same anywhere,
+  // and a model far from its file's origin (meshes/far_knot.obj, 1e6 away) would need a
+  // tolerance above the rounding of its coordinates, not 1e-4 of its size.
+  Mesh centred = ctx.mesh;
+  if (has_triangles) {
+    Vec3 lo = centred.vertices[0], hi = lo;
+    for (const Vec3& v : centred.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+    const Vec3 middle = 0.5 * (lo + hi);
+    for (Vec3& v : centred.vertices) v -= middle;
+  }
+  const Body model = has_triangles ? Body::mesh(centred) : Body::box(Vec3::Constant(cube));
   const Vec3 c = model.boundingCenter();
   const Motion probe = Motion::screw(Pose::Identity(), c, Vec3::UnitZ(), 1.0, 0.0);
   const double eta = motionBound(model, probe).eta;  // radius of the disc the model sweeps

@@ -107,8 +107,6 @@ std::vector<CsvRow> readNumericCsv(const std::string& path, std::size_t fields, 
 
 std::vector<PosePair> readPosePairs(const std::string& path) {
   const std::vector<CsvRow> rows = readNumericCsv(path, 14, "a pose pair: x,y,z,qw,qx,qy,qz of q0 then of q1");
-  if (rows.empty())
-    throw Error(ErrorCode::InvalidArgument, path + ": no pose pairs (the file is empty or holds only comments)");
   std::vector<PosePair> pairs;
   pairs.reserve(rows.size());
   for (const CsvRow& row : rows) {

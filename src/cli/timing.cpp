@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <vector>
 
 namespace cdist::cli {
@@ -23,6 +24,11 @@ double monotonicSeconds() {
 
 BatchTiming timeBatch(const std::function<double()>& batch, std::size_t queries, double min_seconds,
                       std::size_t min_repeats) {
+  if (queries == 0) {  // no per-query figure exists
+    BatchTiming none;
+    none.ns_per_query_median = none.ns_per_query_p90 = std::numeric_limits<double>::quiet_NaN();
+    return none;
+  }
   volatile double sink = 0.0;  // keeps the batch's results alive
   // A tiny batch runs faster than the clock resolves: one timed sample then runs the batch
   // `runs` times back to back, doubling from 1 until a sample takes at least a millisecond.

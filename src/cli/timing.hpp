@@ -22,7 +22,9 @@ struct BatchTiming {
 /// and until `min_seconds` have passed in the measurement (after a short calibration). A
 /// sample is one run of the batch, or several back to back when one run is shorter than a
 /// millisecond (the clock's overhead would otherwise count).
-/// @param[in] queries  queries per run of the batch, ≥ 1
+/// @param[in] queries  queries per run of the batch; 0 (an input file holding only comments):
+///                     nothing is run and the per-query figures are NaN, which the JSON
+///                     line prints as null
 BatchTiming timeBatch(const std::function<double()>& batch, std::size_t queries, double min_seconds = 0.2,
                       std::size_t min_repeats = 5);
 

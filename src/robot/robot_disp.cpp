@@ -79,7 +79,11 @@ RobotDisp::RobotDisp(RobotModel model, const RigidModelOptions& options) : model
     }
     if (links[k].points.empty()) continue;
     link_model_[k] = int(rigid_.size());
-    rigid_.emplace_back(links[k].points, options);
+    try {
+      rigid_.emplace_back(links[k].points, options);
+    } catch (const Error& e) {  // e.g. a vertex beyond 1e150: name the file and the link
+      throw Error(e.code(), model_.sourceName() + ": link '" + links[k].name + "': " + e.what());
+    }
     const auto& hull = rigid_.back().hull().vertices;
     LinkBound b;
     b.link = int(k);
@@ -102,6 +106,13 @@ RobotDisp::RobotDisp(RobotModel model, const RigidModelOptions& options) : model
     bounds_.push_back(b);
     reach[k] = (rest[k] * b.centre).norm() + b.radius;
   }
+  // Links without collision geometry are ignored (FORMATS.md); with none left, every DISP would
+  // be 0 and every motion collision-free — a model loaded from the wrong file, or with visual
+  // elements only, not a robot to answer for.
+  if (rigid_.empty())
+    throw Error(ErrorCode::InvalidModel, model_.sourceName() +
+                                             ": no link has collision geometry (<collision> elements), so there is "
+                                             "nothing to measure DISP or collisions of");
   for (std::size_t i = 0; i < bounds_.size(); ++i) far_first_.push_back(int(i));
   std::stable_sort(far_first_.begin(), far_first_.end(), [&](int a, int b) {
     const int la = bounds_[a].link, lb = bounds_[b].link;

@@ -231,8 +231,11 @@ std::string resolveMeshPath(const std::string& uri, const std::string& urdf_path
       for (std::string f; std::getline(folders, f, ':');) {
         if (f.empty()) continue;
         candidates.push_back(fs::path(f) / name / rest);
-        if (fs::path(f).lexically_normal().filename() == name || fs::path(f).filename() == name)
-          candidates.push_back(fs::path(f) / rest);
+        // The folder may be the package itself: its last component is NAME ("…/NAME/" too,
+        // whose filename() is empty).
+        fs::path folder = fs::path(f).lexically_normal();
+        if (folder.filename().empty()) folder = folder.parent_path();
+        if (folder.filename() == name) candidates.push_back(fs::path(f) / rest);
       }
     }
     const fs::path above = (urdf_dir.empty() ? fs::path(".") : urdf_dir).parent_path();

@@ -10,12 +10,16 @@ namespace {
 
 class DemoCli : public CliTest {};
 
-// Every "largest relative difference X" and every "max rel. diff" column entry is tiny.
-void expectAgreement(const std::string& out) {
-  const std::regex agreement("relative difference ([0-9.e+-]+)");
+// Every "max rel. diff" column entry (each method against brute force) is tiny, and so is the
+// "largest relative difference X" of section 1 (DISP against Eq. 3's closed form) unless
+// `closed_form` is false.
+void expectAgreement(const std::string& out, bool closed_form = true) {
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(out, m, agreement)) << out;
-  EXPECT_LE(std::stod(m[1]), 1e-12) << out;
+  if (closed_form) {
+    const std::regex agreement("relative difference ([0-9.e+-]+)");
+    ASSERT_TRUE(std::regex_search(out, m, agreement)) << out;
+    EXPECT_LE(std::stod(m[1]), 1e-12) << out;
+  }
   for (const std::string method : {"brute", "hull", "axis", "walk", "ssv", "auto="}) {
     const std::regex row("\\n  " + method + "[a-z]* +[0-9.]+ +[0-9.]+ +[0-9.]+ +[0-9.]+ +([0-9.e+-]+)\\n");
     ASSERT_TRUE(std::regex_search(out, m, row)) << method << "\n" << out;
@@ -50,6 +54,22 @@ TEST_F(DemoCli, RunsOnDegenerateModels) {
     ASSERT_EQ(r.exit_code, 0) << name << ": " << r.err;
     expectAgreement(r.out);
   }
+}
+
+// A small model 1e6 from its file's origin: the CCD section used to stop with "tolerance too
+// small for this scene" (exit 2) after printing the DISP sections; it now builds its scene
+// about the model's centre.
+TEST_F(DemoCli, RunsOnAModelFarFromItsOrigin) {
+  const std::string path = projectMesh("far_knot.obj");
+  if (!fileExists(path)) GTEST_SKIP() << path << " is missing";
+  const CliRun r = run({"demo", "--mesh", path, "--min-time", "0", "--pairs", "10"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_NE(r.out.find("far (3.5)"), std::string::npos) << r.out;
+  // Section 1's closed form is that of the ideal motions, whose world poses are stored with the
+  // rounding of coordinates 1e6 from the origin (2e-11 of the model's size here); the methods
+  // are compared with brute force on the stored poses, to 1e-12.
+  expectAgreement(r.out, false);
 }
 
 TEST_F(DemoCli, BadOptionsExitTwo) {

@@ -221,7 +221,7 @@ TEST_F(DispCli, UnknownOptionOrSubcommand) {
 
 TEST_F(DispCli, BadMethod) {
   expectFailure({"disp", "--mesh", "model.obj", "--poses", "pairs.csv", "--method", "fast", "--output", "o.csv"},
-                {"cdist: error: ", "'fast'", "auto, brute, hull, axis, walk or ssv"});
+                {"cdist: error: --method: ", "'fast'", "auto, brute, hull, axis, walk or ssv"});
 }
 
 TEST_F(DispCli, NonNumberNamesFileAndLine) {
@@ -256,12 +256,27 @@ TEST_F(DispCli, ZeroQuaternion) {
   expectFailure({"disp", "--mesh", "model.obj", "--poses", "bad.csv"}, {"bad.csv:3:", "q1", "quaternion is zero"});
 }
 
-TEST_F(DispCli, EmptyPosesFile) {
-  writePairs("");
-  expectFailure({"disp", "--mesh", "model.obj", "--poses", "bad.csv", "--output", "o.csv"},
-                {"bad.csv", "no pose pairs"});
-  writePairs("# only a comment\n\n   \r\n");
-  expectFailure({"disp", "--mesh", "model.obj", "--poses", "bad.csv"}, {"bad.csv", "no pose pairs"});
+// A file with no pairs (empty, or only comments and blank lines, which FORMATS.md skips) is
+// valid input: one row per pair is the header alone. (It used to be an error, exit 2.)
+TEST_F(DispCli, PosesFileWithoutPairsGivesTheHeaderOnly) {
+  for (const char* text : {"", "# only a comment\n\n   \r\n"}) {
+    writePairs(text);
+    const CliRun r = run({"disp", "--mesh", "model.obj", "--poses", "bad.csv"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.out, "disp,vertex_x,vertex_y,vertex_z\n");
+    EXPECT_EQ(r.err, "");
+    const CliRun to_file = run({"disp", "--mesh", "model.obj", "--poses", "bad.csv", "--output", "o.csv"});
+    EXPECT_EQ(to_file.exit_code, 0) << to_file.err;
+    EXPECT_EQ(readFile(dir / "o.csv"), r.out);
+  }
+  // --timing: no per-query figure exists, so those keys are null; the rest as usual.
+  const CliRun timed = run({"disp", "--mesh", "model.obj", "--poses", "bad.csv", "--timing"});
+  ASSERT_EQ(timed.exit_code, 0) << timed.err;
+  const auto json = nlohmann::json::parse(timed.err);
+  EXPECT_EQ(json["queries"], 0);
+  EXPECT_TRUE(json["ns_per_query_median"].is_null());
+  EXPECT_TRUE(json["ns_per_query_p90"].is_null());
+  EXPECT_GT(json["hull_vertices"].get<int>(), 0);
 }
 
 TEST_F(DispCli, MissingPosesFile) {

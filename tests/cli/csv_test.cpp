@@ -58,7 +58,13 @@ TEST_F(CsvTest, ErrorsNameFileLineAndField) {
   expectError("+-1,0,0,1,0,0,0,0,0,0,1,0,0,0\n", ErrorCode::UnreadableFile, {"p.csv:1:", "field 1", "'+-1'"});
   expectError("0,++1,0,1,0,0,0,0,0,0,1,0,0,0\n", ErrorCode::UnreadableFile, {"p.csv:1:", "field 2", "'++1'"});
   expectError("0,0,0,1,0,0,0,0,0,0,-0,0,0,0\n", ErrorCode::InvalidArgument, {"p.csv:1:", "q1", "zero"});
-  expectError("", ErrorCode::InvalidArgument, {"p.csv", "no pose pairs"});
+}
+
+TEST_F(CsvTest, NoPairsIsAnEmptyList) {
+  for (const char* text : {"", "\n", "# a comment\n  \r\n#\n"}) {
+    writeFile(dir / "p.csv", text);
+    EXPECT_TRUE(cli::readPosePairs(path("p.csv")).empty()) << text;
+  }
 }
 
 TEST_F(CsvTest, MissingFile) {

@@ -14,4 +14,6 @@ if(TARGET robot_cli_robot_test)
   add_dependencies(robot_cli_robot_test cdist_cli)
   target_include_directories(robot_cli_robot_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(robot_cli_robot_test PRIVATE CDIST_BINARY_PATH="$<TARGET_FILE:cdist_cli>")
+  find_package(nlohmann_json 3 REQUIRED)  # reads the --timing line
+  target_link_libraries(robot_cli_robot_test PRIVATE nlohmann_json::nlohmann_json)
 endif()

@@ -4,6 +4,8 @@
 #include <cdist/robot/robot_disp.hpp>
 #include <cdist/robot/urdf.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include <iomanip>
 #include <sstream>
 
@@ -120,13 +122,19 @@ TEST_F(RobotCli, BadInputExitsTwoWithoutOutput) {
   writeFile(dir / "all.urdf", robot::test_util::kAllJointsUrdf);
   writeFile(dir / "short.csv", "0,0,0\n");
   writeFile(dir / "nan.csv", std::string(25, '0').replace(0, 25, "0,0,0,1,0,0,0,0,0,0,0,0,0,0,0,0,1,0,0,0,0,0,0,0,x"));
-  writeFile(dir / "empty.csv", "# nothing\n");
+  // Links without collision geometry are ignored (FORMATS.md); a robot with none left used to
+  // give DISP 0 and exit 0.
+  writeFile(dir / "bare.urdf", "<robot name='r'><link name='a'/><link name='b'><visual><geometry><box size='1 1 1'/>"
+                               "</geometry></visual></link><joint name='j' type='continuous'><parent link='a'/>"
+                               "<child link='b'/></joint></robot>");
+  writeFile(dir / "pair.csv", "0,1\n");
   writeFile(dir / "ball.urdf", "<robot name='r'><link name='a'/><link name='b'/><joint name='j' type='ball'>"
                                "<parent link='a'/><child link='b'/></joint></robot>");
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {{"disp-robot", "--urdf", "all.urdf", "--joints", "short.csv", "--output", "out.csv"}, "short.csv:1"},
       {{"disp-robot", "--urdf", "all.urdf", "--joints", "nan.csv", "--output", "out.csv"}, "nan.csv:1"},
-      {{"disp-robot", "--urdf", "all.urdf", "--joints", "empty.csv", "--output", "out.csv"}, "empty.csv"},
+      {{"disp-robot", "--urdf", "bare.urdf", "--joints", "pair.csv", "--output", "out.csv"},
+       "bare.urdf: no link has collision geometry"},
       {{"disp-robot", "--urdf", "nosuch.urdf", "--joints", "short.csv", "--output", "out.csv"}, "nosuch.urdf"},
       {{"disp-robot", "--urdf", "ball.urdf", "--joints", "short.csv", "--output", "out.csv"}, "unknown type 'ball'"},
       {{"disp-robot", "--urdf", "all.urdf", "--joints", "short.csv", "--method", "fast"}, "'fast'"},
@@ -141,6 +149,19 @@ TEST_F(RobotCli, BadInputExitsTwoWithoutOutput) {
     EXPECT_EQ(r.out, "") << message;
     EXPECT_FALSE(std::filesystem::exists(dir / "out.csv")) << message;
   }
+}
+
+// A joints file with no pairs (only comments) is valid input: the header alone, exit 0.
+TEST_F(RobotCli, JointsFileWithoutPairsGivesTheHeaderOnly) {
+  writeFile(dir / "all.urdf", robot::test_util::kAllJointsUrdf);
+  writeFile(dir / "empty.csv", "# nothing\n\n");
+  const CliRun r = run({"disp-robot", "--urdf", "all.urdf", "--joints", "empty.csv", "--timing"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "disp,link\n");
+  const auto json = nlohmann::json::parse(r.err);
+  EXPECT_EQ(json["queries"], 0);
+  EXPECT_TRUE(json["ns_per_query_median"].is_null());
+  EXPECT_TRUE(json["mean_links_evaluated"].is_null());
 }
 
 }  // namespace

@@ -107,11 +107,18 @@ TEST(RobotDisp, RejectsBadJointVectors) {
   EXPECT_THROW(robot.disp(std::vector<double>(12, 0.0), std::vector<double>(13, 0.0)), Error);
 }
 
-TEST(RobotDisp, NoGeometryGivesZero) {
-  const RobotDisp robot(loadUrdfString("<robot name='r'><link name='a'/><link name='b'/><joint name='j' type='continuous'>"
-                                       "<parent link='a'/><child link='b'/></joint></robot>",
-                                       "/nonexistent/r.urdf"));
-  const auto r = robot.disp({0.0}, {1.0});
-  EXPECT_EQ(r.disp, 0.0);
-  EXPECT_EQ(r.link, -1);
+// Links without collision geometry are ignored; a robot with none left is refused (it used to
+// answer DISP 0 for every motion).
+TEST(RobotDisp, NoGeometryAtAllIsAnError) {
+  const auto model = loadUrdfString("<robot name='r'><link name='a'/><link name='b'/><joint name='j' type='continuous'>"
+                                    "<parent link='a'/><child link='b'/></joint></robot>",
+                                    "/nonexistent/r.urdf");
+  try {
+    const RobotDisp robot(model);
+    ADD_FAILURE() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::InvalidModel);
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/r.urdf: no link has collision geometry"), std::string::npos)
+        << e.what();
+  }
 }

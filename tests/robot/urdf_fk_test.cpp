@@ -164,6 +164,11 @@ TEST(UrdfFk, MeshPathsPackagesAndScale) {
   EXPECT_NO_THROW(loadUrdf(urdf, options));
   ::setenv("CDIST_PACKAGE_PATH", (dir.path / "envroot" / "envpkg").string().c_str(), 1);  // being the package
   EXPECT_NO_THROW(loadUrdf(urdf, options));
+  // … also written with a trailing slash or dot (the slash used to hide the package's name).
+  for (const char* tail : {"/", "//", "/."}) {
+    ::setenv("CDIST_PACKAGE_PATH", ((dir.path / "envroot" / "envpkg").string() + tail).c_str(), 1);
+    EXPECT_NO_THROW(loadUrdf(urdf, options)) << tail;
+  }
   ::unsetenv("CDIST_PACKAGE_PATH");
   EXPECT_THROW(loadUrdf(urdf, options), Error);
 }

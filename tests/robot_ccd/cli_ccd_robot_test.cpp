@@ -160,6 +160,11 @@ TEST_F(CcdRobotCli, SrdfDisabledPairsAreSkipped) {
 TEST_F(CcdRobotCli, BadInputExitsTwoWithOneMessageAndNoOutput) {
   writeFile(dir / "ball.urdf", std::string(kArmUrdf).replace(std::string(kArmUrdf).find("revolute"), 8, "ball"));
   writeFile(dir / "empty.json", R"({"tolerance": 1e-4})");
+  // No link with collision geometry: nothing could collide (it used to answer "free").
+  writeFile(dir / "bare.urdf", "<robot name='r'><link name='base'/><link name='l'><visual><geometry><box size='1 1 1'/>"
+                               "</geometry></visual></link><joint name='shoulder' type='continuous'><parent link='base'/>"
+                               "<child link='l'/></joint><link name='m'/><joint name='elbow' type='continuous'>"
+                               "<parent link='l'/><child link='m'/></joint></robot>");
   writeFile(dir / "moving.json", R"({"b": {"sphere": 0.1, "pose": [1, 1, 0, 1, 0, 0, 0],
     "motion": {"type": "screw", "axis_point": [0, 0, 0], "axis_direction": [0, 0, 1], "angle": 1, "translation": 0}}})");
   writeFile(dir / "broken.json", "{\"b\": ");
@@ -197,6 +202,7 @@ TEST_F(CcdRobotCli, BadInputExitsTwoWithOneMessageAndNoOutput) {
       {with(3, "folder.json"), "folder.json: is a directory"},
       {with(1, "nosuch.urdf"), "nosuch.urdf"},
       {with(1, "ball.urdf"), "unknown type 'ball'"},
+      {with(1, "bare.urdf"), "bare.urdf: no link has collision geometry"},
   };
   writeFile(dir / "typo.srdf", "<robot>\n<disable_collisions link1=\"base\" link2=\"forearm\"/>\n</robot>");
   for (const auto& [args, message] : cases) {

@@ -61,7 +61,7 @@ struct RobotDispResult {
   /// coordinates beyond about 1e154, e.g. a prismatic joint at ±1e308): a status to test for,
   /// which `cdist disp-robot` reports as an error.
   double disp = 0.0;
-  int link = -1;              ///< index into RobotModel::links() of a link realising it, the first in that order on a tie (-1: no geometry at all)
+  int link = -1;              ///< index into RobotModel::links() of a link realising it, the first in that order on a tie
   std::uint32_t vertex = 0;   ///< index into that link's points of a vertex realising it
   int links_evaluated = 0;    ///< links whose exact DISP was computed (the rest were culled)
 };
@@ -70,7 +70,11 @@ struct RobotDispResult {
 /// called from many threads at once, each with its own Workspace.
 class RobotDisp {
  public:
-  /// Preprocesses every link that has collision geometry (hull, SSV tree, bounding volumes).
+  /// Preprocesses every link that has collision geometry (hull, SSV tree, bounding volumes);
+  /// links without are ignored.
+  /// @throws Error InvalidModel if no link has collision geometry (every DISP would be 0);
+  ///         a link's rigid-model error (e.g. a vertex beyond 1e150), prefixed with the model's
+  ///         source and the link's name.
   explicit RobotDisp(RobotModel model, const RigidModelOptions& options = {});
 
   /// Per-query scratch memory (link poses, bounds), so that queries do not allocate.

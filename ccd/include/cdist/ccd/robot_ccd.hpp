@@ -172,8 +172,9 @@ class RobotCcd {
   ///                         (robot_model.hpp: the URDF reader fills them)
   /// @param[in] environment  static obstacles in the robot's base frame
   /// @param[in] self         which link pairs are checked against each other
-  /// @throws Error InvalidModel (a link with points but no shapes, a mesh element without
-  ///         triangles), InvalidArgument (an unknown link name in `self`), naming the link.
+  /// @throws Error InvalidModel (no link with collision geometry, a link with points but no
+  ///         shapes, a mesh element without triangles), InvalidArgument (an unknown link name
+  ///         in `self`), naming the link.
   RobotCcd(robot::RobotModel model, std::vector<Obstacle> environment, const SelfCollisionSetup& self = {});
 
   /// Per-thread scratch memory (the joint-space bound and its poses) and per-pair search
