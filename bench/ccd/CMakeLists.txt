@@ -13,17 +13,17 @@ target_compile_definitions(ccd_bench PRIVATE CDIST_SOURCE_DIR="${PROJECT_SOURCE_
 target_link_libraries(ccd_bench PRIVATE cdist::ccd cdist_ccd_truth cdist_warnings)
 
 add_executable(ccd_convex_soup_bench convex_soup_bench.cpp)
-target_include_directories(ccd_convex_soup_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_include_directories(ccd_convex_soup_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/bench/common)
 target_compile_definitions(ccd_convex_soup_bench PRIVATE CDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(ccd_convex_soup_bench PRIVATE cdist::ccd cdist_warnings)
 
 add_executable(ccd_warm_start_bench warm_start_bench.cpp)
-target_include_directories(ccd_warm_start_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_include_directories(ccd_warm_start_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/bench/common)
 target_compile_definitions(ccd_warm_start_bench PRIVATE CDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(ccd_warm_start_bench PRIVATE cdist::ccd cdist_warnings)
 
 add_executable(ccd_mesh_shape_bench mesh_shape_bench.cpp)
-target_include_directories(ccd_mesh_shape_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/ccd/src)
+target_include_directories(ccd_mesh_shape_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/ccd/src ${PROJECT_SOURCE_DIR}/bench/common)
 target_compile_definitions(ccd_mesh_shape_bench PRIVATE CDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(ccd_mesh_shape_bench PRIVATE cdist::ccd cdist_warnings)
 
@@ -39,7 +39,7 @@ else()
 endif()
 
 add_executable(ccd_moving_together_bench moving_together_bench.cpp)
-target_include_directories(ccd_moving_together_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/ccd/src)
+target_include_directories(ccd_moving_together_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/ccd/src ${PROJECT_SOURCE_DIR}/bench/common)
 target_compile_definitions(ccd_moving_together_bench PRIVATE CDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(ccd_moving_together_bench PRIVATE cdist::ccd cdist_ccd_truth cdist_warnings)
 

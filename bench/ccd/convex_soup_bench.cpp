@@ -7,7 +7,9 @@
 // as recognised (the hull-only convex path) and on a copy with one vertex nudged by 1e-12
 // (the same geometry, no longer closed: measured as a general mesh with FCL's BVH distance).
 // Both answers are compared (status and time of contact); times are medians and p90 of one
-// run. Usage: ccd_convex_soup_bench [queries=400]
+// run. Prints a Markdown table; --csv FILE also writes its rows as CSV (a header line, one line
+// per model; FILE appears only when the run completes).
+// Usage: ccd_convex_soup_bench [QUERIES] [--csv FILE] [--help]   (QUERIES: per model, default 400, at least 10)
 #include <cdist/ccd/ccd.hpp>
 #include <cdist/hull.hpp>
 #include <cdist/mesh.hpp>
@@ -23,6 +25,7 @@
 
 #include "query_runs.hpp"
 #include "support/mesh_paths.hpp"
+#include "csv_file.hpp"
 
 using namespace cdist;
 using namespace cdist::ccd;
@@ -66,10 +69,24 @@ Run runQueries(const Body& a, int queries) {
   return run;
 }
 
+const char kUsage[] =
+    "usage: ccd_convex_soup_bench [QUERIES] [--csv FILE] [--help]\n"
+    "  QUERIES     queries per model (default 400, at least 10)\n"
+    "  --csv FILE  also write the table's rows as CSV to FILE\n";
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int queries = argc > 1 ? std::max(10, std::atoi(argv[1])) : 400;
+  int queries = 400;
+  std::string csv_path;
+  if (const int exit_code = bench::parseSizeAndCsv(argc, argv, kUsage, 10, queries, csv_path); exit_code >= 0)
+    return exit_code;
+  bench::CsvFile csv;
+  if (!bench::openCsv(csv, csv_path, "ccd_convex_soup_bench",
+                      "model,soup_vertices,soup_triangles,recognised_convex,queries,convex_median_us,convex_p90_us,"
+                      "convex_distance_calls_per_query,general_median_us,general_p90_us,"
+                      "general_distance_calls_per_query,speedup,answers_differ\n"))
+    return 1;
   std::printf("| model | soup vertices (triangles) | recognised convex | median µs | p90 µs | exact distance calls per query | "
               "general-mesh median µs | p90 µs | exact distance calls per query | speedup (medians) | answers differ |\n");
   std::printf("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
@@ -93,6 +110,13 @@ int main(int argc, char** argv) {
                 percentile(fast.micros, 0.5), percentile(fast.micros, 0.9), fast.distance_calls,
                 percentile(slow.micros, 0.5), percentile(slow.micros, 0.9), slow.distance_calls,
                 percentile(slow.micros, 0.5) / percentile(fast.micros, 0.5), differ, queries);
+    if (csv.get())
+      std::fprintf(csv.get(), "%s,%zu,%zu,%s,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d\n", name, soup.vertices.size(),
+                   soup.triangles.size(), convex.isClosedConvexMesh() ? "yes" : "no", queries, percentile(fast.micros, 0.5),
+                   percentile(fast.micros, 0.9), fast.distance_calls, percentile(slow.micros, 0.5),
+                   percentile(slow.micros, 0.9), slow.distance_calls,
+                   percentile(slow.micros, 0.5) / percentile(fast.micros, 0.5), differ);
   }
+  if (!bench::commitCsv(csv, csv_path, "ccd_convex_soup_bench")) return 1;
   return 0;
 }

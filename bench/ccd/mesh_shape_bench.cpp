@@ -12,7 +12,9 @@
 // than 1e-6, a referee says which one is right: brute force over every triangle for a sphere
 // or capsule; for a box, FCL's exact triangle–triangle BVH distance to the box's 12 boundary
 // triangles (0 if a mesh vertex is inside the box).
-// Usage: ccd_mesh_shape_bench [poses=200]
+// Prints a Markdown table; --csv FILE also writes its rows as CSV (a header line, one line per
+// model and primitive; FILE appears only when the run completes).
+// Usage: ccd_mesh_shape_bench [POSES] [--csv FILE] [--help]   (POSES: per row, default 200, at least 10)
 #include <cdist/ccd/ccd.hpp>
 #include <cdist/mesh.hpp>
 
@@ -30,6 +32,7 @@
 #include "ccd/test_helpers.hpp"  // brute-force referee, box mesh
 #include "query_runs.hpp"
 #include "support/mesh_paths.hpp"
+#include "csv_file.hpp"
 
 using namespace cdist;
 using namespace cdist::ccd;
@@ -66,10 +69,31 @@ double timeMicros(const Distance& distance, double& value) {
   return std::chrono::duration<double, std::micro>(t1 - t0).count();
 }
 
+// A CSV field: quoted when it holds a comma, a quote or a line break.
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+const char kUsage[] =
+    "usage: ccd_mesh_shape_bench [POSES] [--csv FILE] [--help]\n"
+    "  POSES       random poses per model and primitive (default 200, at least 10)\n"
+    "  --csv FILE  also write the table's rows as CSV to FILE\n";
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int poses = argc > 1 ? std::max(10, std::atoi(argv[1])) : 200;
+  int poses = 200;
+  std::string csv_path;
+  if (const int exit_code = bench::parseSizeAndCsv(argc, argv, kUsage, 10, poses, csv_path); exit_code >= 0)
+    return exit_code;
+  bench::CsvFile csv;
+  if (!bench::openCsv(csv, csv_path, "ccd_mesh_shape_bench",
+                      "model,triangles,primitive,poses,cdist_median_us,cdist_p90_us,fcl_median_us,fcl_p90_us,"
+                      "fcl_over_cdist,largest_difference,refereed,fcl_off,cdist_off\n"))
+    return 1;
   std::printf("Mesh–primitive exact distance, %d poses per row, cold calls; times in µs\n\n", poses);
   std::printf("| model (triangles) | primitive | cdist median | cdist p90 | FCL median | FCL p90 | FCL / cdist (medians) | "
               "largest difference | poses where FCL is off by > 1e-6 (referee) | poses where cdist is |\n");
@@ -117,7 +141,13 @@ int main(int argc, char** argv) {
                   label, mo, bench::percentile(ours, 0.9), mt, bench::percentile(theirs, 0.9), mt / mo, worst,
                   off_fcl.c_str(), off_cdist.c_str());
       std::fflush(stdout);
+      if (csv.get())
+        std::fprintf(csv.get(), "%s,%zu,%s,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%s,%s\n", csvField(name).c_str(),
+                     raw.triangles.size(), csvField(label).c_str(), poses, mo, bench::percentile(ours, 0.9), mt,
+                     bench::percentile(theirs, 0.9), mt / mo, worst, refereed, refereed ? off_fcl.c_str() : "",
+                     refereed ? off_cdist.c_str() : "");
     }
   }
+  if (!bench::commitCsv(csv, csv_path, "ccd_mesh_shape_bench")) return 1;
   return 0;
 }

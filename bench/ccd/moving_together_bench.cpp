@@ -18,10 +18,13 @@
 // Reported per family and setting: loop turns per query (iterations + reused steps; median,
 // p90), time per query (median, p90), unresolved answers (budget: the default 10,000 turns),
 // missed collisions and late times of contact against the ground truth.
-// Usage: ccd_moving_together_bench [queries per family = 100]
+// Prints a Markdown table; --csv FILE also writes its rows as CSV (a header line, one line per
+// family and setting; FILE appears only when the run completes).
+// Usage: ccd_moving_together_bench [QUERIES] [--csv FILE] [--help]   (QUERIES: per family, default 100, at least 10)
 #include <cdist/ccd/ccd.hpp>
 #include <cdist/mesh.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -35,6 +38,7 @@
 #include "ccd_truth/ground_truth.hpp"
 #include "query_runs.hpp"
 #include "support/mesh_paths.hpp"
+#include "csv_file.hpp"
 
 using namespace cdist;
 using namespace cdist::ccd;
@@ -86,10 +90,23 @@ void addBox(Mesh& m, const Vec3& lo, const Vec3& hi) {
   for (const auto& t : box.triangles) m.triangles.push_back({base + t[0], base + t[1], base + t[2]});
 }
 
+const char kUsage[] =
+    "usage: ccd_moving_together_bench [QUERIES] [--csv FILE] [--help]\n"
+    "  QUERIES     queries per family (default 100, at least 10)\n"
+    "  --csv FILE  also write the table's rows as CSV to FILE\n";
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int n = argc > 1 ? std::max(10, std::atoi(argv[1])) : 100;
+  int n = 100;
+  std::string csv_path;
+  if (const int exit_code = bench::parseSizeAndCsv(argc, argv, kUsage, 10, n, csv_path); exit_code >= 0)
+    return exit_code;
+  bench::CsvFile csv;
+  if (!bench::openCsv(csv, csv_path, "ccd_moving_together_bench",
+                      "family,relative_motion,queries,turns_median,turns_p90,us_median,us_p90,unresolved,contacts,"
+                      "truth_contacts,missed,late,turns_ratio_off_over_on,us_ratio_off_over_on\n"))
+    return 1;
   std::mt19937_64 rng(20261218);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   auto unit = [&] { return Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5).normalized(); };
@@ -194,7 +211,19 @@ int main(int argc, char** argv) {
                     bench::percentile(off.micros, 0.5) / bench::percentile(on.micros, 0.5));
       else
         std::printf(" |\n");
+      if (csv.get()) {
+        std::fprintf(csv.get(), "%s,%s,%zu,%.9g,%.9g,%.9g,%.9g,%d,%d,%d,%d,%d,", name.c_str(), is_on ? "on" : "off",
+                     queries.size(), bench::percentile(t->turns, 0.5), bench::percentile(t->turns, 0.9),
+                     bench::percentile(t->micros, 0.5), bench::percentile(t->micros, 0.9), t->unresolved, t->contacts,
+                     truth_contacts, t->missed, t->late);
+        if (is_on)  // the ratios, as in the table: on the "on" row only
+          std::fprintf(csv.get(), "%.9g,%.9g\n", bench::percentile(off.turns, 0.5) / bench::percentile(on.turns, 0.5),
+                       bench::percentile(off.micros, 0.5) / bench::percentile(on.micros, 0.5));
+        else
+          std::fprintf(csv.get(), ",\n");
+      }
     }
   }
+  if (!bench::commitCsv(csv, csv_path, "ccd_moving_together_bench")) return 1;
   return 0;
 }

@@ -8,7 +8,9 @@
 // CcdWarmStart per path). Reported: time per step (median, p90, mean — the mean is where the
 // exact distances show), exact distance calls per step, and how often the two runs' answers
 // differ (status, or time of contact by more than 10⁻³ of the step; a near miss within the
-// tolerance may legitimately end either way). Usage: ccd_warm_start_bench [paths=24]
+// tolerance may legitimately end either way). Prints a Markdown table; --csv FILE also writes
+// its rows as CSV (a header line, one line per pair; FILE appears only when the run completes).
+// Usage: ccd_warm_start_bench [PATHS] [--csv FILE] [--help]   (PATHS: per pair, default 24, at least 2)
 #include <cdist/ccd/ccd.hpp>
 #include <cdist/mesh.hpp>
 
@@ -23,6 +25,7 @@
 
 #include "query_runs.hpp"
 #include "support/mesh_paths.hpp"
+#include "csv_file.hpp"
 
 using namespace cdist;
 using namespace cdist::ccd;
@@ -76,10 +79,24 @@ struct Pair {
   Body a, b;
 };
 
+const char kUsage[] =
+    "usage: ccd_warm_start_bench [PATHS] [--csv FILE] [--help]\n"
+    "  PATHS       paths per pair, 60 steps each (default 24, at least 2)\n"
+    "  --csv FILE  also write the table's rows as CSV to FILE\n";
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int count = argc > 1 ? std::max(2, std::atoi(argv[1])) : 24;
+  int count = 24;
+  std::string csv_path;
+  if (const int exit_code = bench::parseSizeAndCsv(argc, argv, kUsage, 2, count, csv_path); exit_code >= 0)
+    return exit_code;
+  bench::CsvFile csv;
+  if (!bench::openCsv(csv, csv_path, "ccd_warm_start_bench",
+                      "pair,paths,steps,cold_median_us,cold_p90_us,cold_mean_us,cold_distance_calls_per_step,"
+                      "warm_median_us,warm_p90_us,warm_mean_us,warm_distance_calls_per_step,mean_cold_over_warm,"
+                      "steps_in_contact,answers_differ\n"))
+    return 1;
   std::vector<Pair> pairs;
   auto model = [](const char* name) {
     const std::string path = cdist::testing::findRealMesh(name);
@@ -117,6 +134,12 @@ int main(int argc, char** argv) {
                 cold.results.size(), percentile(cold.micros, 0.5), percentile(cold.micros, 0.9), mean(cold.micros),
                 cold.distance_calls, percentile(warm.micros, 0.5), percentile(warm.micros, 0.9), mean(warm.micros),
                 warm.distance_calls, mean(cold.micros) / mean(warm.micros), contact, differ);
+    if (csv.get())
+      std::fprintf(csv.get(), "%s,%d,%zu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d\n", p.name.c_str(), count,
+                   cold.results.size(), percentile(cold.micros, 0.5), percentile(cold.micros, 0.9), mean(cold.micros),
+                   cold.distance_calls, percentile(warm.micros, 0.5), percentile(warm.micros, 0.9), mean(warm.micros),
+                   warm.distance_calls, mean(cold.micros) / mean(warm.micros), contact, differ);
   }
+  if (!bench::commitCsv(csv, csv_path, "ccd_warm_start_bench")) return 1;
   return 0;
 }

@@ -19,7 +19,8 @@ if(TARGET cdist::robot_ccd)
 
   # cdist_bench_self: self-collision edges (both bounds) against the same ground truth.
   add_executable(cdist_bench_self self_collision_main.cpp ${PROJECT_SOURCE_DIR}/tests/robot_ccd/robot_truth.cpp)
-  target_include_directories(cdist_bench_self PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/tests/robot_ccd)
+  target_include_directories(cdist_bench_self PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/tests/robot_ccd
+                             ${PROJECT_SOURCE_DIR}/bench/common)
   target_compile_definitions(cdist_bench_self PRIVATE CDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(cdist_bench_self PRIVATE cdist::robot_ccd fcl cdist_warnings)
 endif()

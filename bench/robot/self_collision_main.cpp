@@ -10,7 +10,10 @@
 // UR5 is run a second time with the pairs its SRDF (MoveIt's) disables skipped instead. The
 // two forms run one after the other on each edge, the first of them alternating.
 //
-// Usage: cdist_bench_self [--edges N]   (default 60 per model)
+// Prints a Markdown table; --csv FILE also writes its rows as CSV (a header line, one line per
+// model and bound form; FILE appears only when the run completes).
+//
+// Usage: cdist_bench_self [--edges N] [--csv FILE] [--help]   (N: default 60 per model, at least 2)
 #include <cdist/ccd/robot_ccd.hpp>
 #include <cdist/robot/srdf.hpp>
 #include <cdist/robot/urdf.hpp>
@@ -26,6 +29,7 @@
 #include "random_joints.hpp"
 #include "robot_truth.hpp"
 #include "support/mesh_paths.hpp"
+#include "csv_file.hpp"
 
 using namespace cdist;
 
@@ -42,19 +46,36 @@ double percentile(std::vector<double> v, double p) {
   return v.empty() ? 0.0 : v[std::min(v.size() - 1, std::size_t(p * double(v.size() - 1) + 0.5))];
 }
 
+const char kUsage[] =
+    "usage: cdist_bench_self [--edges N] [--csv FILE] [--help]\n"
+    "  --edges N   random edges per model (default 60, at least 2)\n"
+    "  --csv FILE  also write the table's rows as CSV to FILE\n";
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int edges = 60;
+  std::string csv_path;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
     if (a == "--edges" && i + 1 < argc) {
       edges = std::max(2, std::atoi(argv[++i]));
+    } else if (a == "--csv" && i + 1 < argc && argv[i + 1][0] != '\0') {
+      csv_path = argv[++i];
     } else {
-      std::fprintf(stderr, "usage: cdist_bench_self [--edges N]\n");
-      return a == "--help" ? 0 : 2;
+      std::fputs(kUsage, stderr);
+      return 2;
     }
   }
+  bench::CsvFile csv;
+  if (!bench::openCsv(csv, csv_path, "cdist_bench_self",
+                      "model,pairs_checked,bound,edges,median_us,p90_us,turns_per_edge,distance_calls_per_edge,"
+                      "reported_colliding,truth_colliding,missed,late\n"))
+    return 1;
   struct Spec {
     const char* label;
     const char* urdf;
@@ -123,7 +144,12 @@ int main(int argc, char** argv) {
                   form == 0 ? "displacement (chord)" : "trajectory length", percentile(s.micros, 0.5),
                   percentile(s.micros, 0.9), double(s.turns) / edges, double(s.exact_calls) / edges, s.collides,
                   truth_contacts, s.missed, s.late);
+      if (csv.get())
+        std::fprintf(csv.get(), "%s,%zu,%s,%d,%.9g,%.9g,%.9g,%.9g,%d,%d,%d,%d\n", spec.label, ccd.selfPairs().size(),
+                     form == 0 ? "chord" : "trajectory", edges, percentile(s.micros, 0.5), percentile(s.micros, 0.9),
+                     double(s.turns) / edges, double(s.exact_calls) / edges, s.collides, truth_contacts, s.missed, s.late);
     }
   }
+  if (!bench::commitCsv(csv, csv_path, "cdist_bench_self")) return 1;
   return 0;
 }
