@@ -305,21 +305,27 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
       Pose pose_a = qa, pose_b = qb;
       // A static body is its hull ⊕ ball(inflation); a swept set is its polytope itself.
       double radius_a = ia.inflation, radius_b = ib.inflation;
-      if (swept_a.usable()) {
-        swept_a.corners(t, core_a);
-        pa = &core_a, pose_a = Pose::Identity(), radius_a = 0.0;
-      }
-      if (swept_b.usable()) {
-        swept_b.corners(t, core_b);
-        pb = &core_b, pose_b = Pose::Identity(), radius_b = 0.0;
-      }
-      std::uint32_t ha = 0, hb = 0;
-      const detail::HullGap swept = detail::hullGap(*pa, pose_a, *pb, pose_b, hull.hull_a - hull.hull_b, ha, hb);
-      ++r.swept_checks;
+      if (swept_a.usable()) pa = &core_a, pose_a = Pose::Identity(), radius_a = 0.0;
+      if (swept_b.usable()) pb = &core_b, pose_b = Pose::Identity(), radius_b = 0.0;
       // Rounding: the margin of these poses, twice, and of the cores' reach (c + v).
       const double rounding =
           2 * margin + 1e-10 * (motion_a.velocity().stableNorm() + motion_b.velocity().stableNorm() + radius_a + radius_b);
-      if (swept.lower - radius_a - radius_b - rounding > 0.5 * delta) {
+      // Two tries: the K-gons as built, then each turned towards the other body's nearest
+      // point (the first try's, if the sets were apart; else the hulls' at t), where the
+      // polytope is exactly as far out as the cylinder (swept_core.hpp). The second proves a
+      // needle or plate spinning over a floor closer than the K-gon's 2 % of η excess.
+      bool proved = false;
+      Vec3 near_a = hull.hull_a, near_b = hull.hull_b;
+      for (int attempt = 0; attempt < 2 && !proved; ++attempt) {
+        if (swept_a.usable()) swept_a.corners(t, core_a, attempt == 0 ? nullptr : &near_b);
+        if (swept_b.usable()) swept_b.corners(t, core_b, attempt == 0 ? nullptr : &near_a);
+        std::uint32_t ha = 0, hb = 0;
+        const detail::HullGap swept = detail::hullGap(*pa, pose_a, *pb, pose_b, hull.hull_a - hull.hull_b, ha, hb);
+        ++r.swept_checks;
+        proved = swept.lower - radius_a - radius_b - rounding > 0.5 * delta;
+        if (swept.upper > 0) near_a = swept.hull_a, near_b = swept.hull_b;
+      }
+      if (proved) {
         if (hull_len - inflation < best_distance) {  // the closest pair seen: this turn's hulls
           best_distance = hull_len - inflation;
           hullWitness();

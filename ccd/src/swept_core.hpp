@@ -69,21 +69,38 @@ class SweptCore {
     return best;
   }
 
-  /// Writes the corners of the swept set's polytope for [t, 1] (world) into `out`.
-  void corners(double t, SupportPoints& out) const {
+  /// Writes the corners of the swept set's polytope for [t, 1] (world) into `out`. With
+  /// `toward` (a world point, e.g. the obstacle's point nearest to the body), the K-gon is
+  /// turned so that the direction from the axis to that point is the normal of one of its
+  /// sides, where a circumscribed K-gon is exactly as far out as the disc: the polytope then
+  /// reaches no closer to an obstacle on that side than the cylinder itself does (elsewhere it
+  /// reaches up to 1/cos(π/K) − 1 ≈ 2 % of η beyond it). Any turn of the K-gon still holds the
+  /// disc, so the certificate stays valid whatever `toward` is.
+  void corners(double t, SupportPoints& out, const Vec3* toward = nullptr) const {
     const std::size_t n = 4 * kSides;
     out.x.resize(n), out.y.resize(n), out.z.resize(n);
     out.offsets.clear(), out.neighbors.clear();  // scanned
     const Vec3& c = motion_.center();
     const Vec3& v = motion_.velocity();
     const double reach = radius_ / std::cos(kPi / kSides);  // the K-gon's circumradius
-    const Polygon& unit = polygon();
+    Vec3 f1 = e1_, f2 = e2_;
+    const Polygon* unit = &polygon();
+    if (toward) {
+      const Vec3 w = *toward - (c + t * v);
+      const Vec3 across = w - w.dot(axis_) * axis_;
+      const double length = across.norm();
+      // (Not for a point on the axis, or one whose direction rounding would decide.)
+      if (length > 1e-9 * (radius_ + w.norm())) {
+        f1 = across / length, f2 = axis_.cross(f1);
+        unit = &polygon(true);  // corners at ±π/K about f1: f1 is a side's normal
+      }
+    }
     std::size_t k = 0;
     for (double tau : {t, 1.0})
       for (double s : {a_min_, a_max_}) {
         const Vec3 centre = c + tau * v + s * axis_;
         for (int side = 0; side < kSides; ++side) {
-          const Vec3 p = centre + reach * (unit.cos[side] * e1_ + unit.sin[side] * e2_);
+          const Vec3 p = centre + reach * (unit->cos[side] * f1 + unit->sin[side] * f2);
           out.x[k] = p.x(), out.y[k] = p.y(), out.z[k] = p.z();
           ++k;
         }
@@ -94,18 +111,22 @@ class SweptCore {
   static constexpr double kPi = 3.14159265358979323846;
   static constexpr int kSides = 16;  // K: the K-gon's circumradius exceeds η by 1/cos(π/16) − 1 ≈ 2 %
 
-  // The regular K-gon's corners on the unit circle (computed once).
+  // The regular K-gon's corners on the unit circle (computed once): at angles 2πk/K, or, with
+  // `half_turned`, at (2k + 1)π/K (then the direction at angle 0 is a side's normal).
   struct Polygon {
     double cos[kSides], sin[kSides];
   };
-  static const Polygon& polygon() {
-    static const Polygon p = [] {
+  static const Polygon& polygon(bool half_turned = false) {
+    auto make = [](double offset) {
       Polygon q{};
-      for (int side = 0; side < kSides; ++side)
-        q.cos[side] = std::cos(2 * kPi * side / kSides), q.sin[side] = std::sin(2 * kPi * side / kSides);
+      for (int side = 0; side < kSides; ++side) {
+        const double angle = (2 * side + offset) * kPi / kSides;
+        q.cos[side] = std::cos(angle), q.sin[side] = std::sin(angle);
+      }
       return q;
-    }();
-    return p;
+    };
+    static const Polygon plain = make(0.0), turned = make(1.0);
+    return half_turned ? turned : plain;
   }
 
   Motion motion_;
