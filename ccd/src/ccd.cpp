@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <limits>
+#include <mutex>
 #include <string>
 
 #include "body_impl.hpp"
@@ -429,23 +431,49 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
   return r;
 }
 
-using detail::parallelFor;
+namespace {
+
+// Runs out[i] = query(i) for every i, each query even if another threw (an engine's step keeps
+// the answers of its other pairs); then rethrows the error of the lowest-index query that
+// threw, a cdist Error naming it ("query 7: …", same code).
+template <class Query>
+void runBatch(std::size_t count, unsigned threads, CcdResult* out, const Query& query) {
+  std::mutex failure;  // taken only when a query throws
+  std::size_t failed = count;
+  std::exception_ptr error;
+  detail::parallelFor(count, threads, [&](std::size_t i) {
+    try {
+      out[i] = query(i);
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(failure);
+      if (i < failed) failed = i, error = std::current_exception();
+    }
+  });
+  if (!error) return;
+  try {
+    std::rethrow_exception(error);
+  } catch (const Error& e) {
+    throw Error(e.code(), "query " + std::to_string(failed) + ": " + e.what());
+  }
+}
+
+}  // namespace
 
 void ccdBatch(const CcdChecker& checker, const CcdQuery* queries, std::size_t count, CcdResult* out,
               const CcdOptions& options, unsigned threads) {
-  parallelFor(count, threads, [&](std::size_t i) { out[i] = checker.query(queries[i].a, queries[i].b, options); });
+  runBatch(count, threads, out, [&](std::size_t i) { return checker.query(queries[i].a, queries[i].b, options); });
 }
 
 void ccdBatch(const CcdChecker* const* checkers, const CcdQuery* queries, std::size_t count, CcdResult* out,
               const CcdOptions& options, unsigned threads) {
-  parallelFor(count, threads,
-              [&](std::size_t i) { out[i] = checkers[i]->query(queries[i].a, queries[i].b, options); });
+  runBatch(count, threads, out,
+           [&](std::size_t i) { return checkers[i]->query(queries[i].a, queries[i].b, options); });
 }
 
 void ccdBatch(const CcdChecker* const* checkers, const CcdQuery* queries, std::size_t count, CcdResult* out,
               CcdWarmStart* warm, const CcdOptions& options, unsigned threads) {
-  parallelFor(count, threads,
-              [&](std::size_t i) { out[i] = checkers[i]->query(queries[i].a, queries[i].b, options, warm[i]); });
+  runBatch(count, threads, out,
+           [&](std::size_t i) { return checkers[i]->query(queries[i].a, queries[i].b, options, warm[i]); });
 }
 
 }  // namespace cdist::ccd

@@ -1,7 +1,7 @@
 // The batch calls (ccdBatch) and the loop they share (ccd/src/parallel_for.hpp): every query
-// runs exactly once whatever the batch size and thread count, small batches stay on the
-// calling thread's results, slow batches still use several threads, exceptions reach the
-// caller from either phase, and the warm-started form equals one-by-one warm queries.
+// runs exactly once whatever the batch size and thread count, slow batches still use several
+// threads, exceptions reach the caller from either phase, a failing query is named while the
+// others are answered, and the warm-started form equals one-by-one warm queries.
 #include <cdist/ccd/ccd.hpp>
 #include <cdist/error.hpp>
 #include <gtest/gtest.h>
@@ -143,6 +143,43 @@ TEST(CcdBatch, WarmStartedStepsEqualOneByOne) {
     }
   }
   EXPECT_GT(contacts, 0);
+}
+
+// One pair of 64 placed 1e5 from the origin, where the default tolerance is below the rounding
+// margin once it nears contact: the batch throws an error naming that query, and every other
+// pair still gets its answer (the batch used to stop, leaving most results unwritten).
+TEST(CcdBatch, OneFailingQueryIsNamedAndTheOthersAreAnswered) {
+  Mesh dumbbell = testing::boxMesh(Vec3(0.1, 0.1, 0.1), Vec3(-0.15, 0, 0));
+  const Mesh other = testing::boxMesh(Vec3(0.1, 0.1, 0.1), Vec3(0.15, 0, 0));
+  for (const auto& t : other.triangles) dumbbell.triangles.push_back({t[0] + 8, t[1] + 8, t[2] + 8});
+  dumbbell.vertices.insert(dumbbell.vertices.end(), other.vertices.begin(), other.vertices.end());
+  const CcdChecker checker(Body::mesh(dumbbell), Body::box(Vec3(10, 10, 1)));
+  std::vector<CcdQuery> queries;
+  for (int i = 0; i < 64; ++i) {
+    const Vec3 offset = i == 7 ? Vec3(1e5, 1e5, 1e5) : Vec3(0.01 * i, 0, 0);
+    const Pose start = at(offset.x(), offset.y(), offset.z() + 0.1);
+    queries.push_back({Motion::linearAngular(start, start.translation(), Vec3(0, 0, -0.2), Vec3(0.5, 0.3, 0.1 * i)),
+                       Motion::stationary(at(offset.x(), offset.y(), offset.z() - 0.5))});
+  }
+  EXPECT_THROW(checker.query(queries[7].a, queries[7].b), Error);
+  for (unsigned threads : {1u, 2u}) {
+    std::vector<CcdResult> out(queries.size());
+    for (auto& r : out) r.iterations = -1;  // not written
+    try {
+      ccdBatch(checker, queries.data(), queries.size(), out.data(), CcdOptions{}, threads);
+      ADD_FAILURE() << "no error";
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("query 7: CCD tolerance", 0), 0u) << e.what();
+      EXPECT_EQ(e.code(), ErrorCode::InvalidArgument);
+    }
+    int contacts = 0;
+    for (std::size_t i = 0; i < queries.size(); ++i) {
+      if (i == 7) continue;
+      expectSame(out[i], checker.query(queries[i].a, queries[i].b), "query " + std::to_string(i));
+      contacts += out[i].status == CcdStatus::Contact;
+    }
+    EXPECT_EQ(contacts, 63) << threads;
+  }
 }
 
 TEST(CcdBatch, BadOptionsThrowFromTheBatch) {

@@ -230,9 +230,11 @@ struct CcdQuery {
 /// calling query() one by one. Other threads are started only when the batch is worth it:
 /// the calling thread begins alone and starts them once the queries left are estimated to
 /// take longer than about 0.25 ms (starting a thread costs 30–100 µs), so a handful of cheap
-/// queries — a physics step's few pairs — runs at the cost of a plain loop. If a query throws, the
-/// remaining ones are not run, and the first exception is rethrown after every thread has
-/// finished (out[] then holds the results of the queries that ran).
+/// queries — a physics step's few pairs — runs at the cost of a plain loop. Every query runs,
+/// also when another one throws (e.g. the tolerance is too small for one pair far from the
+/// origin): out[i] holds the result of every query that did not throw, and then the error of
+/// the lowest-index query that threw is rethrown — an Error of the same code whose message
+/// starts "query i: " (another exception type as it is).
 void ccdBatch(const CcdChecker& checker, const CcdQuery* queries, std::size_t count, CcdResult* out,
               const CcdOptions& options = {}, unsigned threads = 0);
 
