@@ -249,5 +249,15 @@ TEST(ConvexCoverLoop, CapsuleAndBoxAgainstAKnotAgreeWithTheGroundTruth) {
             0);
 }
 
+// A cylinder's cover vertices are corners of its circumscribed prism, not its points; the
+// share test then measures the other body's vertex against the cylinder itself. Either order.
+TEST(ConvexCoverLoop, CylinderAgainstAKnotAgreesWithTheGroundTruth) {
+  const Mesh k = knot();
+  const Case knot_case{Body::mesh(k), truth::meshBody(k)};
+  const Case cylinder{Body::cylinder(0.2, 2.0), truth::cylinderBody(0.2, 2.0)};
+  EXPECT_GT(checkRigidLoop(cylinder, knot_case, 1.5, 4.0, 24, 25), 0);
+  EXPECT_GT(checkRigidLoop(knot_case, cylinder, 1.5, 4.0, 24, 26), 0);
+}
+
 }  // namespace
 }  // namespace cdist::ccd
