@@ -17,7 +17,9 @@ namespace cdist::ccd::detail {
 namespace {
 
 // Relative rounding allowance of a distance computed in double from coordinates of size E
-// (a few hundred ulps of E, far above what the closed-form triangle distances lose).
+// (about 4.5e5 ulps of E: far above what the closed-form triangle distances and FCL's BVH
+// traversal lose, a stated margin, not a proven one; it is what makes a scene 1e5 from the
+// origin need a tolerance above ~1.4e-4).
 constexpr double kRoundingMargin = 1e-10;
 // FCL's GJK (cylinder–triangle, primitive pairs) stops at a distance tolerance; we ask for
 // kGjkTolerance × E and allow kGjkMargin × E, E the pair's extent in the frame GJK computes in
