@@ -429,6 +429,16 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
       r.status = CcdStatus::Free;
       break;
     }
+    if (!(step > 0)) {
+      // Neither a gap above δ/2 nor a contact within δ is certified here: the exact distance
+      // could not decide (FCL's GJK finding an overlap its collision test denies, a thin
+      // cylinder 1e-5 into a box). No step can be taken, and the same turn again would decide
+      // nothing: stop now (a possible collision at t) instead of spending the whole budget.
+      r.status = CcdStatus::Unresolved;
+      r.collides = true;
+      r.toc = t;
+      break;
+    }
     logTurn(lower);
     t += step;
   }

@@ -283,6 +283,11 @@ Separation PairDistance::shapesFcl(const Pose& qa, const Pose& qb) const {
   collision_request.gjk_solver_type = fcl::GST_INDEP;
   fcl::CollisionResult<double> collision;
   fcl::collide(a_->geometry.get(), identity, b_->geometry.get(), rel, collision_request, collision);
+  if (!collision.isCollision()) {  // the other solver (libccd's MPR), which catches thin overlaps INDEP's misses
+    collision_request.gjk_solver_type = fcl::GST_LIBCCD;
+    collision.clear();
+    fcl::collide(a_->geometry.get(), identity, b_->geometry.get(), rel, collision_request, collision);
+  }
   s.lower = 0.0;
   if (collision.isCollision()) {
     s.upper = 0.0;

@@ -189,6 +189,30 @@ TEST(Loop, SweptSetsSettleASpinNextToAWallInOneTurn) {
   EXPECT_LE(r.toc, touching.trueToc());
 }
 
+// A thin cylinder starting 1e-5 inside a box (an audit's case): FCL's GJK found the overlap,
+// its GST_INDEP collision test denied it, and the pair had no certified distance — the loop
+// repeated the same turn until its budget was spent ("unresolved" after 10,000 turns). The
+// other solver's collision test confirms the overlap: an initial contact, at once.
+TEST(Loop, AThinCylinderJustInsideABoxIsAnInitialContact) {
+  const CcdChecker checker(Body::cylinder(0.00080949970777921402, 0.079762384364999384),
+                           Body::box(Vec3(0.0503191075845911, 0.018677090402899443, 0.037475190749710952)));
+  const Pose qa = makePose(Vec3(0.39202634640100814, -0.15223873642394042, -0.2076178664709136), 0.569013694558406,
+                           0.10297124768917543, -0.80942803720920498, 0.10220856194067698);
+  const Pose qb = makePose(Vec3(0.34454828345584421, -0.15849474386141085, -0.19002856795601414), 0.93029470720943974,
+                           -0.12816273337518094, 0.27648067733927656, -0.20416783921548448);
+  EXPECT_EQ(checker.separation(qa, qb).upper, 0.0);
+  const Motion a = Motion::screw(qa, Vec3(0.39295717943814268, -0.15288872423106106, -0.20518389260375741),
+                                 Vec3(0.62603969858561226, 1.2199367523732205, -1.5531387448181355), -11.061909764726979,
+                                 0.028414711254555941);
+  for (double tolerance : {5.72e-3, 1e-4}) {
+    CcdOptions o;
+    o.tolerance = tolerance;
+    const CcdResult r = checker.query(a, Motion::stationary(qb), o);
+    EXPECT_EQ(r.status, CcdStatus::InitialContact) << tolerance;
+    EXPECT_EQ(r.iterations, 1) << tolerance;
+  }
+}
+
 TEST(Loop, FarApartIsSettledByTheBoundingBallsAlone) {
   const CcdChecker checker(Body::box(Vec3(1, 1, 1)), Body::capsule(0.5, 2));
   const Motion a = Motion::screw(Pose::Identity(), Vec3::Zero(), Vec3::UnitX(), 40 * kPi, 1.0);
