@@ -93,7 +93,6 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
   bool hulls_apart = false;
   // The cover level: see the rigid loop (ccd.cpp).
   const bool has_cover = !hull_exact && (impl_a.cover.partCount() > 1 || impl_b.cover.partCount() > 1);
-  const bool vertices_are_points = impl_a.kind != ShapeKind::Cylinder && impl_b.kind != ShapeKind::Cylinder;
   double t = 0.0;
   for (int turn = 0;; ++turn) {
     if (turn >= options.max_iterations) {
@@ -176,8 +175,7 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
     // real distance is the last closest points moved, or the closest vertex pair met.
     if (exact && has_cover) {
       const double upper = have_witness ? (qb * witness_b - qa * witness_a).norm() : kInf;
-      const detail::CoverTurn cover = detail::coverTurn(impl_a.cover, qa, impl_b.cover, qb, delta, upper, inflation,
-                                                        margin, vertices_are_points);
+      const detail::CoverTurn cover = detail::coverTurn(impl_a, qa, impl_b, qb, delta, upper, margin);
       ++count.cover_checks;
       if (cover.steps) {
         exact = false;

@@ -371,21 +371,9 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
     if (has_cover) {
       const double upper = have_witness ? (qb * witness_b - qa * witness_a).norm()
                                         : std::numeric_limits<double>::infinity();
-      detail::CoverTurn cover =
-          detail::coverTurn(ia.cover, qa, ib.cover, qb, delta, upper, inflation, margin, vertices_are_points);
+      const detail::CoverTurn cover = detail::coverTurn(ia, qa, ib, qb, delta, upper, margin);
       ++r.cover_calls;
       cover_lower = cover.lower;
-      // With a cylinder the cover's vertex pair is no pair of points (its hull is a
-      // circumscribed prism), but the other body's vertex is a point of that body: its exact
-      // distance to the cylinder is a real distance for the share test. (A cylinder spinning
-      // near a non-convex mesh took an exact distance at most turns without it: 102 in 141.)
-      if (!cover.steps && !vertices_are_points && cover.gap.complete && cover.lower > delta &&
-          (ia.kind == ShapeKind::Cylinder) != (ib.kind == ShapeKind::Cylinder)) {
-        const double point_distance = ia.kind == ShapeKind::Cylinder
-                                          ? detail::pointToBody(ia, qa, cover.gap.point_b) - ib.inflation
-                                          : detail::pointToBody(ib, qb, cover.gap.point_a) - ia.inflation;
-        cover.steps = cover.lower >= detail::kCoverShare * point_distance;
-      }
       if (cover.gap.complete && vertices_are_points && inflation == 0 && cover.gap.vertex_pair < best_distance) {
         best_distance = cover.gap.vertex_pair;
         setWitness(r, cover.gap.point_a, cover.gap.point_b, wa, wb);

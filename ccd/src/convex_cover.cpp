@@ -1,6 +1,9 @@
 // Convex covers of meshes and their distance lower bound (convex_cover.hpp).
 #include "convex_cover.hpp"
 
+#include "body_impl.hpp"
+#include "distance.hpp"
+
 #include <cdist/hull.hpp>
 
 #include <algorithm>
@@ -153,16 +156,24 @@ CoverGap coverGap(const ConvexCover& a, const Pose& qa, const ConvexCover& b, co
   return out;
 }
 
-CoverTurn coverTurn(const ConvexCover& a, const Pose& qa, const ConvexCover& b, const Pose& qb, double delta,
-                    double upper, double inflation, double margin, bool vertices_are_points) {
+CoverTurn coverTurn(const Body::Impl& a, const Pose& qa, const Body::Impl& b, const Pose& qb, double delta,
+                    double upper, double margin) {
   // Below this gap (before slack) the bound could not serve, and the search may stop.
   const double threshold = upper < 1e300 ? std::max(delta, kCoverShare * upper) : delta;
+  const double inflation = a.inflation + b.inflation;
   const double slack = inflation + margin;
   CoverTurn turn;
-  turn.gap = coverGap(a, qa, b, qb, threshold + slack);
+  turn.gap = coverGap(a.cover, qa, b.cover, qb, threshold + slack);
   if (!turn.gap.complete) return turn;
   turn.lower = turn.gap.lower - slack;
-  if (vertices_are_points) upper = std::min(upper, turn.gap.vertex_pair - inflation);
+  const bool cylinder_a = a.kind == ShapeKind::Cylinder, cylinder_b = b.kind == ShapeKind::Cylinder;
+  // Without the cylinder's case a cylinder spinning near a non-convex mesh took an exact
+  // distance at most turns (102 in 141 in an audit's scene).
+  if (!cylinder_a && !cylinder_b)
+    upper = std::min(upper, turn.gap.vertex_pair - inflation);
+  else if (cylinder_a != cylinder_b && turn.lower > delta)
+    upper = std::min(upper, cylinder_a ? pointToBody(a, qa, turn.gap.point_b) - b.inflation
+                                       : pointToBody(b, qb, turn.gap.point_a) - a.inflation);
   turn.steps = turn.lower > delta && turn.lower >= kCoverShare * upper;
   return turn;
 }

@@ -9,6 +9,7 @@
 // bunny — the covers are still apart until the surfaces come within about the parts' own
 // depth, and each part pair's bound is one small GJK (hull_gap.hpp) instead of an exact
 // BVH distance over all triangles. A convex body is a cover of one part: its hull.
+#include <cdist/ccd/body.hpp>
 #include <cdist/mesh.hpp>
 #include <cdist/pose.hpp>
 
@@ -91,12 +92,14 @@ struct CoverTurn {
   bool steps = false;     ///< the bound serves alone: above δ and ≥ kCoverShare of a real distance
 };
 
-/// The cover bound of A at qa and B at qb, less the inflation radii and the rounding margin,
-/// and whether it steps alone. `upper`: a real distance already known (the last exact closest
-/// points moved with the bodies), +∞ when none — the search then runs to the end and, when
-/// `vertices_are_points` (no cylinder: its hull is a circumscribed prism), the closest vertex
-/// pair it meets becomes the real distance of the share test.
-CoverTurn coverTurn(const ConvexCover& a, const Pose& qa, const ConvexCover& b, const Pose& qb, double delta,
-                    double upper, double inflation, double margin, bool vertices_are_points);
+/// The cover bound of bodies A at qa and B at qb (their covers), less their inflation radii and
+/// the rounding margin, and whether it steps alone. `upper`: a real distance already known (the
+/// last exact closest points moved with the bodies), +∞ when none — the search then runs to the
+/// end, and the closest vertex pair it meets gives a real distance for the share test: the
+/// pair's own length when both vertices are points of the bodies; with one cylinder (whose
+/// cover is its circumscribed prism, not its points) the other body's vertex measured against
+/// the cylinder itself.
+CoverTurn coverTurn(const Body::Impl& a, const Pose& qa, const Body::Impl& b, const Pose& qb, double delta,
+                    double upper, double margin);
 
 }  // namespace cdist::ccd::detail
