@@ -146,6 +146,8 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
   bool sweep_test = options.swept_sets && std::max(motion_a.angle(), motion_b.angle()) >= 0.5 * kPi,
        swept_built = false;
 
+  // The rounding of the poses along these motions, beyond the distance margin (distance.hpp).
+  const double motion_margin = impl.distance.motionMargin(motion_a, motion_b);
   CcdResult r;
   double best_distance = std::numeric_limits<double>::infinity();
   double t = 0.0;
@@ -225,7 +227,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
     // The balls' gap is a slab gap along the line of centres, so the projected bounds apply.
     const Vec3 wa = qa * ca, wb = qb * cb;
     // Rounding of the placed coordinates is covered by the same margin as the exact distance.
-    const double margin = impl.distance.margin(qa, qb);
+    const double margin = impl.distance.margin(qa, qb) + motion_margin;
     const double centres = (wb - wa).norm();
     const double ball_gap = centres - radii - margin;
     if (ball_gap - 0.5 * delta > 0 &&
@@ -410,7 +412,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
     witness_b = qb.inverse(Eigen::Isometry) * s.point_b;
     have_witness = true;
     // Every point of the step keeps the bodies at least δ/2 apart.
-    const double lower = std::max({s.lower, ball_gap, hull_lower, cover_lower});
+    const double lower = std::max({s.lower - motion_margin, ball_gap, hull_lower, cover_lower});
     const double step = withRelative(
         std::max(hull_step, maxStep(bound_a, bound_b, options.bound, lower - 0.5 * delta, remaining)), lower, remaining);
     if (step >= remaining) {

@@ -16,11 +16,19 @@ namespace cdist::ccd::detail {
 
 namespace {
 
-// Relative rounding allowance of a distance computed in double from coordinates of size E
-// (about 4.5e5 ulps of E: far above what the closed-form triangle distances and FCL's BVH
-// traversal lose, a stated margin, not a proven one; it is what makes a scene 1e5 from the
-// origin need a tolerance above ~1.4e-4).
+// The distance margin has two parts (docs/ccd.md, "Distance margin").
+// Every exact distance computes in one body's frame (FCL's OBBRSS traversal and triangle
+// distances in A's, cdist's mesh–primitive paths in the mesh's, primitive pairs in A's), where
+// the coordinates are of the size of the pair itself (localExtent), wherever the scene is. The
+// relative rounding allowance there is kRoundingMargin (about 4.5e5 ulps: far above what the
+// closed-form triangle distances and the traversal lose; a stated margin, not a proven one).
 constexpr double kRoundingMargin = 1e-10;
+// What the world coordinates add: placing points (q · p), the relative pose qa⁻¹ qb, the
+// differences and dot products of the ball, hull-slab, cover and swept-set levels, which run
+// in world coordinates: each a few roundings of the world coordinates' size (an ulp is 2.2e-16
+// of it), so kPlacementMargin = 1e-13 (450 ulps) of the scene's distance from the origin covers
+// them with a wide allowance. A scene 10⁶ from the origin has a margin of ~2e-7 from it.
+constexpr double kPlacementMargin = 1e-13;
 // FCL's GJK (cylinder–triangle, primitive pairs) stops at a distance tolerance; we ask for
 // kGjkTolerance × E and allow kGjkMargin × E, E the pair's extent in the frame GJK computes in
 // (localExtent: not the scene's distance from the origin). This margin is stated, not proven
@@ -108,11 +116,20 @@ PairDistance::PairDistance(const Body& a, const Body& b) : a_(&a.impl()), b_(&b.
 }
 
 double PairDistance::margin(const Pose& qa, const Pose& qb) const {
-  const double extent = qa.translation().norm() + qb.translation().norm() + a_->bounding_center.norm() +
-                        b_->bounding_center.norm() + a_->bounding_radius + b_->bounding_radius;
-  double m = kRoundingMargin * extent;
-  if (path_ == DistancePath::MeshCylinder) m += kGjkMargin * localExtent(qa, qb);
+  const double local = localExtent(qa, qb);
+  const double world = qa.translation().norm() + qb.translation().norm() + a_->bounding_center.norm() +
+                       b_->bounding_center.norm() + a_->bounding_radius + b_->bounding_radius;
+  double m = kRoundingMargin * local + kPlacementMargin * world;
+  if (path_ == DistancePath::MeshCylinder) m += kGjkMargin * local;
   return m;
+}
+
+double PairDistance::motionMargin(const Motion& a, const Motion& b) const {
+  // Motion::poseAt adds c + τ v to the rotated t₀ − c: a few roundings of |c| and |v| beyond
+  // margin()'s (a screw's axis point may be anywhere on its axis, far from the body). The
+  // rotation's own rounding (about |τω| ulps of the body's distance from c) is not counted
+  // here: docs/ccd.md, "Distance margin".
+  return kPlacementMargin * (a.center().norm() + a.velocity().norm() + b.center().norm() + b.velocity().norm());
 }
 
 Separation PairDistance::operator()(const Pose& qa, const Pose& qb, bool check_containment, DistanceHint* hint) const {

@@ -3,6 +3,7 @@
 // Built once per pair: the constructor chooses the path by the two shapes.
 #include <cdist/ccd/body.hpp>
 #include <cdist/ccd/ccd.hpp>
+#include <cdist/ccd/motion.hpp>
 #include <cdist/error.hpp>
 
 namespace cdist::ccd::detail {
@@ -45,8 +46,12 @@ class PairDistance {
   /// The answer is the same with or without it.
   Separation operator()(const Pose& qa, const Pose& qb, bool check_containment, DistanceHint* hint = nullptr) const;
 
-  /// The safety margin at these poses (see docs/ccd.md).
+  /// The safety margin at these poses (see docs/ccd.md): rounding of the distance in the
+  /// pair's own frame plus that of the world coordinates.
   double margin(const Pose& qa, const Pose& qb) const;
+  /// What placing the bodies by these motions (Motion::poseAt) adds to margin() at every pose
+  /// along them: rounding of the motions' centres and displacements.
+  double motionMargin(const Motion& a, const Motion& b) const;
 
   DistancePath path() const { return path_; }
 

@@ -129,10 +129,13 @@ Pose Motion::worldMotionAt(double tau) const {
 }
 
 Pose Motion::poseAt(double tau) const {
-  const Pose w = worldMotionAt(tau);
+  // The translation as exp(τ[ω]) (t₀ − c) + c + τ v rather than through worldMotionAt: the
+  // rotation's rounding (about |τω| ulps) then scales with the body's distance from its
+  // centre, not with the distance of both from the origin (placementMargin relies on it).
+  const Mat3 r = rotationOf(tau * angular_velocity_);
   Pose q = Pose::Identity();
-  q.linear() = w.linear() * start_.linear();
-  q.translation() = w.linear() * start_.translation() + w.translation();
+  q.linear() = r * start_.linear();
+  q.translation() = r * (start_.translation() - center_) + (center_ + tau * velocity_);
   return q;
 }
 

@@ -156,7 +156,7 @@ TEST(CcdBatch, OneFailingQueryIsNamedAndTheOthersAreAnswered) {
   const CcdChecker checker(Body::mesh(dumbbell), Body::box(Vec3(10, 10, 1)));
   std::vector<CcdQuery> queries;
   for (int i = 0; i < 64; ++i) {
-    const Vec3 offset = i == 7 ? Vec3(1e5, 1e5, 1e5) : Vec3(0.01 * i, 0, 0);
+    const Vec3 offset = i == 7 ? Vec3(1e10, 1e10, 1e10) : Vec3(0.01 * i, 0, 0);
     const Pose start = at(offset.x(), offset.y(), offset.z() + 0.1);
     queries.push_back({Motion::linearAngular(start, start.translation(), Vec3(0, 0, -0.2), Vec3(0.5, 0.3, 0.1 * i)),
                        Motion::stationary(at(offset.x(), offset.y(), offset.z() - 0.5))});

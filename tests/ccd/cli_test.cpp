@@ -117,15 +117,15 @@ TEST_F(CcdCli, BadInputExitsTwoWithOneMessage) {
   std::ofstream(bad_motion) << R"({"a": {"sphere": 1, "pose": [0,0,0,1,0,0,0], "motion": {"type": "teleport"}},
     "b": {"sphere": 1, "pose": [3,0,0,1,0,0,0]}})";
   const std::string far = (dir_ / "far.json").string();
-  std::ofstream(far) << R"({"a": {"sphere": 0.5, "pose": [999997,0,0,1,0,0,0], "motion": {"type": "linear_angular",
-    "center": [999997,0,0], "velocity": [4,0,0], "angular_velocity": [0,0,0]}},
-    "b": {"box": [1,1,1], "pose": [1000000,0,0,1,0,0,0]}})";
+  std::ofstream(far) << R"({"a": {"sphere": 0.5, "pose": [9999999997,0,0,1,0,0,0], "motion": {"type": "linear_angular",
+    "center": [9999999997,0,0], "velocity": [4,0,0], "angular_velocity": [0,0,0]}},
+    "b": {"box": [1,1,1], "pose": [10000000000,0,0,1,0,0,0]}})";
   const Case cases[] = {
       {"ccd --scene " + bad_axis, "a.motion.axis_direction"},
       {"ccd --scene " + bad_motion, "a.motion.type"},
       {"ccd --scene " + (dir_ / "missing.json").string(), "missing.json"},
       {"ccd --scene " + good + " --bound fastest", "--bound: unknown bound 'fastest'"},
-      // The rounding margin at 1e6 from the origin exceeds a quarter of δ = 1e-4: the message
+      // The rounding margin at 1e10 from the origin exceeds a quarter of δ = 1e-4: the message
       // names the scene file (it used to name nothing).
       {"ccd --scene " + far, far + ": CCD tolerance 0.0001 is too small for this scene"},
       {"ccd --scene " + good + " --tolerance 0", "tolerance"},

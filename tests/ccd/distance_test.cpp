@@ -11,7 +11,12 @@
 #include <fcl/narrowphase/distance.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <limits>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "body_impl.hpp"
 #include "closest_points.hpp"
@@ -198,14 +203,66 @@ TEST(Distance, SphereInsideAClosedMeshIsNotTouchingItsSurface) {
   EXPECT_NEAR(s.upper, 1.5, 1e-12);
 }
 
-TEST(Distance, MarginIsSmallAndGrowsWithCoordinates) {
+// The margin's two parts (distance.cpp, docs/ccd.md): 1e-10 of the pair's own extent (the
+// frame its exact distance computes in) and 1e-13 of the world coordinates' (placing points).
+TEST(Distance, MarginHasAPairPartAndAWorldPart) {
   const CcdChecker checker(Body::box(Vec3(1, 1, 1)), Body::sphere(1));
-  Pose far = Pose::Identity();
-  far.translation() = Vec3(1e6, 0, 0);
-  const double near_margin = checker.distanceMargin(Pose::Identity(), Pose::Identity());
-  EXPECT_GT(near_margin, 0.0);
-  EXPECT_LT(near_margin, 1e-8);
-  EXPECT_GT(checker.distanceMargin(far, far), 1e5 * near_margin);
+  const double sizes = std::sqrt(0.75) + 1.0;  // the bounding radii (centres at the origins)
+  const double near = checker.distanceMargin(Pose::Identity(), Pose::Identity());
+  EXPECT_NEAR(near, 1e-10 * sizes + 1e-13 * sizes, 1e-22);
+  // Both moved by 1e6: only the world part grows, by 1e-13 × 2e6.
+  const Pose far = testing::at(1e6, 0, 0);
+  EXPECT_NEAR(checker.distanceMargin(far, far) - near, 2e-7, 1e-15);
+  // 1e3 apart: the pair part grows by 1e-10 × 1e3, the world part by 1e-13 × 1e3.
+  EXPECT_NEAR(checker.distanceMargin(Pose::Identity(), testing::at(1e3, 0, 0)) - near, 1e-7 + 1e-10, 1e-18);
+}
+
+// The same pair, the same relative pose, placed up to 1e8 from the origin (and turned): the
+// distance is the one computed at the origin within the two margins, and the certified lower
+// bounds (exact level and hull slab) stay below it — every path computes in the pair's own
+// frame, so only the world part of the margin grows. (The 1e8 scene's own coordinates are
+// rounded to ulp(1e8) = 1.5e-8, which is what the world part covers.)
+TEST(Distance, FarFromTheOriginTheSameDistanceAsAtTheOrigin) {
+  const Mesh octa = [] {
+    std::mt19937_64 rng(5);
+    return testing::jaggedOctahedron(rng, 1.0);
+  }();
+  const Body mesh = Body::mesh(knot()), other_mesh = Body::mesh(octa);
+  const std::vector<std::pair<Body, Body>> pairs = {
+      {mesh, other_mesh},         {mesh, Body::box(Vec3(1, 2, 0.5))}, {mesh, Body::sphere(0.4)},
+      {mesh, Body::capsule(0.3, 2.5)}, {mesh, Body::cylinder(0.5, 1.5)}, {Body::box(Vec3(1, 2, 0.5)), Body::box(Vec3(2, 1, 1))},
+      {Body::capsule(0.3, 1.0), Body::cylinder(0.5, 1.5)}, {Body::sphere(0.5), Body::box(Vec3(1, 1, 1))}};
+  std::mt19937_64 rng(2026'12'24);
+  double worst_share = 0.0;  // largest |far − near| as a share of the far margin
+  int checked = 0;
+  for (const auto& [a, b] : pairs) {
+    const CcdChecker checker(a, b);
+    const Body::Impl &ia = a.impl(), &ib = b.impl();
+    for (int trial = 0; trial < 12; ++trial) {
+      const Pose qa = randomPose(rng, 2.0), qb = randomPose(rng, 2.0);
+      const Separation near = checker.separation(qa, qb);
+      const double near_margin = checker.distanceMargin(qa, qb);
+      for (double offset : {1e3, 1e5, 1e7, 1e8}) {
+        const Pose g = Pose(Eigen::Translation3d(testing::randomVec(rng).normalized() * offset)) *
+                       Pose(Eigen::Quaterniond::UnitRandom());
+        const Pose fa = g * qa, fb = g * qb;
+        const Separation far = checker.separation(fa, fb);
+        const double margin = checker.distanceMargin(fa, fb);
+        const std::string what = std::to_string(int(a.kind())) + "-" + std::to_string(int(b.kind())) + " trial " +
+                                 std::to_string(trial) + " offset " + std::to_string(offset);
+        EXPECT_LE(std::abs(far.upper - near.upper), margin + near_margin) << what;
+        EXPECT_LE(far.lower, near.upper + near_margin) << what;
+        std::uint32_t ha = 0, hb = 0;
+        const detail::HullGap hull = detail::hullGap(ia.hull_points, fa, ib.hull_points, fb, fa * ia.bounding_center - fb * ib.bounding_center, ha, hb);
+        EXPECT_LE(hull.lower - ia.inflation - ib.inflation - margin, near.upper + near_margin) << what;
+        worst_share = std::max(worst_share, std::abs(far.upper - near.upper) / margin);
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(checked, 8 * 12 * 4);
+  RecordProperty("worst_share_of_margin", std::to_string(worst_share));
+  std::printf("largest |far - near| distance: %.3g of the far margin\n", worst_share);
 }
 
 }  // namespace

@@ -282,8 +282,8 @@ TEST(Loop, RejectsBadOptions) {
   // A tolerance below the floating-point margin at these coordinates cannot be honoured; the
   // message gives the numbers readably and says which setting to change.
   try {
-    checker.query(Motion::linearAngular(at(1e9, 0, 0), Vec3(1e9, 0, 0), Vec3(3, 0, 0), Vec3::Zero()),
-                  Motion::stationary(at(1e9 + 3, 0, 0)), options(BoundKind::Displacement, 1e-3));
+    checker.query(Motion::linearAngular(at(1e11, 0, 0), Vec3(1e11, 0, 0), Vec3(3, 0, 0), Vec3::Zero()),
+                  Motion::stationary(at(1e11 + 3, 0, 0)), options(BoundKind::Displacement, 1e-3));
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
     const std::string what = e.what();
@@ -404,7 +404,7 @@ TEST(Loop, BatchEqualsOneByOne) {
   }
 }
 
-// Primitive pairs far from the origin (a scene 10⁵ away, as in a large world): FCL's GJK used
+// Primitive pairs far from the origin (a scene 10⁵ … 10⁷ away, as in a large world): FCL's GJK used
 // to stop at a tolerance that grew with the coordinates and take a pair ~1e-4 apart for
 // touching, reporting contact at a distance above the tolerance with the witness points at the
 // origin. A round body spins about z next to a wall whose face passes its farthest point at
@@ -446,7 +446,7 @@ TEST(Loop, PrimitivePairsFarFromTheOriginKeepTheirAnswers) {
           first_touch = hi / (2 * kPi);
           break;
         }
-        for (double offset : {0.0, 1e4, 7.7e4, 1e5}) {
+        for (double offset : {0.0, 1e4, 7.7e4, 1e5, 1e6, 1e7}) {
           const Pose g = Pose(Eigen::Translation3d(testing::randomVec(rng).normalized() * offset)) *
                          Pose(Eigen::Quaterniond::UnitRandom());  // (Eigen's global generator)
           const Pose start = g * (m.body.kind() == ShapeKind::Box ? Pose::Identity() : lying);
@@ -468,8 +468,10 @@ TEST(Loop, PrimitivePairsFarFromTheOriginKeepTheirAnswers) {
           ++contacts;
           const Pose qa = spin.poseAt(r.toc), qb = wall.poseAt(r.toc);
           const double margin = checker.distanceMargin(qa, qb);
-          EXPECT_LE(detail::pointToBody(m.body.impl(), qa, r.point_a), 1e-9) << where;
-          EXPECT_LE(detail::pointToBody(walls[w].impl(), qb, r.point_b), 1e-9) << where;
+          // (World points carry an ulp of the offset: 1.9e-9 at 1e7.)
+          const double on_body = 1e-9 + 1e-15 * offset;
+          EXPECT_LE(detail::pointToBody(m.body.impl(), qa, r.point_a), on_body) << where;
+          EXPECT_LE(detail::pointToBody(walls[w].impl(), qb, r.point_b), on_body) << where;
           EXPECT_LE((r.point_a - r.point_b).norm(), delta + margin) << where;
           if (clearance < 0) {  // never later than the first touch; the gap at toc (closed form) within δ
             EXPECT_LE(r.toc, first_touch + 1e-12) << where;

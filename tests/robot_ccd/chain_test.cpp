@@ -117,8 +117,11 @@ TEST(RobotCcdChain, FloatingQuaternionsOfAnyLengthGiveTheSameAnswer) {
       for (int c = 0; c < 4; ++c) s0[quat + c] *= scale, s1[quat + c] *= scale;
       const auto scaled = ccd.query(s0, s1, options);
       EXPECT_EQ(scaled.status, reference.status) << i << " " << scale;
+      // The same contact; the loop stops somewhere in the last δ of the approach, and the
+      // rescaled quaternion's last-bit rounding may make it stop one turn sooner or later
+      // (the links move about 1 per unit τ here, so δ = 1e-4 is about 1e-4 of τ).
       if (reference.status == ccd::CcdStatus::Contact) {
-        EXPECT_NEAR(scaled.toc, reference.toc, 1e-9) << i << " " << scale;
+        EXPECT_NEAR(scaled.toc, reference.toc, 1e-4) << i << " " << scale;
       }
     }
   }

@@ -201,12 +201,17 @@ class CcdChecker {
   Separation separation(const Pose& qa, const Pose& qb) const;
 
   /// The safety margin subtracted from a computed distance of the bodies at these poses to
-  /// make it a lower bound: 1e-10 × E, E = ‖t_A‖ + ‖t_B‖ + the bodies' bounding-ball centres'
-  /// norms and radii (floating-point rounding of the closed-form triangle distances), plus
-  /// 1e-7 × E_pair on the mesh–cylinder path (FCL's GJK, run with tolerance 1e-9 × E_pair in the
-  /// mesh's frame, E_pair = ‖t_B − t_A‖ + the same centres and radii: the pair's own extent, not its
-  /// distance from the origin). Primitive pairs are certified by a support-function gap
-  /// instead. See docs/ccd.md.
+  /// make it a lower bound: 1e-10 × E_pair + 1e-13 × E.
+  /// - E_pair = ‖t_B − t_A‖ + the bodies' bounding-ball centres' norms and radii: the pair's
+  ///   size in the frame where every exact distance is computed (A's, or the mesh's), whatever
+  ///   the scene's distance from the origin (rounding of the closed-form distances).
+  /// - E = ‖t_A‖ + ‖t_B‖ + the same centres and radii: the world coordinates' size (placing
+  ///   points, and the bounding-ball and hull levels, which compute in world coordinates;
+  ///   450 ulps of it). 10⁶ from the origin this part is 2e-7.
+  /// The mesh–cylinder path adds 1e-7 × E_pair (FCL's GJK, run with tolerance 1e-9 × E_pair in
+  /// the mesh's frame). Primitive pairs are certified by a support-function gap instead. A
+  /// query adds, all along its motions, 1e-13 × (|c| + |v|) of each motion (Motion::poseAt's
+  /// rounding). See docs/ccd.md, "Distance margin".
   double distanceMargin(const Pose& qa, const Pose& qb) const;
 
   /// The bodies.
