@@ -10,3 +10,10 @@ target_include_directories(cdist_core PUBLIC
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core)
 find_package(Threads REQUIRED)
 target_link_libraries(cdist_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE Qhull::qhull_r assimp::assimp $<BUILD_INTERFACE:cdist_warnings>)
+# The public classes hold fixed-size Eigen objects (a Pose is a 4×4 matrix), laid out by
+# Eigen's static alignment, which follows the architecture flags: 16 bytes for portable
+# x86-64 (and for Debian's FCL), 64 under -march=native on an AVX-512 machine. One value for
+# the library and every program built against it (this definition is PUBLIC, and in the
+# pkg-config files; include/cdist/pose.hpp refuses to compile with another), so neither's
+# flags can change a class's layout under the other.
+target_compile_definitions(cdist_core PUBLIC EIGEN_MAX_STATIC_ALIGN_BYTES=16)

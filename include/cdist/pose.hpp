@@ -5,6 +5,15 @@
 
 #include <Eigen/Geometry>
 
+// cdist's classes hold fixed-size Eigen objects, whose alignment, hence the classes' layout,
+// follows EIGEN_MAX_STATIC_ALIGN_BYTES (otherwise set by the architecture flags: 64 under
+// -march=native with AVX-512). The library is built with 16, and a program compiled with
+// another value would read its objects at the wrong offsets. cdist's CMake targets and
+// pkg-config files define it for you.
+#if EIGEN_MAX_STATIC_ALIGN_BYTES != 16
+#error "cdist is built with EIGEN_MAX_STATIC_ALIGN_BYTES=16: compile with -DEIGEN_MAX_STATIC_ALIGN_BYTES=16 (cdist's CMake targets and pkg-config flags carry it), before any Eigen header"
+#endif
+
 namespace cdist {
 
 using Vec3 = Eigen::Vector3d;

@@ -49,6 +49,19 @@ elseif(MODE STREQUAL "pkgconfig")
   run_step("building the pkg-config CCD consumer" ${CXX} ${cflags} -std=c++17 "${SOURCE_DIR}/consumer/ccd_consumer.cpp"
     -o "${WORK_DIR}/ccd-consumer-pc" ${libs})
   run_step("running the pkg-config CCD consumer" "${WORK_DIR}/ccd-consumer-pc")
+  # Built for AVX-512 (compiled only), the flags keep the library's layout; without the
+  # alignment they carry, pose.hpp refuses to compile, with a message saying what to add.
+  if(CMAKE_HOST_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+    run_step("compiling layout_check.cpp for x86-64-v4 with cdist-ccd's flags" ${CXX} ${cflags} -std=c++17
+      -march=x86-64-v4 -fsyntax-only "${SOURCE_DIR}/consumer/layout_check.cpp")
+    set(bare_cflags ${cflags})
+    list(REMOVE_ITEM bare_cflags "-DEIGEN_MAX_STATIC_ALIGN_BYTES=16")
+    execute_process(COMMAND ${CXX} ${bare_cflags} -std=c++17 -march=x86-64-v4 -fsyntax-only
+      "${SOURCE_DIR}/consumer/layout_check.cpp" RESULT_VARIABLE code OUTPUT_QUIET ERROR_VARIABLE err)
+    if(code EQUAL 0 OR NOT err MATCHES "compile with -DEIGEN_MAX_STATIC_ALIGN_BYTES=16")
+      message(FATAL_ERROR "without the alignment flag, an AVX-512 build of pose.hpp should be refused (${code}):\n${err}")
+    endif()
+  endif()
 else()
   message(FATAL_ERROR "MODE must be cmake or pkgconfig")
 endif()
