@@ -49,6 +49,12 @@ RobotCcd::RobotCcd(robot::RobotModel model, std::vector<Obstacle> environment, c
     }
   }
   if (self.enabled) self_pairs_ = selfCollisionPairs(m, self);
+  // Here, naming the obstacle: a query would only say "pose of B".
+  for (std::size_t o = 0; o < environment_.size(); ++o) {
+    const Obstacle& obstacle = environment_[o];
+    const std::string what = "obstacle '" + (obstacle.name.empty() ? std::to_string(o) : obstacle.name) + "' pose";
+    requireFinitePose(obstacle.pose, what.c_str());
+  }
 
   auto impl = std::make_shared<Impl>();
   for (int k = n - 1; k >= 0; --k)

@@ -72,8 +72,10 @@ Error toleranceTooSmall(const char* who, double delta, double margin) {
   return Error(ErrorCode::InvalidArgument,
                std::string(who) + " tolerance " + formatNumber(delta) +
                    " is too small for this scene: the distance margin (floating-point rounding at these coordinates) is " +
-                   formatNumber(margin) + ", and the tolerance (`tolerance` of a scene file, --tolerance) must exceed 4 × "
-                   "the margin = " + formatNumber(4 * margin));
+                   formatNumber(margin) + ", and the tolerance (" +
+                   (std::string(who) == "robot CCD" ? "RobotCcdOptions" : "CcdOptions") +
+                   "::tolerance; `tolerance` of a scene file, --tolerance) must exceed 4 × the margin = " +
+                   formatNumber(4 * margin) + " (or smaller coordinates: larger units, or the scene nearer the origin)");
 }
 
 double pointToBody(const Body::Impl& body, const Pose& q, const Vec3& point) {

@@ -34,7 +34,7 @@ enum class DispMethod {
   /// method is at least 10 % faster).
   Auto,
   Brute,  ///< every model vertex, displacement-vector form ‖(R1 − R0) x + t1 − t0‖
-  Hull,   ///< every convex-hull vertex, displacement-vector form (ARCHITECTURE fact 3)
+  Hull,   ///< every convex-hull vertex, displacement-vector form (DISP is attained at a hull vertex)
   Axis,   ///< every hull vertex, distance to the screw axis (Eq. 3)
   Walk,   ///< walking on the Gauss map along the silhouette of the screw axis (§4.3)
   Ssv,    ///< swept-sphere-volume tree with culling (§4.4)
@@ -108,6 +108,7 @@ class RigidModel {
 
   /// The largest distance of the model to a point (the radius of the smallest ball about
   /// `point` holding the model).
+  /// @throws Error (NonFiniteValue) if the point is not finite.
   double maxDistanceToPoint(const Vec3& point) const;
 
   /// The model's vertices (body coordinates), as given.
@@ -126,7 +127,8 @@ class RigidModel {
 };
 
 /// DISP by definition over every vertex, without preprocessing (the reference for tests).
-/// @throws Error (NonFiniteValue) if a pose holds a NaN or infinite number.
+/// @throws Error (NonFiniteValue) if a pose holds a NaN or infinite number, (EmptyModel) if
+///         there are no points (as RigidModel: a DISP of nothing has no realising vertex).
 DispResult dispBruteForce(const std::vector<Vec3>& points, const Pose& q0, const Pose& q1);
 
 }  // namespace cdist

@@ -19,7 +19,10 @@ namespace cdist {
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 
-/// A rigid transform (rotation + translation), body to world.
+/// A rigid transform (rotation + translation), body to world. Its linear part must be a
+/// rotation matrix (orthonormal, determinant +1, to rounding): cdist checks that poses are
+/// finite, not that they are rigid (a scaled or sheared matrix gives meaningless distances).
+/// makePose builds one from any non-zero quaternion.
 using Pose = Eigen::Isometry3d;
 
 /// Builds a pose from a translation and a quaternion (scalar first: w, x, y, z). The

@@ -25,6 +25,7 @@ struct Screw {
 /// Numerically stable near θ = 0 (the axis point is then far away, exactly as the geometry
 /// says) and at θ = π (the direction is taken from the rotation matrix, not the quaternion's
 /// vanishing scalar part).
+/// @throws Error (NonFiniteValue) if the motion holds a NaN or infinite number.
 Screw decomposeScrew(const Pose& motion);
 
 /// Rebuilds the rigid motion of a screw (any angle, several turns allowed).

@@ -130,7 +130,7 @@ const RegisterCommand kRegister{Command{[](CLI::App& top) {
                   "NAME=DIR: where package://NAME/ mesh paths point (repeatable; then $CDIST_PACKAGE_PATH, then the "
                   "folder above the URDF's folder)");
   app->add_option("--bound", options->bound,
-                  "displacement|trajectory: the joint-space bound (fact 8's chord form or the trajectory length)")
+                  "displacement|trajectory: the joint-space bound (the chord form Σ 2 sin(|Δq_j|/2) η_jk, or the trajectory length)")
       ->capture_default_str();
   app->add_option("--tolerance", options->tolerance, "contact distance (default: the scene's \"tolerance\" or 1e-4)");
   app->add_option("--max-iterations", options->max_iterations,

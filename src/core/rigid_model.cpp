@@ -231,7 +231,10 @@ double RigidModel::maxDistanceToLine(const Vec3& point, const Vec3& direction, s
   return std::sqrt(std::max(0.0, c.value));
 }
 
-double RigidModel::maxDistanceToPoint(const Vec3& point) const { return maxDistanceToLine(point, Vec3::Zero()); }
+double RigidModel::maxDistanceToPoint(const Vec3& point) const {
+  if (!point.allFinite()) throw Error(ErrorCode::NonFiniteValue, "the point is not finite");
+  return maxDistanceToLine(point, Vec3::Zero());
+}
 
 const std::vector<Vec3>& RigidModel::vertices() const { return impl_->vertices; }
 const ConvexHull& RigidModel::hull() const { return impl_->hull; }
@@ -242,7 +245,7 @@ DispResult dispBruteForce(const std::vector<Vec3>& points, const Pose& q0, const
   requireFinitePose(q0, "q0");
   requireFinitePose(q1, "q1");
   DispResult result;
-  if (points.empty()) return result;
+  if (points.empty()) throw Error(ErrorCode::EmptyModel, "DISP by brute force: no points");
   // q1 p − q0 p = (R1 − R0)(p − c) + (q1(c) − q0(c)) about the bounding box's centre c, the
   // second term compensated (centre_offset.hpp): for a model far from its frame's origin the
   // plain q1 p − q0 p lost ~1e-16 of the distance from the origin.

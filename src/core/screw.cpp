@@ -6,6 +6,7 @@
 namespace cdist {
 
 Screw decomposeScrew(const Pose& motion) {
+  requireFinitePose(motion, "the motion to decompose");  // NaN would read as no rotation
   Screw screw;
   const Vec3 t = motion.translation();
   // Eigen's matrix-to-quaternion conversion (Shepperd's method) is accurate at every angle,

@@ -419,6 +419,20 @@ TEST(DispMethods, NonFinitePosesAndLinesAreRefused) {
     }
     EXPECT_THROW(model.maxDistanceToLine(Vec3(bad, 0, 0), Vec3::UnitZ()), Error);
     EXPECT_THROW(model.maxDistanceToLine(Vec3::Zero(), Vec3(0, bad, 1)), Error);
+    try {  // a point, not a line: the message says so
+      model.maxDistanceToPoint(Vec3(0, 0, bad));
+      ADD_FAILURE() << "no error";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::NonFiniteValue);
+      EXPECT_STREQ(e.what(), "the point is not finite");
+    }
+  }
+  // No points: no DISP and no realising vertex (it used to answer 0 at vertex 0).
+  try {
+    dispBruteForce({}, Pose::Identity(), randomPose(rng, 1.0));
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::EmptyModel);
   }
   try {
     Pose q = Pose::Identity();

@@ -10,6 +10,7 @@
 // ~1e-16/θ (the matrix entries carry that rounding), so axis checks there use that bound.
 #include <gtest/gtest.h>
 
+#include <cdist/error.hpp>
 #include <cdist/pose.hpp>
 #include <cdist/screw.hpp>
 
@@ -203,4 +204,20 @@ TEST(Screw, TinyPureTranslationDoesNotUnderflow) {
   EXPECT_EQ(s.angle, 0.0);
   EXPECT_DOUBLE_EQ(s.translation, 1e-200);
   EXPECT_DOUBLE_EQ(s.axis_direction.x(), 1.0);
+}
+
+// A NaN drops out of every comparison, so it used to read as "no rotation" (angle 0).
+TEST(Screw, NonFiniteMotionsAreRefused) {
+  using namespace cdist;
+  for (double bad : {std::nan(""), HUGE_VAL, -HUGE_VAL})
+    for (int entry = 0; entry < 12; ++entry) {
+      Pose m = Pose::Identity();
+      m.matrix()(entry % 3, entry / 3) = bad;
+      try {
+        decomposeScrew(m);
+        ADD_FAILURE() << "no error at entry " << entry;
+      } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ErrorCode::NonFiniteValue);
+      }
+    }
 }

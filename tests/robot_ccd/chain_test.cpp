@@ -415,6 +415,13 @@ TEST(RobotCcdChain, BadInputs) {
   j.axis = Vec3::UnitZ();
   expectError([&] { RobotCcd(robot::RobotModel(links, {j}, "points.urdf"), {}); }, ErrorCode::InvalidModel,
               "points.urdf: link 'b' has collision points but no collision shapes");
+
+  // An obstacle with a NaN in its pose is refused when the environment is built, by name (a
+  // query used to refuse it as "pose of B").
+  std::vector<ccd::Obstacle> obstacles = ccdObstacles(chainObstacles());
+  obstacles[1].name = "nanbox";
+  obstacles[1].pose.translation().y() = NAN;
+  expectError([&] { RobotCcd(model, obstacles); }, ErrorCode::NonFiniteValue, "obstacle 'nanbox' pose is not finite");
 }
 
 }  // namespace

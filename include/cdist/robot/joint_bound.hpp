@@ -1,7 +1,7 @@
 #pragma once
 /// @file joint_bound.hpp
 /// Bounds on how far the points of each link move while the robot follows a straight segment
-/// in joint space, q(τ) = q0 + τ (q1 − q0), τ ∈ [0, 1] (ARCHITECTURE fact 8) — what a
+/// in joint space, q(τ) = q0 + τ (q1 − q0), τ ∈ [0, 1] (docs/robot.md, "Joint-space segment bounds") — what a
 /// conservative-advancement loop needs to step along a planner's roadmap edge.
 ///
 /// For a sub-interval [t, t + Δ], split the motion from q(t) to q(s), s ≤ t + Δ, into single-
@@ -32,7 +32,7 @@ namespace cdist::robot {
 
 /// Which of the two bounds.
 enum class BoundForm {
-  Chord,       ///< the displacement (chord) bound, fact 8
+  Chord,       ///< the displacement (chord) bound, Σ_j 2 sin(|Δq_j|/2) η_jk
   Trajectory,  ///< the trajectory-length bound Σ |Δq_j| η_jk (prior art)
 };
 

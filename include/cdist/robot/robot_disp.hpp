@@ -7,7 +7,7 @@
 ///
 /// The accelerations of §5: a conservative bound per link from its bounding box (the exact
 /// DISP of the box's 8 corners, which is ≥ the link's DISP since the box contains it) or its
-/// bounding sphere (fact 3: ‖(R − I) c + t‖ + 2 sin(θ/2) ρ), used to skip ("cull") every link
+/// bounding sphere (‖(R − I) c + t‖ + 2 sin(θ/2) ρ), used to skip ("cull") every link
 /// whose bound cannot beat the largest DISP found so far, and an order of visiting the links
 /// that finds a large DISP early (far from the base first, or by decreasing bound). Every
 /// method returns the same value (to rounding).
@@ -77,7 +77,8 @@ class RobotDisp {
   ///         source and the link's name.
   explicit RobotDisp(RobotModel model, const RigidModelOptions& options = {});
 
-  /// Per-query scratch memory (link poses, bounds), so that queries do not allocate.
+  /// Per-query scratch memory (link poses, bounds), so that queries do not allocate. Sized for
+  /// the model of the RobotDisp that made it (makeWorkspace); one thread at a time.
   struct Workspace {
     std::vector<Pose> poses0, poses1;
     std::vector<double> bounds;

@@ -10,9 +10,9 @@
 /// depends on t, only on Δ. A point at distance r ≤ η from the axis moves, from t to t + σ,
 /// by (R(σ) − I) r⊥ + σ v⊥ (orthogonal to ω) plus σ v∥ (along ω), hence
 ///
-///   displacement bound (Eq. 5, ARCHITECTURE facts 5 and 7):
+///   displacement bound (the paper's Eq. 5, for a screw and for a linear + angular motion):
 ///     λ(Δ) = sqrt( (2 sin(min(Δ|ω|, π) / 2) η + Δ |v⊥|)² + Δ² |v∥|² ),
-///   trajectory-length bound (fact 6, the prior art):
+///   trajectory-length bound (the prior art: the length of the farthest point's path):
 ///     μ(Δ) = Δ sqrt( (|ω| η + |v⊥|)² + |v∥|² ).
 ///
 /// For a screw (v⊥ = 0) λ is exactly Eq. 5: sqrt(2(1 − cos Δθ) η² + Δ² d²) for Δθ ≤ π — the
@@ -31,8 +31,8 @@ namespace cdist::ccd {
 
 /// Which bound the conservative-advancement loop uses.
 enum class BoundKind {
-  Displacement,  ///< λ: Eq. 5 / fact 7 (cdist's bound)
-  Trajectory,    ///< μ: trajectory length (fact 6), for comparison
+  Displacement,  ///< λ: the paper's Eq. 5 (cdist's bound)
+  Trajectory,    ///< μ: trajectory length (the prior art), for comparison
 };
 
 /// "displacement" or "trajectory".

@@ -1,7 +1,7 @@
 #pragma once
 /// @file ccd.hpp
 /// Certified continuous collision detection of two rigid bodies over τ ∈ [0, 1] by
-/// conservative advancement (ARCHITECTURE.md, "The conservative-advancement loop"):
+/// conservative advancement (docs/ccd.md, "The loop"):
 ///
 ///     t ← 0
 ///     repeat

@@ -9,9 +9,9 @@
 ///
 ///     x(τ) = exp(τ[ω]) (x − c) + c + τ v.
 ///
-/// - a screw motion (ARCHITECTURE fact 5) is the special case v ∥ ω with c on the screw axis:
+/// - a screw motion (Chasles: every rigid motion is one) is the special case v ∥ ω with c on the screw axis:
 ///   the axis is then a fixed line of the world;
-/// - a linear + angular motion (fact 7, what a rigid-body integrator produces) is the general
+/// - a linear + angular motion (what a rigid-body integrator produces) is the general
 ///   case (v need not be parallel to ω; the axis of rotation then moves with c);
 /// - a static body has v = ω = 0.
 ///

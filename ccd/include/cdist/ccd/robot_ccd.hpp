@@ -4,7 +4,7 @@
 /// joint space, q(τ) = q0 + τ (q1 − q0), τ ∈ [0, 1] — a planner's roadmap edge — against a
 /// static environment, and optionally against itself.
 ///
-/// Method: conservative advancement (ARCHITECTURE.md) run separately for every pair of a
+/// Method: conservative advancement (cdist/ccd/ccd.hpp) run separately for every pair of a
 /// link's collision element and an obstacle, and (self-collision) of two elements of a checked
 /// link pair. Each of these loops keeps its own time t:
 ///
@@ -14,8 +14,8 @@
 ///                                                            without the joints both share)
 ///     t ← t + Δ, until t reaches the end (1, or the earliest contact found so far)
 ///
-/// where B_k is the joint-space bound of cdist/robot/joint_bound.hpp: the chord form of
-/// ARCHITECTURE fact 8, Σ_j 2 sin(min(|Δq_j|, π)/2) η_jk (+ |Δq_j| for prismatic joints), or
+/// where B_k is the joint-space bound of cdist/robot/joint_bound.hpp: the chord form,
+/// Σ_j 2 sin(min(|Δq_j|, π)/2) η_jk (+ |Δq_j| for prismatic joints), or
 /// as an option the trajectory-length form Σ_j |Δq_j| η_jk, with η_jk recomputed at q(t) each
 /// turn. Both bound the displacement of every point of link k over the whole sub-interval, so
 /// every interval a loop steps over keeps the pair at least δ/2 apart. For two links the
@@ -124,7 +124,7 @@ struct SelfCollisionSetup {
 
 /// Settings of one robot CCD query.
 struct RobotCcdOptions {
-  robot::BoundForm bound = robot::BoundForm::Chord;  ///< fact 8's chord bound or the trajectory length
+  robot::BoundForm bound = robot::BoundForm::Chord;  ///< the chord bound or the trajectory length
   double tolerance = 1e-4;     ///< δ > 0: contact once a distance is ≤ δ (base-frame units)
   int max_iterations = 10000;  ///< ≥ 1: loop turns per (element, obstacle) or (element, element) pair before "unresolved"
   bool check_limits = true;    ///< checked query: reject joint vectors outside the URDF limits
@@ -174,14 +174,16 @@ class RobotCcd {
   /// @param[in] self         which link pairs are checked against each other
   /// @throws Error InvalidModel (no link with collision geometry, a link with points but no
   ///         shapes, a mesh element without triangles), InvalidArgument (an unknown link name
-  ///         in `self`), naming the link.
+  ///         in `self`), naming the link; NonFiniteValue (an obstacle's pose), naming it.
   RobotCcd(robot::RobotModel model, std::vector<Obstacle> environment, const SelfCollisionSetup& self = {});
 
   /// Per-thread scratch memory (the joint-space bound and its poses) and per-pair search
   /// state: queries do not allocate. Each (element, obstacle) and (element, element) pair
   /// starts its searches where that pair's loop ended in the workspace's previous query
   /// (CcdWarmStart, ccd.hpp): consecutive edges of a path are cheaper, unrelated ones are
-  /// not slower, and no answer depends on it being certified.
+  /// not slower. Every answer is certified either way; a contact's toc may differ within the
+  /// last δ of the approach from a fresh workspace's. It refers to the RobotDisp of the
+  /// RobotCcd that made it: use it only with that RobotCcd, and not after it is destroyed.
   struct Workspace {
     explicit Workspace(const robot::RobotDisp& robot, std::size_t pairs = 0) : bound(robot), warm(pairs) {}
     robot::JointSegmentBound bound;  ///< prepared per loop turn
