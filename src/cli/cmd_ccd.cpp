@@ -44,8 +44,9 @@ int runCcd(const CcdCliOptions& cli) {
   if (!scene.obstacles.empty())
     throw Error(ErrorCode::InvalidArgument, cli.scene + ": key \"obstacles\": cdist ccd checks the bodies \"a\" and "
                                             "\"b\" only (obstacles are read by cdist ccd-robot)");
-  options.tolerance = cli.tolerance ? *cli.tolerance : scene.tolerance;
-  options.max_iterations = cli.max_iterations ? static_cast<int>(*cli.max_iterations) : scene.max_iterations;
+  options = scene.options(options);  // then the command line's, which override the scene's
+  if (cli.tolerance) options.tolerance = *cli.tolerance;
+  if (cli.max_iterations) options.max_iterations = static_cast<int>(*cli.max_iterations);
 
   const ccd::CcdChecker checker(scene.a.body, scene.b.body);
   // The query's own errors (a tolerance below the rounding margin at the scene's coordinates)

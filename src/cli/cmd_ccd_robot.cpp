@@ -85,9 +85,9 @@ int runCcdRobot(const CcdRobotOptions& cli) {
   robot::RobotModel model = robot::loadUrdf(cli.urdf, urdfPackageOptions(cli.packages));
   if (!cli.srdf.empty()) ccd::applySrdf(self, robot::loadSrdf(cli.srdf, model), model);
   ccd::Environment env = ccd::loadEnvironment(cli.env);
-  options.tolerance = cli.tolerance ? *cli.tolerance : env.tolerance.value_or(options.tolerance);
-  options.max_iterations = cli.max_iterations ? static_cast<int>(*cli.max_iterations)
-                                              : env.max_iterations.value_or(options.max_iterations);
+  options = env.options(options);  // then the command line's, which override the scene's
+  if (cli.tolerance) options.tolerance = *cli.tolerance;
+  if (cli.max_iterations) options.max_iterations = static_cast<int>(*cli.max_iterations);
   std::vector<std::string> obstacle_names;
   for (const auto& o : env.obstacles) obstacle_names.push_back(o.name);
   const ccd::RobotCcd ccd(std::move(model), std::move(env.obstacles), self);

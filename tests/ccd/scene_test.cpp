@@ -76,6 +76,14 @@ TEST_F(SceneFiles, ReadsAGoodScene) {
   EXPECT_EQ(s.tolerance, 1e-5);
   EXPECT_EQ(s.max_iterations, 77);
   EXPECT_NE(s.a.mesh_path.find("models/tet.obj"), std::string::npos);
+  // The query settings the scene gives, on top of the caller's other options.
+  CcdOptions mine;
+  mine.bound = BoundKind::Trajectory;
+  const CcdOptions o = s.options(mine);
+  EXPECT_EQ(o.tolerance, 1e-5);
+  EXPECT_EQ(o.max_iterations, 77);
+  EXPECT_EQ(o.bound, BoundKind::Trajectory);
+  EXPECT_EQ(s.options().bound, CcdOptions{}.bound);
 }
 
 TEST_F(SceneFiles, ReadsEveryShapeAndMotionAndDefaults) {

@@ -50,11 +50,30 @@ TEST_F(CcdRobotCli, ContactMatchesLibrary) {
 
   const auto env = ccd::loadEnvironment((dir / "env.json").string());
   const ccd::RobotCcd ccd(robot::loadUrdf((dir / "arm.urdf").string()), env.obstacles);
-  const auto lib = ccd.query(std::vector<double>{0, 0}, std::vector<double>{1.5, 0});
+  const auto lib = ccd.query(std::vector<double>{0, 0}, std::vector<double>{1.5, 0}, env.options());
   EXPECT_EQ(j["toc"].get<double>(), lib.toc);
   EXPECT_EQ(j["distance_calls"].get<int>(), lib.distance_calls);
   EXPECT_GT(lib.toc, 0.3);
   EXPECT_LT(lib.toc, 0.6);
+}
+
+// An environment file's settings, where it gives them, over the caller's options (the CLI's
+// --tolerance and --max-iterations then override them in turn).
+TEST(RobotEnvironment, OptionsTakeTheFilesSettingsWhereGiven) {
+  ccd::Environment env;
+  ccd::RobotCcdOptions mine;
+  mine.check_limits = false;
+  mine.max_iterations = 123;
+  EXPECT_EQ(env.options(mine).tolerance, mine.tolerance);
+  EXPECT_EQ(env.options(mine).max_iterations, 123);
+  env.tolerance = 1e-3;
+  const ccd::RobotCcdOptions o = env.options(mine);
+  EXPECT_EQ(o.tolerance, 1e-3);
+  EXPECT_EQ(o.max_iterations, 123);
+  EXPECT_FALSE(o.check_limits);
+  env.max_iterations = 7;
+  EXPECT_EQ(env.options().max_iterations, 7);
+  EXPECT_TRUE(env.options().check_limits);
 }
 
 TEST_F(CcdRobotCli, NamesThatAreNotUtf8StillGiveValidJson) {

@@ -92,11 +92,27 @@ struct Obstacle {
   std::string name;              ///< how messages and results name it ("b", "obstacles[2]", a file name)
 };
 
+/// Settings of one robot CCD query.
+struct RobotCcdOptions {
+  robot::BoundForm bound = robot::BoundForm::Chord;  ///< the chord bound or the trajectory length
+  double tolerance = 1e-4;     ///< δ > 0: contact once a distance is ≤ δ (base-frame units)
+  int max_iterations = 10000;  ///< ≥ 1: loop turns per (element, obstacle) or (element, element) pair before "unresolved"
+  bool check_limits = true;    ///< checked query: reject joint vectors outside the URDF limits
+};
+
 /// A static environment and the loop settings a scene file may carry.
 struct Environment {
   std::vector<Obstacle> obstacles;       ///< may be empty (then only self-collision is checked)
   std::optional<double> tolerance;       ///< the scene's "tolerance", when it has one
   std::optional<int> max_iterations;     ///< the scene's "max_iterations", when it has one
+
+  /// `base` with the scene's tolerance and budget where it gives them, as `cdist ccd-robot`
+  /// runs it: `ccd.query(q0, q1, env.options())`.
+  RobotCcdOptions options(RobotCcdOptions base = {}) const {
+    base.tolerance = tolerance.value_or(base.tolerance);
+    base.max_iterations = max_iterations.value_or(base.max_iterations);
+    return base;
+  }
 };
 
 /// Reads an environment file:
@@ -120,14 +136,6 @@ struct SelfCollisionSetup {
   std::vector<std::pair<std::string, std::string>> skip;
   /// Pairs (link names) to check even when adjacent (overrides skip_adjacent, not `skip`).
   std::vector<std::pair<std::string, std::string>> check;
-};
-
-/// Settings of one robot CCD query.
-struct RobotCcdOptions {
-  robot::BoundForm bound = robot::BoundForm::Chord;  ///< the chord bound or the trajectory length
-  double tolerance = 1e-4;     ///< δ > 0: contact once a distance is ≤ δ (base-frame units)
-  int max_iterations = 10000;  ///< ≥ 1: loop turns per (element, obstacle) or (element, element) pair before "unresolved"
-  bool check_limits = true;    ///< checked query: reject joint vectors outside the URDF limits
 };
 
 /// The answer of a robot CCD query (the JSON of `cdist ccd-robot`).

@@ -7,6 +7,7 @@
 /// `scene.json: key "a.motion.axis_direction": the axis direction is zero`.
 
 #include <cdist/ccd/body.hpp>
+#include <cdist/ccd/ccd.hpp>
 #include <cdist/ccd/motion.hpp>
 
 #include <optional>
@@ -30,6 +31,14 @@ struct Scene {
   int max_iterations = 10000;  ///< "max_iterations" (optional, ≥ 1)
   /// The static bodies of the optional array "obstacles" (used by `cdist ccd-robot`).
   std::vector<SceneBody> obstacles;
+
+  /// `base` with the scene's tolerance and iteration budget, as `cdist ccd` runs it:
+  /// `CcdChecker(a.body, b.body).query(a.motion, b.motion, scene.options())`.
+  CcdOptions options(CcdOptions base = {}) const {
+    base.tolerance = tolerance;
+    base.max_iterations = max_iterations;
+    return base;
+  }
 };
 
 /// Reads and parses a scene file; mesh paths are relative to the file's folder.
