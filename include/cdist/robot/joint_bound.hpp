@@ -61,7 +61,7 @@ class JointSegmentBound {
   void prepareLinks(const double* q0, const double* q1, double t, int link_a, int link_b = -1);
 
   /// The pose (link frame → base frame) of link k at q(t) of the last prepare / prepareLinks.
-  const Pose& linkPose(int link) const { return poses_[link]; }
+  const Pose& linkPose(int link) const { return poses_[static_cast<std::size_t>(link)]; }
 
   /// Bound on ‖p(s) − p(t)‖ over s ∈ [t, t + delta] and every point p of link `link`.
   /// Links without geometry give 0.
@@ -103,7 +103,7 @@ class JointSegmentBound {
     double dquat[4] = {0, 0, 0, 0};  ///< floating: its rate d/dτ
   };
   /// The terms of link k (empty for links without geometry).
-  const std::vector<Term>& terms(int link) const { return terms_[link]; }
+  const std::vector<Term>& terms(int link) const { return terms_[static_cast<std::size_t>(link)]; }
 
  private:
   double sumTerms(int link, int first, double delta, BoundForm form) const;  // terms first.. of a link
@@ -116,7 +116,10 @@ class JointSegmentBound {
 
   void placeAt(const double* q0, const double* q1, double t);
   std::vector<int> prepared_from_;          // per link: the first term the last prepare computed
-  bool prepared(int link, int first) const { return terms_[link].empty() || first >= prepared_from_[link]; }
+  bool prepared(int link, int first) const {
+    const auto k = static_cast<std::size_t>(link);
+    return terms_[k].empty() || first >= prepared_from_[k];
+  }
   void prepareTerms(int link, const double* q0, const double* q1, int first);
 };
 

@@ -103,9 +103,11 @@ class RobotDisp {
   /// The robot.
   const RobotModel& model() const { return model_; }
   /// Whether link k has collision geometry (and so a RigidModel).
-  bool hasGeometry(int link) const { return link_model_[link] >= 0; }
+  bool hasGeometry(int link) const { return link_model_[static_cast<std::size_t>(link)] >= 0; }
   /// The rigid model of link k (only if hasGeometry(k)).
-  const RigidModel& linkModel(int link) const { return rigid_[link_model_[link]]; }
+  const RigidModel& linkModel(int link) const {
+    return rigid_[static_cast<std::size_t>(link_model_[static_cast<std::size_t>(link)])];
+  }
   /// Total convex-hull vertices over all links.
   std::size_t hullVertices() const;
   /// Total collision triangles over all links.

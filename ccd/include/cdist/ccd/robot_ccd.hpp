@@ -225,7 +225,7 @@ class RobotCcd {
   /// The obstacles.
   const std::vector<Obstacle>& environment() const { return environment_; }
   /// The CCD bodies of link k (empty for links without geometry).
-  const std::vector<LinkShape>& linkShapes(int link) const { return shapes_[link]; }
+  const std::vector<LinkShape>& linkShapes(int link) const { return shapes_[static_cast<std::size_t>(link)]; }
   /// The checked self-collision pairs (link indices, first < second).
   const std::vector<std::pair<int, int>>& selfPairs() const { return self_pairs_; }
 
