@@ -12,9 +12,12 @@
 // --in-place drops the scenes' slide along the axis (the same scenes otherwise): spins in
 // place, whose configuration repeats every turn; --no-periodicity runs the library's default
 // method without stopping after the first turn (CcdOptions::periodicity), to compare.
+// --offset X places every scene (both bodies, the screw axis) X from the origin, turned: the
+// same scenes far away, for the distance margin (docs/ccd.md); FCL's conservative
+// advancement is then not run, and the ground truth allows ~1e-9 + 1e-14 X for its own poses.
 //
 //   ccd_bench [--scale X] [--csv FILE] [--no-fcl-ca] [--no-broadphase] [--seed S] [--pair NAME]
-//             [--in-place] [--no-periodicity]
+//             [--in-place] [--no-periodicity] [--offset X]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -190,6 +193,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 4;
   bool in_place = false;     // spins without a slide along the axis (their configuration repeats)
   bool periodicity = true;   // the default method's CcdOptions::periodicity
+  double offset = 0.0;       // every scene placed this far from the origin (--offset)
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--scale" && i + 1 < argc) scale = std::stod(argv[++i]);
@@ -200,9 +204,10 @@ int main(int argc, char** argv) {
     else if (a == "--pair" && i + 1 < argc) only_pair = argv[++i];
     else if (a == "--in-place") in_place = true;
     else if (a == "--no-periodicity") periodicity = false;
+    else if (a == "--offset" && i + 1 < argc) offset = std::stod(argv[++i]);
     else {
       std::cerr << "usage: ccd_bench [--scale X] [--csv FILE] [--no-fcl-ca] [--no-broadphase] [--seed S] [--pair NAME]\n"
-                   "                 [--in-place] [--no-periodicity]\n";
+                   "                 [--in-place] [--no-periodicity] [--offset X]\n";
       return a == "--help" ? 0 : 2;
     }
   }
@@ -210,6 +215,12 @@ int main(int argc, char** argv) {
       {"pi/8", kPi / 8}, {"pi/4", kPi / 4}, {"pi/2", kPi / 2}, {"pi", kPi},
       {"2pi", 2 * kPi},  {"4pi", 4 * kPi},  {"8pi", 8 * kPi},  {"20pi", 20 * kPi}};
   const double tolerance = 1e-4;
+  if (offset != 0.0) fcl_ca = false;
+  // The frame that places the scenes for --offset: a fixed direction and turn.
+  const Pose far_frame = Pose(Eigen::Translation3d(offset * Vec3(0.48, -0.6, 0.64))) *
+                         Pose(Eigen::AngleAxisd(0.7, Vec3(0.36, 0.48, 0.8)));
+  truth::TruthOptions truth_options;
+  if (offset != 0.0) truth_options.distance_error = 1e-9 + 1e-14 * std::abs(offset);
 
   std::vector<std::unique_ptr<Shape>> shapes;
   std::vector<PairSetup> pairs;
@@ -317,13 +328,19 @@ int main(int argc, char** argv) {
             truth::separationAt(ts, 0.0, &contact);
             if (!contact || attempt > 50) break;  // not in contact at τ = 0
           }
+          if (offset != 0.0) {  // the same scene, placed far from the origin
+            qa = far_frame * qa, qb = far_frame * qb;
+            axis_point = far_frame * axis_point, axis_dir = far_frame.linear() * axis_dir;
+            ts.a.pose = qa, ts.b.pose = qb;
+            ts.a.motion = truth::screwMotion(axis_point, axis_dir, theta, d);
+          }
           Row row;
           row.pair = p.name;
           row.speed = static_cast<int>(si);
           row.theta = theta;
           row.placement = placement;
           const auto t0 = std::chrono::steady_clock::now();
-          row.truth = truth::groundTruth(ts);
+          row.truth = truth::groundTruth(ts, truth_options);
           row.truth_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
           row.cls = row.truth.collides ? "hit" : (row.truth.min_distance <= 0.1 * p.a->radius ? "free near" : "free far");
 
@@ -413,8 +430,8 @@ int main(int argc, char** argv) {
   }
 
   // --- tables ------------------------------------------------------------------------------------------
-  std::printf("# CCD benchmark: %zu scenes (seed %llu, scale %g), tolerance %g; %.1f s\n", rows.size(),
-              static_cast<unsigned long long>(seed), scale, tolerance, total_s);
+  std::printf("# CCD benchmark: %zu scenes (seed %llu, scale %g), tolerance %g, %g from the origin; %.1f s\n",
+              rows.size(), static_cast<unsigned long long>(seed), scale, tolerance, offset, total_s);
   std::printf("# evals: distance evaluations of the loop (one per step: bounding-ball bound or full distance);\n"
               "# full: full distance calls (BVH / GJK); ms: time per query; med / p90; 1-step: settled with one\n"
               "# evaluation; missed: truth hits reported free; late: toc > true first contact (> toc_hi);\n"
