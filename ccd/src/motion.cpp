@@ -17,9 +17,7 @@ void requireFinite(const Vec3& v, const char* what) {
   if (!v.allFinite()) throw Error(ErrorCode::NonFiniteValue, std::string("motion ") + what + " is not finite");
 }
 
-void requireFinite(const Pose& q, const char* what) {
-  if (!q.matrix().allFinite()) throw Error(ErrorCode::NonFiniteValue, std::string("motion ") + what + " is not finite");
-}
+void requireFinite(const Pose& q, const char* what) { requireFinitePose(q, (std::string("motion ") + what).c_str()); }
 
 // |w| for any finite w: the plain norm, fast, where its squares stay in range (it overflows
 // beyond ~1.3e154), Eigen's scaled stableNorm outside.
