@@ -29,12 +29,11 @@ constexpr double kRoundingMargin = 1e-10;
 // of it), so kPlacementMargin = 1e-13 (450 ulps) of the scene's distance from the origin covers
 // them with a wide allowance. A scene 10⁶ from the origin has a margin of ~2e-7 from it.
 constexpr double kPlacementMargin = 1e-13;
-// FCL's GJK (cylinder–triangle, primitive pairs) stops at a distance tolerance; we ask for
-// kGjkTolerance × E and allow kGjkMargin × E, E the pair's extent in the frame GJK computes in
-// (localExtent: not the scene's distance from the origin). This margin is stated, not proven
-// (docs/ccd.md); primitive pairs do not rely on it (their bounds are certified separately).
+// FCL's GJK (cylinder–triangle, primitive pairs) stops at a distance tolerance: kGjkTolerance
+// × E, E the pair's extent in the frame GJK computes in (localExtent: not the scene's distance
+// from the origin). Its distances serve as upper bounds only; the lower bounds are support
+// gaps along its directions (shapesFcl, CylinderQuery::leaf), certified whatever its accuracy.
 constexpr double kGjkTolerance = 1e-9;
-constexpr double kGjkMargin = 1e-7;
 
 bool isRound(ShapeKind k) { return k == ShapeKind::Sphere || k == ShapeKind::Capsule; }
 
@@ -121,9 +120,7 @@ double PairDistance::margin(const Pose& qa, const Pose& qb) const {
   const double local = localExtent(qa, qb);
   const double world = qa.translation().norm() + qb.translation().norm() + a_->bounding_center.norm() +
                        b_->bounding_center.norm() + a_->bounding_radius + b_->bounding_radius;
-  double m = kRoundingMargin * local + kPlacementMargin * world;
-  if (path_ == DistancePath::MeshCylinder) m += kGjkMargin * local;
-  return m;
+  return kRoundingMargin * local + kPlacementMargin * world;
 }
 
 double PairDistance::motionMargin(const Motion& a, const Motion& b) const {
@@ -263,7 +260,11 @@ Separation PairDistance::meshCylinder(const Pose& qa, const Pose& qb, DistanceHi
   query.q = query.pose * Vec3(0, 0, cylinder.half_length);
   query.solver.gjk_tolerance = gjkTolerance(qa, qb);
   search(query, *m.mesh.triangles, m.hint);
-  return meshShapeSeparation(std::max(0.0, query.best), m.q_mesh * query.on_mesh, m.q_mesh * query.on_cylinder);
+  Separation s = meshShapeSeparation(std::max(0.0, query.best), m.q_mesh * query.on_mesh, m.q_mesh * query.on_cylinder);
+  // Every triangle the search did not measure was pruned by a bound at least the distance
+  // found then, which is at least the final one; the measured ones are certified.
+  s.lower = std::clamp(query.lower, 0.0, s.upper);
+  return s;
 }
 
 Separation PairDistance::shapesFcl(const Pose& qa, const Pose& qb) const {

@@ -95,7 +95,8 @@ struct CylinderQuery {
   Vec3 p, q;    // the axis segment's ends, mesh frame
   double radius;
   fcl::detail::GJKSolver_indep<double> solver;
-  double best = 1e300;
+  double best = 1e300;   // the smallest GJK distance: an upper bound (GJK's points are on the shapes)
+  double lower = 1e300;  // certified: no measured triangle is nearer (see leaf)
   Vec3 on_mesh = Vec3::Zero(), on_cylinder = Vec3::Zero();
   int best_triangle = -1;
 
@@ -106,16 +107,40 @@ struct CylinderQuery {
     const Vec3 axis = pose.linear().col(2), centre = pose.translation();
     const double za = axis.dot(a - centre), zb = axis.dot(b - centre), zc = axis.dot(c - centre);
     const double half = cylinder->lz / 2;
-    if (std::max({std::min({za, zb, zc}) - half, -half - std::max({za, zb, zc}), 0.0}) >= best) return;
+    const double axial = std::max({std::min({za, zb, zc}) - half, -half - std::max({za, zb, zc}), 0.0});
+    if (axial >= best) return;
     Vec3 cs, ct;
-    if (std::sqrt(segmentTriangle(p, q, a, b, c, cs, ct)) - radius >= best) return;
+    const double capsule = std::sqrt(segmentTriangle(p, q, a, b, c, cs, ct)) - radius;
+    if (capsule >= best) return;
     double d = -1;
     Vec3 on_c, on_t;
     // Not separated (or GJK gave up): distance 0 there, as FCL's mesh–shape distance takes it.
+    double certified = 0.0;
     if (!solver.shapeTriangleDistance(*cylinder, pose, a, b, c, &d, &on_c, &on_t) || !(d > 0)) {
       d = 0, on_c = on_t = ct;
+    } else {
+      // FCL gives GJK's points in the cylinder's frame (its MinkowskiDiff's shape 0).
+      on_c = pose * on_c, on_t = pose * on_t;
+      // GJK stops at a tolerance, and far apart its distance was measured up to 7e-6 of itself
+      // too long: a lower bound must not come from it. The support gap along GJK's direction
+      // is one whatever GJK's accuracy (min over the triangle of n·x − max over the cylinder
+      // of n·x), and so are the two bounds above.
+      certified = std::max({axial, capsule, supportGap(on_t - on_c, a, b, c, axis, centre, half)});
     }
+    lower = std::min(lower, certified);
     if (d < best) best = d, on_mesh = on_t, on_cylinder = on_c, best_triangle = tri;
+  }
+
+  // min over the triangle of n·x − max over the cylinder of n·x, n = dir / ‖dir‖ (0 for dir = 0).
+  double supportGap(const Vec3& dir, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& axis,
+                    const Vec3& centre, double half) const {
+    const double len = dir.norm();
+    if (!(len > 0)) return 0.0;
+    const Vec3 n = dir / len;
+    const double along = n.dot(axis);
+    const double across = (n - along * axis).norm();
+    const double cylinder_max = n.dot(centre) + std::abs(along) * half + radius * across;
+    return std::min({n.dot(a), n.dot(b), n.dot(c)}) - cylinder_max;
   }
 
   double bound(int node) const { return nodeLowerBound(bvh->getBV(node).bv.rss, p, q, true) - radius; }

@@ -51,6 +51,10 @@ void checkPair(const Body& a, const Body& b, int trials, double spread, std::uin
       ++separated;
       EXPECT_NEAR((s.point_a - s.point_b).norm(), s.upper, 1e-7 * (1 + s.upper)) << i;
       EXPECT_GE(s.lower, s.upper - 1e-5 * (1 + s.upper)) << i;  // the lower bound is tight
+      // The witnesses are points of the bodies (world frame); the mesh–cylinder path used to
+      // give GJK's points in the cylinder's own frame.
+      EXPECT_LE(detail::pointToBody(a.impl(), qa, s.point_a), 1e-7 * (1 + s.upper)) << i;
+      EXPECT_LE(detail::pointToBody(b.impl(), qb, s.point_b), 1e-7 * (1 + s.upper)) << i;
     }
   }
   EXPECT_GT(separated, trials / 4);  // the poses exercise separated pairs
@@ -115,6 +119,31 @@ TEST(Distance, HintOfClosestTriangleKeepsMeshCylinderAnswers) {
 }
 // The mesh–cylinder traversal against FCL's own mesh–shape distance (every triangle GJK'd),
 // including a flat cylinder (a disc) and poses where they intersect.
+// Far apart, FCL's GJK distance between the cylinder and a triangle was up to 7e-6 of itself
+// too long (an audit: 0.07 at 1e4), far beyond the 1e-7 margin the lower bound was allowed: the
+// lower bound is now the support gap along GJK's direction. No vertex of the mesh may be nearer
+// to the cylinder than it (the nearest vertex's distance is a real distance, at least the true one).
+TEST(Distance, MeshCylinderLowerBoundHoldsFarApart) {
+  const Body mesh = Body::mesh(knot()), cylinder = Body::cylinder(0.3, 1.2);
+  for (const auto& checker : {CcdChecker(mesh, cylinder), CcdChecker(cylinder, mesh)}) {
+    const bool mesh_first = checker.a().kind() == ShapeKind::Mesh;
+    std::mt19937_64 rng(7);
+    for (double apart : {1e2, 1e3, 1e4, 1e5}) {
+      for (int trial = 0; trial < 20; ++trial) {
+        const Pose qm = Pose(Eigen::Translation3d(testing::randomVec(rng).normalized() * apart)) *
+                        Pose(Eigen::Quaterniond::UnitRandom());
+        const Pose qc(Eigen::Quaterniond::UnitRandom());
+        const Separation s = mesh_first ? checker.separation(qm, qc) : checker.separation(qc, qm);
+        double nearest_vertex = 1e300;
+        for (const Vec3& v : mesh.triangleMesh().vertices)
+          nearest_vertex = std::min(nearest_vertex, detail::pointToBody(cylinder.impl(), qc, qm * v));
+        EXPECT_LE(s.lower, nearest_vertex) << apart << " " << trial;
+        EXPECT_GE(s.lower, nearest_vertex - 1e-6 * apart) << apart << " " << trial;  // and tight
+      }
+    }
+  }
+}
+
 TEST(Distance, MeshCylinderAgreesWithFclMeshShapeDistance) {
   for (const Body& cylinder : {Body::cylinder(0.5, 1.5), Body::cylinder(0.8, 0.0), Body::cylinder(0.05, 4.0)}) {
     const Body mesh = Body::mesh(knot());

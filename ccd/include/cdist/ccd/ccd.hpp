@@ -35,7 +35,8 @@
 /// mesh–mesh; cdist's own traversal of the mesh's BVH for a mesh and a primitive, with exact
 /// point/segment/box–triangle distances (sphere, capsule, box) or FCL's GJK on the triangles
 /// its bounds cannot prune (cylinder); FCL's GJK for two primitives — minus a safety margin that covers
-/// floating-point rounding and GJK's tolerance (distanceMargin()).
+/// floating-point rounding (distanceMargin()); GJK's own results are certified from below by
+/// support gaps along its directions, whatever its tolerance.
 ///
 /// Steps: a ball or slab gap is a gap along one direction d, so it steps with the motion
 /// bounds projected on d (only the closing speed along d and the rotation's part across d
@@ -208,8 +209,8 @@ class CcdChecker {
   /// - E = ‖t_A‖ + ‖t_B‖ + the same centres and radii: the world coordinates' size (placing
   ///   points, and the bounding-ball and hull levels, which compute in world coordinates;
   ///   450 ulps of it). 10⁶ from the origin this part is 2e-7.
-  /// The mesh–cylinder path adds 1e-7 × E_pair (FCL's GJK, run with tolerance 1e-9 × E_pair in
-  /// the mesh's frame). Primitive pairs are certified by a support-function gap instead. A
+  /// Where FCL's GJK measures (mesh–cylinder triangles, primitive pairs) the lower bound is a
+  /// support-function gap along GJK's direction instead, certified whatever GJK's accuracy. A
   /// query adds, all along its motions, 1e-13 × (|c| + |v|) of each motion (Motion::poseAt's
   /// rounding). See docs/ccd.md, "Distance margin".
   double distanceMargin(const Pose& qa, const Pose& qb) const;
