@@ -107,7 +107,6 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
     const Pose qb = unit.other >= 0 ? Pose(bound.linkPose(unit.other) * ccd.linkShapes(unit.other)[unit.target].origin)
                                     : ccd.environment()[unit.target].pose;
     const double margin = checker.distanceMargin(qa, qb);
-    if (!(margin < 0.25 * delta)) throw detail::toleranceTooSmall("robot CCD", delta, margin);
     const Vec3 ca = qa * body_a.boundingCenter(), cb = qb * body_b.boundingCenter();
     const double ball = (cb - ca).norm() - radii - margin;
     // How far the link (pair) can move over all the rest: balls further apart settle the pair.
@@ -183,6 +182,9 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
       }
     }
     if (exact) {
+      // Checked here, where a distance is needed, as in the rigid loop: an obstacle too far
+      // out for δ that the balls or slabs settle does not refuse the whole query.
+      if (!(margin < 0.25 * delta)) throw detail::toleranceTooSmall("robot CCD", delta, margin);
       // The containment test (a mesh inside a solid box) is needed at τ = 0 only: later the
       // surfaces would have had to come within δ/2 first, which every step excludes.
       const Separation s = exact_distance(qa, qb, t == 0.0);

@@ -125,10 +125,12 @@ double PairDistance::margin(const Pose& qa, const Pose& qb) const {
 
 double PairDistance::motionMargin(const Motion& a, const Motion& b) const {
   // Motion::poseAt adds c + τ v to the rotated t₀ − c: a few roundings of |c| and |v| beyond
-  // margin()'s (a screw's axis point may be anywhere on its axis, far from the body). The
-  // rotation's own rounding (about |τω| ulps of the body's distance from c) is not counted
-  // here: docs/ccd.md, "Distance margin".
-  return kPlacementMargin * (a.center().norm() + a.velocity().norm() + b.center().norm() + b.velocity().norm());
+  // margin()'s (a screw's axis point may be anywhere on its axis, far from the body); without
+  // rotation it adds τ v to t₀ (and a static body's pose is exact). The rotation's own
+  // rounding (about |τω| ulps of the body's distance from c) is not counted here: docs/ccd.md,
+  // "Distance margin".
+  auto rounding = [](const Motion& m) { return (m.angle() > 0 ? m.center().norm() : 0.0) + m.velocity().norm(); };
+  return kPlacementMargin * (rounding(a) + rounding(b));
 }
 
 Separation PairDistance::operator()(const Pose& qa, const Pose& qb, bool check_containment, DistanceHint* hint) const {

@@ -127,6 +127,12 @@ Pose Motion::worldMotionAt(double tau) const {
 }
 
 Pose Motion::poseAt(double tau) const {
+  // Without rotation: the start moved by τ v (a static body stays exactly where it is).
+  if (angular_velocity_.isZero(0.0)) {
+    Pose q = start_;
+    q.translation() += tau * velocity_;
+    return q;
+  }
   // The translation as exp(τ[ω]) (t₀ − c) + c + τ v rather than through worldMotionAt: the
   // rotation's rounding (about |τω| ulps) then scales with the body's distance from its
   // centre, not with the distance of both from the origin (placementMargin relies on it).

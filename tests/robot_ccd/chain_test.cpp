@@ -384,6 +384,36 @@ void expectError(const std::function<void()>& f, ErrorCode code, const std::stri
   }
 }
 
+// An obstacle so far out that δ cannot be honoured there (1e9 from the base: margin 2e-4)
+// but that the bounding balls settle at once does not refuse the query; the answers are those
+// of the environment without it. (The tolerance used to be checked for every pair at once.)
+TEST(RobotCcdChain, AFarObstacleTheBallsSettleDoesNotRefuseTheQuery) {
+  const robot::RobotModel model = planarChain({0.5, 0.5, 0.3}, 2.0);
+  const std::vector<ccd::Obstacle> near = ccdObstacles(chainObstacles());
+  std::vector<ccd::Obstacle> with_far = near;
+  with_far.push_back({ccd::Body::sphere(0.5), at(1e9, 0, 0), "far"});
+  const RobotCcd reference(model, near), ccd(model, with_far);
+  std::mt19937_64 rng(5);
+  RobotCcdOptions options;
+  options.check_limits = false;
+  int contacts = 0;
+  for (int i = 0; i < 20; ++i) {
+    const auto q0 = robot::test_util::randomJoints(model, rng, 0.5);
+    auto q1 = q0;
+    const auto step = robot::test_util::randomJoints(model, rng, 1.0);
+    for (std::size_t c = 0; c < q1.size(); ++c) q1[c] += step[c];
+    const auto expected = reference.query(q0, q1, options);
+    ccd::RobotCcdResult r;
+    ASSERT_NO_THROW(r = ccd.query(q0, q1, options)) << i;
+    EXPECT_EQ(r.status, expected.status) << i;
+    if (expected.status == ccd::CcdStatus::Contact) {
+      EXPECT_EQ(r.toc, expected.toc) << i;
+    }
+    contacts += expected.status == ccd::CcdStatus::Contact;
+  }
+  EXPECT_GE(contacts, 2);
+}
+
 TEST(RobotCcdChain, BadInputs) {
   const robot::RobotModel model = planarChain({0.5, 0.5, 0.3}, 2.0);
   const RobotCcd ccd(model, ccdObstacles(chainObstacles()));

@@ -211,8 +211,8 @@ class CcdChecker {
   ///   450 ulps of it). 10⁶ from the origin this part is 2e-7.
   /// Where FCL's GJK measures (mesh–cylinder triangles, primitive pairs) the lower bound is a
   /// support-function gap along GJK's direction instead, certified whatever GJK's accuracy. A
-  /// query adds, all along its motions, 1e-13 × (|c| + |v|) of each motion (Motion::poseAt's
-  /// rounding). See docs/ccd.md, "Distance margin".
+  /// query adds, all along its motions, 1e-13 × (|c| + |v|) of each rotating motion, 1e-13 ×
+  /// |v| of a translating one (Motion::poseAt's rounding). See docs/ccd.md, "Distance margin".
   double distanceMargin(const Pose& qa, const Pose& qb) const;
 
   /// The bodies.
