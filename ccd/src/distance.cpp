@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "body_impl.hpp"
+#include "hull_gap.hpp"
 #include "mesh_traversal.hpp"
 
 namespace cdist::ccd::detail {
@@ -314,10 +315,35 @@ Separation PairDistance::shapesFcl(const Pose& qa, const Pose& qb) const {
   if (collision.isCollision()) {
     s.upper = 0.0;
     s.point_a = s.point_b = qa * collision.getContact(0).pos;
+  } else if (a_->convex && b_->convex) {
+    s = hullsSeparation(qa, qb);
   } else {
     s.upper = std::numeric_limits<double>::infinity();
     s.point_a = qa * a_->bounding_center, s.point_b = qb * b_->bounding_center;
   }
+  return s;
+}
+
+Separation PairDistance::hullsSeparation(const Pose& qa, const Pose& qb) const {
+  // Each body is its core's hull ⊕ a ball (Body::Impl::convex): the cores' GJK with exact
+  // support values bounds the distance from below (hull_gap.hpp), and its pair of core points,
+  // moved out by the radii along the line between them, from above.
+  std::uint32_t ha = 0, hb = 0;
+  const Vec3 start = qa * a_->bounding_center - qb * b_->bounding_center;
+  const HullGap gap = hullGap(a_->hull_points, qa, b_->hull_points, qb, start, ha, hb);
+  const double radii = a_->inflation + b_->inflation;
+  Separation s;
+  s.lower = std::max(0.0, gap.lower - radii);
+  s.upper = std::max(0.0, gap.upper - radii);
+  const Vec3 d = gap.hull_b - gap.hull_a;
+  const double len = d.norm();
+  if (s.upper > 0 && len > 0) {
+    s.point_a = gap.hull_a + (a_->inflation / len) * d;
+    s.point_b = gap.hull_b - (b_->inflation / len) * d;
+  } else {
+    s.point_a = s.point_b = 0.5 * (gap.hull_a + gap.hull_b);
+  }
+  s.lower = std::min(s.lower, s.upper);
   return s;
 }
 

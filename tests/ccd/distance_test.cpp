@@ -144,6 +144,40 @@ TEST(Distance, MeshCylinderLowerBoundHoldsFarApart) {
   }
 }
 
+// Boxes stacked face to face, 0 … 1e-6 apart, far from the origin and turned: FCL's GJK may
+// find them overlapping where its collision tests do not, which left no certified distance
+// (upper = ∞). Pairs that are their hulls (box, sphere, capsule) then take the hulls' GJK,
+// whose bounds are exact support values: a finite upper bound, and a lower one below it.
+TEST(Distance, TouchingConvexPrimitivesAlwaysGetACertifiedDistance) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const std::pair<Body, Body> pairs[] = {{Body::box(Vec3(1, 1, 1)), Body::box(Vec3(2, 0.5, 1))},
+                                         {Body::box(Vec3(1, 1, 1)), Body::capsule(0.25, 1.0)},
+                                         {Body::sphere(0.5), Body::box(Vec3(1, 1, 1))}};
+  int cases = 0;
+  for (const auto& [a, b] : pairs) {
+    const CcdChecker checker(a, b);
+    const double reach_b = b.kind() == ShapeKind::Box ? 0.5 : 0.25;  // B's extent along z
+    for (double offset : {0.0, 1e4, 1e6}) {
+      for (int trial = 0; trial < 40; ++trial) {
+        const double gap = trial % 4 == 0 ? 0.0 : 1e-6 * u01(rng);
+        const Pose g = Pose(Eigen::Translation3d(testing::randomVec(rng).normalized() * offset)) *
+                       Pose(Eigen::Quaterniond::UnitRandom());
+        const Pose qa = g, qb = g * testing::at(0.1 * u01(rng), 0.1 * u01(rng), 0.5 + reach_b + gap);
+        const Separation s = checker.separation(qa, qb);
+        const double margin = checker.distanceMargin(qa, qb);
+        ASSERT_TRUE(std::isfinite(s.upper)) << offset << " " << trial << " gap " << gap;
+        EXPECT_LE(s.lower, gap + margin) << offset << " " << trial;
+        // (FCL's collision test takes primitives within its GJK tolerance, 1e-6, for touching.)
+        EXPECT_GE(s.upper, gap - 1e-6 - margin) << offset << " " << trial;
+        EXPECT_LE(s.upper, gap + 1e-6 + margin) << offset << " " << trial;
+        ++cases;
+      }
+    }
+  }
+  EXPECT_EQ(cases, 3 * 3 * 40);
+}
+
 TEST(Distance, MeshCylinderAgreesWithFclMeshShapeDistance) {
   for (const Body& cylinder : {Body::cylinder(0.5, 1.5), Body::cylinder(0.8, 0.0), Body::cylinder(0.05, 4.0)}) {
     const Body mesh = Body::mesh(knot());
