@@ -315,34 +315,37 @@ Separation PairDistance::shapesFcl(const Pose& qa, const Pose& qb) const {
   if (collision.isCollision()) {
     s.upper = 0.0;
     s.point_a = s.point_b = qa * collision.getContact(0).pos;
-  } else if (a_->convex && b_->convex) {
-    s = hullsSeparation(qa, qb);
   } else {
-    s.upper = std::numeric_limits<double>::infinity();
-    s.point_a = qa * a_->bounding_center, s.point_b = qb * b_->bounding_center;
+    s = hullsSeparation(qa, qb);
   }
   return s;
 }
 
 Separation PairDistance::hullsSeparation(const Pose& qa, const Pose& qb) const {
-  // Each body is its core's hull ⊕ a ball (Body::Impl::convex): the cores' GJK with exact
-  // support values bounds the distance from below (hull_gap.hpp), and its pair of core points,
-  // moved out by the radii along the line between them, from above.
+  // Each body lies in its core's hull ⊕ a ball (Body::Impl::hull_points, inflation; a box,
+  // sphere or capsule is exactly that, a cylinder lies in its circumscribed prism): the cores'
+  // GJK with exact support values bounds the distance from below (hull_gap.hpp). From above:
+  // its pair of core points, moved out by the radii along the line between them, and then
+  // onto the bodies (dist(A, B) ≤ dist(p_A, A) + ‖p_B − p_A‖ + dist(p_B, B); the last terms
+  // vanish but for a cylinder's prism).
   std::uint32_t ha = 0, hb = 0;
   const Vec3 start = qa * a_->bounding_center - qb * b_->bounding_center;
   const HullGap gap = hullGap(a_->hull_points, qa, b_->hull_points, qb, start, ha, hb);
   const double radii = a_->inflation + b_->inflation;
   Separation s;
   s.lower = std::max(0.0, gap.lower - radii);
-  s.upper = std::max(0.0, gap.upper - radii);
   const Vec3 d = gap.hull_b - gap.hull_a;
   const double len = d.norm();
-  if (s.upper > 0 && len > 0) {
+  if (gap.upper - radii > 0 && len > 0) {
     s.point_a = gap.hull_a + (a_->inflation / len) * d;
     s.point_b = gap.hull_b - (b_->inflation / len) * d;
   } else {
     s.point_a = s.point_b = 0.5 * (gap.hull_a + gap.hull_b);
   }
+  // Bodies that are their hulls ⊕ balls overlap once the cores are within the radii (GJK's
+  // upper is a real core distance); a cylinder's prism proves nothing of the kind.
+  if (a_->convex && b_->convex && gap.upper <= radii) s.upper = 0.0;
+  else s.upper = (s.point_b - s.point_a).norm() + pointToBody(*a_, qa, s.point_a) + pointToBody(*b_, qb, s.point_b);
   s.lower = std::min(s.lower, s.upper);
   return s;
 }

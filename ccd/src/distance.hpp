@@ -61,8 +61,8 @@ class PairDistance {
   Separation meshRound(const Pose& qa, const Pose& qb, DistanceHint* hint) const;
   Separation meshCylinder(const Pose& qa, const Pose& qb, DistanceHint* hint) const;
   Separation shapesFcl(const Pose& qa, const Pose& qb) const;
-  // Two convex primitives (box, sphere, capsule) by their cores' hulls: what shapesFcl falls
-  // back to where FCL's GJK and collision tests disagree.
+  // Two primitives by their cores' hulls (a cylinder's: its prism): what shapesFcl falls back
+  // to where FCL's GJK and collision tests disagree.
   Separation hullsSeparation(const Pose& qa, const Pose& qb) const;
 
   // A mesh–primitive path's two bodies, whichever of A and B the mesh is, with their poses and

@@ -146,18 +146,23 @@ TEST(Distance, MeshCylinderLowerBoundHoldsFarApart) {
 
 // Boxes stacked face to face, 0 … 1e-6 apart, far from the origin and turned: FCL's GJK may
 // find them overlapping where its collision tests do not, which left no certified distance
-// (upper = ∞). Pairs that are their hulls (box, sphere, capsule) then take the hulls' GJK,
-// whose bounds are exact support values: a finite upper bound, and a lower one below it.
+// (upper = ∞). The pair then takes its hulls' GJK (a cylinder's prism), whose bounds are exact
+// support values: a finite upper bound, and a lower one below it.
 TEST(Distance, TouchingConvexPrimitivesAlwaysGetACertifiedDistance) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   const std::pair<Body, Body> pairs[] = {{Body::box(Vec3(1, 1, 1)), Body::box(Vec3(2, 0.5, 1))},
                                          {Body::box(Vec3(1, 1, 1)), Body::capsule(0.25, 1.0)},
-                                         {Body::sphere(0.5), Body::box(Vec3(1, 1, 1))}};
+                                         {Body::sphere(0.5), Body::box(Vec3(1, 1, 1))},
+                                         {Body::box(Vec3(1, 1, 1)), Body::cylinder(0.3, 0.5)}};
   int cases = 0;
   for (const auto& [a, b] : pairs) {
     const CcdChecker checker(a, b);
-    const double reach_b = b.kind() == ShapeKind::Box ? 0.5 : 0.25;  // B's extent along z
+    const Vec3 size = b.parameters();  // B's extent along z: half a box side, a capsule's or cylinder's half length (+ r)
+    const double reach_b = b.kind() == ShapeKind::Box ? 0.5 * size.z()
+                                                      : 0.5 * size.y() + (b.kind() == ShapeKind::Capsule ? size.x() : 0.0);
+    // (A cylinder's prism may put the upper bound's points up to 0.12 % of its radius out.)
+    const double excess = b.kind() == ShapeKind::Cylinder ? 1.3e-3 * 0.3 : 0.0;
     for (double offset : {0.0, 1e4, 1e6}) {
       for (int trial = 0; trial < 40; ++trial) {
         const double gap = trial % 4 == 0 ? 0.0 : 1e-6 * u01(rng);
@@ -170,12 +175,15 @@ TEST(Distance, TouchingConvexPrimitivesAlwaysGetACertifiedDistance) {
         EXPECT_LE(s.lower, gap + margin) << offset << " " << trial;
         // (FCL's collision test takes primitives within its GJK tolerance, 1e-6, for touching.)
         EXPECT_GE(s.upper, gap - 1e-6 - margin) << offset << " " << trial;
-        EXPECT_LE(s.upper, gap + 1e-6 + margin) << offset << " " << trial;
+        EXPECT_LE(s.upper, gap + 1e-6 + excess + margin) << offset << " " << trial;
+        // The placement is face to face: 1e-3 further apart, that is the distance.
+        const Separation apart = checker.separation(qa, qb * testing::at(0, 0, 1e-3));
+        EXPECT_NEAR(apart.upper, gap + 1e-3, 1e-6 + excess) << offset << " " << trial;
         ++cases;
       }
     }
   }
-  EXPECT_EQ(cases, 3 * 3 * 40);
+  EXPECT_EQ(cases, 4 * 3 * 40);
 }
 
 TEST(Distance, MeshCylinderAgreesWithFclMeshShapeDistance) {

@@ -174,10 +174,12 @@ struct CcdWarmStart {
 /// The distance between two placed bodies.
 struct Separation {
   double lower = 0.0;   ///< a certified lower bound on the true distance (≥ 0)
-  /// The computed distance, that of the witness points: 0 where the bodies are found
-  /// touching (for two primitives FCL's collision test takes pairs within about 1e-6 for
-  /// touching), +∞ where no pair of points could be certified (FCL's GJK and collision tests
-  /// disagreeing about a cylinder; `lower` is then 0).
+  /// The computed distance, an upper bound of the true one (within rounding), that of the
+  /// witness points: 0 where the bodies are found touching (for two primitives FCL's
+  /// collision test takes pairs within about 1e-6 for touching). Where FCL's GJK and its
+  /// collision tests disagree on two primitives, the bounds come from the bodies' hulls (for
+  /// a cylinder its circumscribed prism: upper then exceeds the distance by up to 0.12 % of
+  /// the radius).
   double upper = 0.0;
   Vec3 point_a = Vec3::Zero();  ///< witness point on A (world)
   Vec3 point_b = Vec3::Zero();  ///< witness point on B (world)
