@@ -137,10 +137,8 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
     // points of the bodies at GJK's iterate distance.
     auto hullWitness = [&] {
       Witness h = w;
-      const Vec3 d = hull.hull_b - hull.hull_a;
-      const Vec3 u = d.norm() > 0 ? Vec3(d / d.norm()) : Vec3::Zero();
       h.distance = std::max(0.0, hull.upper - inflation);
-      h.a = hull.hull_a + impl_a.inflation * u, h.b = hull.hull_b - impl_b.inflation * u;
+      detail::inflatedPoints(hull, impl_a.inflation, impl_b.inflation, h.a, h.b);
       return h;
     };
     if (hull_is_distance && hull.upper - inflation <= delta) {
@@ -184,7 +182,7 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
     if (exact) {
       // Checked here, where a distance is needed, as in the rigid loop: an obstacle too far
       // out for δ that the balls or slabs settle does not refuse the whole query.
-      if (!(margin < 0.25 * delta)) throw detail::toleranceTooSmall("robot CCD", delta, margin);
+      if (!(margin < 0.25 * delta)) throw detail::toleranceTooSmall("robot CCD", "RobotCcdOptions", delta, margin);
       // The containment test (a mesh inside a solid box) is needed at τ = 0 only: later the
       // surfaces would have had to come within δ/2 first, which every step excludes.
       const Separation s = exact_distance(qa, qb, t == 0.0);

@@ -259,8 +259,8 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
       // both are then the point between them, and the normal runs from A's core to B's.
       // Where the cores' hulls overlap, GJK's points are two arbitrary points inside: both
       // are their midpoint, and the normal runs between the bounding centres.
-      const Vec3 u = hull_len > 0 ? Vec3(hd / hull_len) : Vec3::Zero();
-      const Vec3 pa = hull.hull_a + ia.inflation * u, pb = hull.hull_b - ib.inflation * u;
+      Vec3 pa, pb;
+      detail::inflatedPoints(hull, ia.inflation, ib.inflation, pa, pb);
       const bool cores_apart = hull.upper > 0;
       if (cores_apart && hull_len >= inflation) return setWitness(r, pa, pb, wa, wb);
       const Vec3 middle = 0.5 * (pa + pb);
@@ -394,7 +394,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
       }
     }
     // Fourth level: the exact distance with its certified lower bound.
-    if (!(margin < 0.25 * delta)) throw detail::toleranceTooSmall("CCD", delta, margin);
+    if (!(margin < 0.25 * delta)) throw detail::toleranceTooSmall("CCD", "CcdOptions", delta, margin);
     const Separation s = impl.distance(qa, qb, t == 0.0, &closest_triangles);
     ++r.distance_calls;
     if (s.upper <= delta) {

@@ -68,12 +68,11 @@ Separation fromFcl(const fcl::DistanceResult<double>& result, const Pose& qa, co
 
 }  // namespace
 
-Error toleranceTooSmall(const char* who, double delta, double margin) {
+Error toleranceTooSmall(const char* who, const char* options, double delta, double margin) {
   return Error(ErrorCode::InvalidArgument,
                std::string(who) + " tolerance " + formatNumber(delta) +
                    " is too small for this scene: the distance margin (floating-point rounding at these coordinates) is " +
-                   formatNumber(margin) + ", and the tolerance (" +
-                   (std::string(who) == "robot CCD" ? "RobotCcdOptions" : "CcdOptions") +
+                   formatNumber(margin) + ", and the tolerance (" + options +
                    "::tolerance; `tolerance` of a scene file, --tolerance) must exceed 4 × the margin = " +
                    formatNumber(4 * margin) + " (or smaller coordinates: larger units, or the scene nearer the origin)");
 }
@@ -334,11 +333,8 @@ Separation PairDistance::hullsSeparation(const Pose& qa, const Pose& qb) const {
   const double radii = a_->inflation + b_->inflation;
   Separation s;
   s.lower = std::max(0.0, gap.lower - radii);
-  const Vec3 d = gap.hull_b - gap.hull_a;
-  const double len = d.norm();
-  if (gap.upper - radii > 0 && len > 0) {
-    s.point_a = gap.hull_a + (a_->inflation / len) * d;
-    s.point_b = gap.hull_b - (b_->inflation / len) * d;
+  if (gap.upper - radii > 0 && (gap.hull_b - gap.hull_a).squaredNorm() > 0) {
+    inflatedPoints(gap, a_->inflation, b_->inflation, s.point_a, s.point_b);
   } else {
     s.point_a = s.point_b = 0.5 * (gap.hull_a + gap.hull_b);
   }

@@ -32,8 +32,9 @@ struct DistanceHint {
 };
 
 /// The error for a tolerance δ that the rounding margin of a scene does not leave room for
-/// (δ must exceed 4 × margin): `who` is "CCD" or "robot CCD".
-Error toleranceTooSmall(const char* who, double delta, double margin);
+/// (δ must exceed 4 × margin): `who` is "CCD" or "robot CCD", `options` the struct whose
+/// `tolerance` sets δ ("CcdOptions", "RobotCcdOptions").
+Error toleranceTooSmall(const char* who, const char* options, double delta, double margin);
 
 class PairDistance {
  public:

@@ -47,6 +47,16 @@ struct HullGap {
   Vec3 hull_a = Vec3::Zero(), hull_b = Vec3::Zero();
 };
 
+/// GJK's closest points of two cores' hulls (`gap`) moved towards each other along the line
+/// between them by the bodies' inflation radii ra and rb: onto the surfaces of core ⊕ ball
+/// when the cores are more than ra + rb apart (then the points' distance is upper − ra − rb).
+inline void inflatedPoints(const HullGap& gap, double ra, double rb, Vec3& pa, Vec3& pb) {
+  const Vec3 d = gap.hull_b - gap.hull_a;
+  const double len = d.norm();
+  const Vec3 u = len > 0 ? Vec3(d / len) : Vec3::Zero();
+  pa = gap.hull_a + ra * u, pb = gap.hull_b - rb * u;
+}
+
 /// GJK's last simplex (support-vertex index pairs), kept between calls: rebuilt at the new
 /// poses it starts the next call next to the answer when the bodies moved little.
 struct GjkSimplex {

@@ -135,7 +135,8 @@ Pose Motion::poseAt(double tau) const {
   }
   // The translation as exp(τ[ω]) (t₀ − c) + c + τ v rather than through worldMotionAt: the
   // rotation's rounding (about |τω| ulps) then scales with the body's distance from its
-  // centre, not with the distance of both from the origin (placementMargin relies on it).
+  // centre, not with the distance of both from the origin (PairDistance::motionMargin relies
+  // on it).
   const Mat3 r = rotationOf(tau * angular_velocity_);
   Pose q = Pose::Identity();
   q.linear() = r * start_.linear();
