@@ -47,3 +47,8 @@ add_executable(ccd_batch_bench batch_bench.cpp)
 target_include_directories(ccd_batch_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(ccd_batch_bench PRIVATE CDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(ccd_batch_bench PRIVATE cdist::ccd cdist_warnings)
+
+add_executable(ccd_sliding_bench sliding_bench.cpp)
+target_include_directories(ccd_sliding_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/ccd/src ${PROJECT_SOURCE_DIR}/bench/common)
+target_compile_definitions(ccd_sliding_bench PRIVATE CDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(ccd_sliding_bench PRIVATE cdist::ccd cdist_ccd_truth cdist_warnings)

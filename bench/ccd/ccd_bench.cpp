@@ -134,10 +134,11 @@ struct Answer {
   double seconds = 0.0;
 };
 
-// 0, 1: the plain loop with each bound (CcdOptions::swept_sets, reuse_distances and
-// relative_motion off: turns depend on the bound alone); 2–4: FCL; 5: the library's default (displacement bound with the
-// swept-set certificate and distance reuse); 6: the plain loop with the displacement bound and
-// distance reuse (what the bound allows and μ cannot do: see CcdOptions::reuse_distances).
+// 0, 1: the plain loop with each bound (CcdOptions::swept_sets, reuse_distances,
+// relative_motion, periodicity and triangle_slabs off: turns depend on the bound alone);
+// 2–4: FCL; 5: the library's default (displacement bound with all of those on); 6: the plain
+// loop with the displacement bound and distance reuse (what the bound allows and μ cannot do:
+// see CcdOptions::reuse_distances).
 const char* kMethods[] = {"displacement", "trajectory", "fcl_ca_obbrss", "fcl_ca_rss", "fcl_naive1000",
                           "displacement_default", "displacement_reuse"};
 constexpr int kMethodCount = 7;
@@ -354,6 +355,7 @@ int main(int argc, char** argv) {
             o.reuse_distances = m == kDefault || m == kReuse;
             o.relative_motion = m == kDefault;  // (B is static here: it would never step longer)
             o.periodicity = m == kDefault && periodicity;
+            o.triangle_slabs = m == kDefault;
             o.tolerance = tolerance;
             o.max_iterations = 100000;
             ccd::CcdResult r;

@@ -19,6 +19,7 @@
 #include "relative_bound.hpp"
 #include "slab_bound.hpp"
 #include "swept_core.hpp"
+#include "triangle_slabs.hpp"
 #include "warm_start.hpp"
 
 namespace cdist::ccd {
@@ -188,6 +189,10 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
   // repeats (periodic_motion.hpp), else τ = 1. "remaining" below is the time up to it.
   const double horizon = options.periodicity ? detail::periodicHorizon(motion_a, motion_b) : 1.0;
   if (horizon < 1.0) r.period = horizon;
+  // The near triangle pairs' slabs (triangle_slabs.hpp), for two meshes: tried after an exact
+  // distance whose step does not finish, when the schedule says it may pay.
+  const bool triangle_slabs = options.triangle_slabs && impl.distance.path() == detail::DistancePath::TrianglesFcl;
+  detail::SlabSchedule slab_schedule;
   for (;;) {
     if (r.iterations + r.reused_steps >= options.max_iterations) {
       r.status = CcdStatus::Unresolved;
@@ -413,8 +418,22 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
     have_witness = true;
     // Every point of the step keeps the bodies at least δ/2 apart.
     const double lower = std::max({s.lower - motion_margin, ball_gap, hull_lower, cover_lower});
-    const double step = withRelative(
+    double step = withRelative(
         std::max(hull_step, maxStep(bound_a, bound_b, options.bound, lower - 0.5 * delta, remaining)), lower, remaining);
+    if (triangle_slabs && step > 0 && step < remaining &&
+        slab_schedule.tryNow(slab_a, slab_b, options.bound, s.point_a, s.point_b, lower - 0.5 * delta, step, remaining)) {
+      detail::TriangleSlabQuery query;
+      query.bound_a = &bound_a, query.bound_b = &bound_b, query.slab_a = &slab_a, query.slab_b = &slab_b;
+      query.kind = options.bound, query.delta = delta, query.margin = margin;
+      query.floor = step, query.target = slab_schedule.target(step, remaining);
+      query.max_leaf_pairs = detail::SlabSchedule::kPairs;
+      const detail::TriangleSlabStep slabs = detail::triangleSlabStep(*ia.triangles, qa, *ib.triangles, qb, query);
+      slab_schedule.record(query, slabs);
+      if (slabs.improved) {
+        step = slabs.step;
+        ++r.triangle_slab_steps;
+      }
+    }
     if (step >= remaining) {
       r.status = CcdStatus::Free;
       break;

@@ -28,6 +28,7 @@ struct CcdCliOptions {
   bool no_reuse = false;       // --no-reuse
   bool no_relative = false;    // --no-relative-motion
   bool no_periodicity = false; // --no-periodicity
+  bool no_triangle_slabs = false;  // --no-triangle-slabs
 };
 
 int runCcd(const CcdCliOptions& cli) {
@@ -37,6 +38,7 @@ int runCcd(const CcdCliOptions& cli) {
   options.reuse_distances = !cli.no_reuse;
   options.relative_motion = !cli.no_relative;
   options.periodicity = !cli.no_periodicity;
+  options.triangle_slabs = !cli.no_triangle_slabs;
   checkLoopOptions(cli.tolerance, cli.max_iterations);
   const ccd::Scene scene = ccd::loadScene(cli.scene);
   // The scene reader accepts "obstacles" for `cdist ccd-robot`; ignoring them here would
@@ -67,6 +69,7 @@ int runCcd(const CcdCliOptions& cli) {
   out["cover_calls"] = r.cover_calls;
   out["reused_steps"] = r.reused_steps;
   out["relative_steps"] = r.relative_steps;
+  out["triangle_slab_steps"] = r.triangle_slab_steps;
   out["period"] = r.period > 0 ? nlohmann::ordered_json(r.period) : nlohmann::ordered_json(nullptr);
   std::cout << jsonText(out) << std::endl;
   if (!std::cout) throw Error(ErrorCode::UnreadableFile, "cannot write the result to stdout");
@@ -98,6 +101,9 @@ const RegisterCommand kRegister{Command{[](CLI::App& top) {
   app->add_flag("--no-periodicity", options->no_periodicity,
                 "walk through every turn of a body spinning in place next to a static one, instead of stopping after "
                 "the first (its configuration repeats)");
+  app->add_flag("--no-triangle-slabs", options->no_triangle_slabs,
+                "without the separating slabs of the near triangle pairs of two meshes (steps of the bodies' whole "
+                "speed near contact, instead of their speed along each near pair's normal)");
   app->add_option("--max-iterations", options->max_iterations,
                   "budget of loop turns, evaluated and reused (overrides the scene's \"max_iterations\")");
   return Subcommand{app, [options] { return runCcd(*options); }};

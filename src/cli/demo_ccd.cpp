@@ -86,6 +86,7 @@ void ccdSection(const DemoContext& ctx) {
   options.reuse_distances = false;
   options.relative_motion = false;
   options.periodicity = false;
+  options.triangle_slabs = false;
   CcdOptions reuse = options;
   reuse.bound = BoundKind::Displacement;
   reuse.reuse_distances = true;
@@ -93,6 +94,7 @@ void ccdSection(const DemoContext& ctx) {
   library_default.swept_sets = true;
   library_default.relative_motion = true;
   library_default.periodicity = true;
+  library_default.triangle_slabs = true;
   for (const Case& k : cases) {
     const Motion wall_at = Motion::stationary(Pose(Eigen::Translation3d(c + Vec3(0, k.gap * eta + 0.05 * size, 0))));
     for (double turns : {0.125, 0.5, 2.0, 10.0}) {

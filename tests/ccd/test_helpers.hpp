@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <random>
 
 namespace cdist::ccd::testing {
@@ -112,6 +113,38 @@ inline std::vector<Vec3> surfaceSample(const Body& body, std::mt19937_64& rng, i
     }
   }
   return pts;
+}
+
+/// A height field over [−size/2, size/2]² of n × n cells (two triangles each), bumps of
+/// amplitude `amp`: ground that no convex piece of it fits closely.
+inline Mesh bumpyGround(int n, double size, double amp) {
+  Mesh m;
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) {
+      const double x = size * (double(i) / n - 0.5), y = size * (double(j) / n - 0.5);
+      m.vertices.emplace_back(x, y, amp * std::sin(3.1 * x) * std::cos(2.3 * y));
+    }
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const auto a = static_cast<std::uint32_t>(i * (n + 1) + j), b = a + 1, c = a + static_cast<std::uint32_t>(n) + 1,
+                 d = c + 1;
+      m.triangles.push_back({a, c, b});
+      m.triangles.push_back({b, c, d});
+    }
+  return m;
+}
+
+/// `start` moved along z (x, y kept) to where `body` is `gap` from `ground` (placed at the
+/// identity): a bisection on the reference distance between z = −1 and 2.
+inline Pose placedAbove(const Body& body, const Body& ground, Pose start, double gap) {
+  double lo = -1.0, hi = 2.0;
+  for (int k = 0; k < 70; ++k) {
+    start.translation().z() = 0.5 * (lo + hi);
+    const double d = fclReferenceDistance(body, start, ground, Pose::Identity());
+    (d > gap ? hi : lo) = start.translation().z();
+  }
+  start.translation().z() = hi;
+  return start;
 }
 
 }  // namespace cdist::ccd::testing

@@ -142,6 +142,37 @@ TEST_F(CcdAuditCli, APartCarriedWithItsGripperIsFreeInOneTurnUnlessTurnedOff) {
   EXPECT_GT(own["iterations"].get<int>(), 100);
 }
 
+TEST_F(CcdAuditCli, ABoxGlidingOverAFloorTakesFewTurnsUnlessTheTriangleSlabsAreOff) {
+  // A cube mesh (side 0.4) gliding 1e-3 above a floor towards a wall 0.75 ahead, moving 0.5:
+  // free. The floor's slabs do not close, so the triangle slabs step over the whole glide in a
+  // few turns; without them every step is the floor gap's worth.
+  writeFile(dir / "cube.obj",
+            "v -0.2 -0.2 -0.2\nv 0.2 -0.2 -0.2\nv -0.2 0.2 -0.2\nv 0.2 0.2 -0.2\n"
+            "v -0.2 -0.2 0.2\nv 0.2 -0.2 0.2\nv -0.2 0.2 0.2\nv 0.2 0.2 0.2\n"
+            "f 1 3 7\nf 1 7 5\nf 2 6 8\nf 2 8 4\nf 1 5 6\nf 1 6 2\nf 3 4 8\nf 3 8 7\n"
+            "f 1 2 4\nf 1 4 3\nf 5 7 8\nf 5 8 6\n");
+  // The floor [−2, 2]², and a wall 0.1 thick from x = 0.95 (its face towards the cube).
+  writeFile(dir / "room.obj",
+            "v -2 -2 0\nv 2 -2 0\nv 2 2 0\nv -2 2 0\n"
+            "v 0.95 -2 0\nv 1.05 -2 0\nv 0.95 2 0\nv 1.05 2 0\nv 0.95 -2 1\nv 1.05 -2 1\nv 0.95 2 1\nv 1.05 2 1\n"
+            "f 1 2 3\nf 1 3 4\n"
+            "f 5 7 11\nf 5 11 9\nf 6 10 12\nf 6 12 8\nf 5 9 10\nf 5 10 6\nf 7 8 12\nf 7 12 11\nf 9 11 12\nf 9 12 10\n");
+  const char* scene = R"({"a": {"mesh": "cube.obj", "pose": [0,0,0.201,1,0,0,0],
+      "motion": {"type": "linear_angular", "center": [0,0,0.201], "velocity": [0.5,0,0], "angular_velocity": [0,0,0]}},
+    "b": {"mesh": "room.obj", "pose": [0,0,0,1,0,0,0]}})";
+  CliRun r = ccd(scene);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto slabs = nlohmann::json::parse(r.out);
+  r = ccd(scene, {"--no-triangle-slabs"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto plain = nlohmann::json::parse(r.out);
+  for (const auto& j : {slabs, plain}) EXPECT_EQ(j["status"], "free");
+  EXPECT_GT(slabs["triangle_slab_steps"].get<int>(), 0);
+  EXPECT_LE(slabs["iterations"].get<int>(), 6);
+  EXPECT_EQ(plain["triangle_slab_steps"], 0);
+  EXPECT_GT(plain["iterations"].get<int>(), 100);
+}
+
 TEST_F(CcdAuditCli, MisspeltOrRepeatedKeysAreOneError) {
   const char* bodies = R"("b": {"sphere": 1, "pose": [5,0,0,1,0,0,0]})";
   for (const auto& [scene, needle] : std::vector<std::pair<std::string, std::string>>{

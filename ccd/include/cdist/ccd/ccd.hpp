@@ -109,6 +109,14 @@ struct CcdOptions {
   /// (CcdResult::period). Both bounds. false: the loop walks through every turn (what the
   /// bound comparison of bench/ccd measures).
   bool periodicity = true;
+  /// Near contact between two meshes, also step by the separating slabs of their near
+  /// triangle pairs: each pair closes only as fast as the bodies move along its own normal
+  /// (and turn across it), so a body sliding or spinning just above a non-convex surface —
+  /// resting contact in a dynamics engine, a part gliding over terrain — takes steps of the
+  /// motion along the surface's normal rather than of its whole speed. Pairs further apart
+  /// than the bodies can move in the step are pruned on the meshes' bounding-volume trees.
+  /// Both bounds. false: the plain steps (what the bound comparison of bench/ccd measures).
+  bool triangle_slabs = true;
 };
 
 /// The answer of a CCD query (the JSON of `cdist ccd`).
@@ -135,6 +143,9 @@ struct CcdResult {
   /// Steps (loop turns or reused steps) that the relative-motion bound made longer than the
   /// bodies' own bounds allowed (CcdOptions::relative_motion).
   int relative_steps = 0;
+  /// Steps that the near triangle pairs' slabs made longer than the distance alone allowed
+  /// (CcdOptions::triangle_slabs).
+  int triangle_slab_steps = 0;
   /// The period of the bodies' configuration (in τ) when it repeats within [0, 1]
   /// (CcdOptions::periodicity): the loop checked [0, period] only, the rest repeating it.
   /// 0 when the configuration does not repeat or periodicity is off.
