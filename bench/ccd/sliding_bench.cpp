@@ -2,10 +2,11 @@
 // (CcdOptions::triangle_slabs, ccd/src/triangle_slabs.hpp) save.
 //
 // A dynamics engine asks for CCD every step for a body resting on, or gliding over, the
-// ground. For two meshes the plain loop then steps by the gap over the body's whole speed,
+// ground. Near a mesh the plain loop then steps by the gap over the body's whole speed,
 // though the body moves almost along the ground. Generated queries (fixed seed), for each
-// real model present (bunny_lowres, dragon_res4, scaled to 0.6 across) over a height field of
-// 64 × 64 cells (8,192 triangles, 8 × 8, bumps of 0.05): the body starts 2e-4, 1e-3 or 1e-2
+// real model present (bunny_lowres, dragon_res4, scaled to 0.6 across), a box and a capsule,
+// over a height field of 64 × 64 cells (8,192 triangles, 8 × 8, bumps of 0.05): the body
+// starts 2e-4, 1e-3 or 1e-2
 // above the ground and moves 0.02–0.5 along it (a slight vertical part) by linear + angular
 // motion about its centre — not turning, spinning about a near-vertical axis (up to 1 rad),
 // or tumbling about any axis (up to 0.5 rad); some run into a bump. Each query runs with the
@@ -113,6 +114,13 @@ int main(int argc, char** argv) {
   std::printf("|---|---|---|---|---|---|---|---:|---:|---:|---|\n");
   std::mt19937_64 rng(20261224);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
+  // The bodies: the real models where present, and two primitives.
+  struct Model {
+    std::string name;
+    Body body;
+    truth::TruthBody truth;
+  };
+  std::vector<Model> models;
   for (const char* name : {"bunny_lowres.ply", "dragon_res4.ply"}) {
     const std::string path = cdist::testing::findRealMesh(name);
     if (path.empty()) {
@@ -120,7 +128,14 @@ int main(int argc, char** argv) {
       continue;
     }
     const Mesh mesh = scaledAndCentred(loadMesh(path), 0.6);
-    const Body body = Body::mesh(mesh);
+    models.push_back({name, Body::mesh(mesh), truth::meshBody(mesh)});
+  }
+  const Vec3 box_sides(0.5, 0.4, 0.3);
+  models.push_back({"box 0.5 × 0.4 × 0.3", Body::box(box_sides), truth::boxBody(box_sides)});
+  models.push_back({"capsule r 0.15, length 0.4", Body::capsule(0.15, 0.4), truth::capsuleBody(0.15, 0.4)});
+  for (const Model& model : models) {
+    const char* name = model.name.c_str();
+    const Body& body = model.body;
     const CcdChecker checker(body, ground);
     for (double gap : {2e-4, 1e-3, 1e-2}) {
       std::vector<Query> queries;
@@ -138,7 +153,7 @@ int main(int argc, char** argv) {
         Query q;
         q.a = Motion::linearAngular(start, c, v, w);
         q.b = Motion::stationary(Pose::Identity());
-        q.truth.a = truth::meshBody(mesh), q.truth.a.pose = start, q.truth.a.motion = truth::linearAngularMotion(c, v, w);
+        q.truth.a = model.truth, q.truth.a.pose = start, q.truth.a.motion = truth::linearAngularMotion(c, v, w);
         q.truth.b = truth::meshBody(ground_mesh), q.truth.b.motion = truth::staticMotion();
         truths.push_back(truth::groundTruth(q.truth));
         truth_contacts += truths.back().collides;

@@ -189,9 +189,13 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
   // repeats (periodic_motion.hpp), else τ = 1. "remaining" below is the time up to it.
   const double horizon = options.periodicity ? detail::periodicHorizon(motion_a, motion_b) : 1.0;
   if (horizon < 1.0) r.period = horizon;
-  // The near triangle pairs' slabs (triangle_slabs.hpp), for two meshes: tried after an exact
-  // distance whose step does not finish, when the schedule says it may pay.
-  const bool triangle_slabs = options.triangle_slabs && impl.distance.path() == detail::DistancePath::TrianglesFcl;
+  // The near triangle pairs' slabs (triangle_slabs.hpp), for two meshes or a mesh and a
+  // primitive: tried after an exact distance whose step does not finish, when the schedule
+  // says it may pay.
+  const detail::DistancePath path = impl.distance.path();
+  const bool mesh_shape = path == detail::DistancePath::MeshBox || path == detail::DistancePath::MeshRound ||
+                          path == detail::DistancePath::MeshCylinder;
+  const bool triangle_slabs = options.triangle_slabs && (path == detail::DistancePath::TrianglesFcl || mesh_shape);
   detail::SlabSchedule slab_schedule;
   for (;;) {
     if (r.iterations + r.reused_steps >= options.max_iterations) {
@@ -427,7 +431,11 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
       query.kind = options.bound, query.delta = delta, query.margin = margin;
       query.floor = step, query.target = slab_schedule.target(step, remaining);
       query.max_leaf_pairs = detail::SlabSchedule::kPairs;
-      const detail::TriangleSlabStep slabs = detail::triangleSlabStep(*ia.triangles, qa, *ib.triangles, qb, query);
+      const bool mesh_is_a = ia.kind == ShapeKind::Mesh;
+      const detail::TriangleSlabStep slabs =
+          !mesh_shape ? detail::triangleSlabStep(*ia.triangles, qa, *ib.triangles, qb, query)
+          : mesh_is_a ? detail::triangleShapeSlabStep(*ia.triangles, qa, ib, qb, true, query)
+                      : detail::triangleShapeSlabStep(*ib.triangles, qb, ia, qa, false, query);
       slab_schedule.record(query, slabs);
       if (slabs.improved) {
         step = slabs.step;

@@ -124,8 +124,12 @@ struct CylinderQuery {
       // GJK stops at a tolerance, and far apart its distance was measured up to 7e-6 of itself
       // too long: a lower bound must not come from it. The support gap along GJK's direction
       // is one whatever GJK's accuracy (min over the triangle of n·x − max over the cylinder
-      // of n·x), and so are the two bounds above.
-      certified = std::max({axial, capsule, supportGap(on_t - on_c, a, b, c, axis, centre, half)});
+      // of n·x), and so are the two bounds above. Where a flat end lies over the triangle GJK
+      // converges slowly and its direction can be off by more than the gap: the support gaps
+      // along the triangle's normal (either way) cover that case.
+      const Vec3 normal = (b - a).cross(c - a);
+      certified = std::max({axial, capsule, supportGap(on_t - on_c, a, b, c, axis, centre, half),
+                            supportGap(normal, a, b, c, axis, centre, half), supportGap(-normal, a, b, c, axis, centre, half)});
     }
     lower = std::min(lower, certified);
     if (d < best) best = d, on_mesh = on_t, on_cylinder = on_c, best_triangle = tri;

@@ -4,7 +4,12 @@
 #include <fcl/narrowphase/detail/primitive_shape_algorithm/triangle_distance.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <vector>
+
+#include "closest_points.hpp"
+#include "triangle_box.hpp"
 
 namespace cdist::ccd::detail {
 
@@ -14,6 +19,79 @@ struct NodePair {
   int a, b;
   double distance;  // RSS distance of the two nodes: no triangle pair under them is nearer
 };
+
+// The interval [lo, hi] of n·x over an RSS (rectangle from its corner To along its first two
+// axes, sides l, ⊕ a ball of radius r), given in the frame of n.
+void rssInterval(const Vec3& n, const Vec3& corner, const Vec3& u, const Vec3& v, const double* l, double r,
+                 double& lo, double& hi) {
+  const double c = n.dot(corner), du = l[0] * n.dot(u), dv = l[1] * n.dot(v);
+  lo = c + std::min(0.0, du) + std::min(0.0, dv) - r;
+  hi = c + std::max(0.0, du) + std::max(0.0, dv) + r;
+}
+
+// The shrinking target of one search and the steps slabs allow towards it. Slabs are given in
+// a local frame (the first mesh's), between the search's first body (that mesh) and second
+// body, whichever of A and B they are.
+class Target {
+ public:
+  Target(const TriangleSlabQuery& query, const Eigen::Matrix3d& local_to_world, bool first_is_a)
+      : query_(query), to_world_(local_to_world), sign_(first_is_a ? 1.0 : -1.0), target_(query.target) {
+    reach_ = reachOf(target_);
+  }
+  double target() const { return target_; }
+  /// Node pairs at least this far apart stay δ/2 apart over [t, t + target].
+  double reach() const { return reach_; }
+
+  /// The step that a slab keeps: the first body's part at least `up` above the second's along
+  /// the unit d (local), or, if `down` is larger, the second's that far above the first's.
+  /// 0 when the larger gap does not keep δ/2.
+  double step(double up, double down, const Vec3& d) const {
+    const double budget = std::max(up, down) - query_.margin - 0.5 * query_.delta;
+    if (!(budget > 0)) return 0.0;
+    // slabBounds wants the direction from B to A.
+    const Vec3 first_up = down > up ? Vec3(-d) : d;
+    MotionBound pa, pb;
+    slabBounds(*query_.slab_a, *query_.slab_b, sign_ * (to_world_ * first_up), pa, pb);
+    // Most slabs hold over the whole target once it has shrunk: one evaluation of the bounds
+    // then settles them, without the root search.
+    if (pa(query_.kind, target_) + pb(query_.kind, target_) <= budget) return target_;
+    return maxStep(pa, pb, query_.kind, budget, target_);
+  }
+  /// Whether a slab of these gaps holds over the whole target.
+  bool holds(double up, double down, const Vec3& d) const { return step(up, down, d) >= target_; }
+  /// Shrinks the target to a part's step; false (give up) when that is not above the floor.
+  bool take(double step) {
+    if (step >= target_) return true;
+    if (!(step > query_.floor)) return false;
+    target_ = step;
+    reach_ = reachOf(target_);
+    return true;
+  }
+
+ private:
+  double reachOf(double step) const {
+    return (*query_.bound_a)(query_.kind, step) + (*query_.bound_b)(query_.kind, step) + 0.5 * query_.delta +
+           query_.margin;
+  }
+  const TriangleSlabQuery& query_;
+  Eigen::Matrix3d to_world_;
+  double sign_;
+  double target_, reach_;
+};
+
+// The gaps of two triangles (corners x of the first body, y of the second, one frame) along d.
+void triangleGaps(const Vec3 (&x)[3], const Vec3 (&y)[3], const Vec3& d, double& up, double& down) {
+  const double ax[3] = {d.dot(x[0]), d.dot(x[1]), d.dot(x[2])};
+  const double by[3] = {d.dot(y[0]), d.dot(y[1]), d.dot(y[2])};
+  up = std::min({ax[0], ax[1], ax[2]}) - std::max({by[0], by[1], by[2]});
+  down = std::min({by[0], by[1], by[2]}) - std::max({ax[0], ax[1], ax[2]});
+}
+
+Vec3 unitNormal(const Vec3 (&t)[3]) {
+  const Vec3 n = (t[1] - t[0]).cross(t[2] - t[0]);
+  const double length = n.norm();
+  return length > 0 ? Vec3(n / length) : Vec3::Zero();
+}
 
 }  // namespace
 
@@ -26,12 +104,7 @@ TriangleSlabStep triangleSlabStep(const BvhModel& a, const Pose& qa, const BvhMo
   const Pose b_in_a = qa.inverse(Eigen::Isometry) * qb;
   const Eigen::Matrix3d rotation = b_in_a.linear();
   const Vec3 translation = b_in_a.translation();
-  double target = query.target;
-  // Node pairs at least this far apart stay δ/2 apart over [t, t + target].
-  auto reachOf = [&](double step) {
-    return (*query.bound_a)(query.kind, step) + (*query.bound_b)(query.kind, step) + 0.5 * query.delta + query.margin;
-  };
-  double reach = reachOf(target);
+  Target target(query, qa.linear(), true);
   // A lower bound of the distance of the triangles under two nodes: their OBBs' bounding
   // spheres first (a few flops), the RSS distance only where those do not already prune.
   auto nodeDistance = [&](int na, int nb) {
@@ -39,26 +112,8 @@ TriangleSlabStep triangleSlabStep(const BvhModel& a, const Pose& qa, const BvhMo
     const auto& ba = a.getBV(na).bv;
     const auto& bb = b.getBV(nb).bv;
     const double spheres = (rotation * bb.obb.To + translation - ba.obb.To).norm() - ba.obb.extent.norm() - bb.obb.extent.norm();
-    if (spheres >= reach) return spheres;
+    if (spheres >= target.reach()) return spheres;
     return std::max(spheres, fcl::distance(rotation, translation, ba.rss, bb.rss));
-  };
-
-  // The step that the slab of one triangle pair along the unit d (A's frame; either sign,
-  // whichever separates) allows, up to the target; 0 when that slab does not keep δ/2.
-  auto stepAlong = [&](const Vec3 (&x)[3], const Vec3 (&y)[3], Vec3 d) {
-    const double ax[3] = {d.dot(x[0]), d.dot(x[1]), d.dot(x[2])};
-    const double by[3] = {d.dot(y[0]), d.dot(y[1]), d.dot(y[2])};
-    const double up = std::min({ax[0], ax[1], ax[2]}) - std::max({by[0], by[1], by[2]});     // A above B along d
-    const double down = std::min({by[0], by[1], by[2]}) - std::max({ax[0], ax[1], ax[2]});   // along −d
-    if (down > up) d = -d;
-    const double budget = std::max(up, down) - query.margin - 0.5 * query.delta;
-    if (!(budget > 0)) return 0.0;
-    MotionBound pa, pb;
-    slabBounds(*query.slab_a, *query.slab_b, qa.linear() * d, pa, pb);
-    // Most pairs keep their slab over the whole target once it has shrunk: one evaluation
-    // of the bounds then settles them, without the root search.
-    if (pa(query.kind, target) + pb(query.kind, target) <= budget) return target;
-    return maxStep(pa, pb, query.kind, budget, target);
   };
   // Measures one triangle pair and shrinks the target to its best slab's step; false to give
   // up. The slab's direction: the closest points' (always separating), then, if that one
@@ -76,45 +131,25 @@ TriangleSlabStep triangleSlabStep(const BvhModel& a, const Pose& qa, const BvhMo
     const Vec3 d = p - q;  // from B's triangle towards A's
     const double length = d.norm();
     if (!(length > 0)) return false;
-    double step = stepAlong(x, y, d / length);
-    for (const Vec3* t : {x, y}) {
-      if (step >= target) break;
-      const Vec3 n = (t[1] - t[0]).cross(t[2] - t[0]);
-      const double n_length = n.norm();
-      if (n_length > 0) step = std::max(step, stepAlong(x, y, n / n_length));
+    double up, down, step = 0.0;
+    for (const Vec3& n : {Vec3(d / length), unitNormal(x), unitNormal(y)}) {
+      if (step >= target.target()) break;
+      if (!(n.squaredNorm() > 0)) continue;
+      triangleGaps(x, y, n, up, down);
+      step = std::max(step, target.step(up, down, n));
     }
-    if (step < target) {
-      if (!(step > query.floor)) return false;
-      target = step;
-      reach = reachOf(target);
-    }
-    return true;
+    return target.take(step);
   };
-
-  // Whether the slab along the normal of the thinner of two nodes' rectangles (RSS: a
-  // rectangle ⊕ a ball) keeps every triangle pair under them δ/2 apart over the target: the
-  // ground's nodes under a body gliding along it, whose triangles the isotropic reach would
-  // all have to visit.
+  // Whether the slab along the normal of the thinner of two nodes' rectangles keeps every
+  // triangle pair under them δ/2 apart over the target: the ground's nodes under a body
+  // gliding along it, whose triangles the isotropic reach would all have to visit.
   auto nodeSlabHolds = [&](const fcl::RSS<double>& ra, const fcl::RSS<double>& rb) {
-    // The interval of n·x over an RSS (its corner To, sides l along its first two axes).
-    auto extent = [](const Vec3& n, const Vec3& corner, const Vec3& u, const Vec3& v, const double* l, double r,
-                     double& lo, double& hi) {
-      const double c = n.dot(corner), du = l[0] * n.dot(u), dv = l[1] * n.dot(v);
-      lo = c + std::min(0.0, du) + std::min(0.0, dv) - r;
-      hi = c + std::max(0.0, du) + std::max(0.0, dv) + r;
-    };
-    const Vec3 corner_b = rotation * rb.To + translation;
-    const Vec3 u_b = rotation * rb.axis.col(0), v_b = rotation * rb.axis.col(1);
     const Vec3 n = ra.r <= rb.r ? Vec3(ra.axis.col(2)) : Vec3(rotation * rb.axis.col(2));
     double alo, ahi, blo, bhi;
-    extent(n, ra.To, ra.axis.col(0), ra.axis.col(1), ra.l, ra.r, alo, ahi);
-    extent(n, corner_b, u_b, v_b, rb.l, rb.r, blo, bhi);
-    const double up = alo - bhi, down = blo - ahi;
-    const double budget = std::max(up, down) - query.margin - 0.5 * query.delta;
-    if (!(budget > 0)) return false;
-    MotionBound pa, pb;
-    slabBounds(*query.slab_a, *query.slab_b, qa.linear() * (down > up ? Vec3(-n) : n), pa, pb);
-    return pa(query.kind, target) + pb(query.kind, target) <= budget;
+    rssInterval(n, ra.To, ra.axis.col(0), ra.axis.col(1), ra.l, ra.r, alo, ahi);
+    rssInterval(n, rotation * rb.To + translation, rotation * rb.axis.col(0), rotation * rb.axis.col(1), rb.l, rb.r,
+                blo, bhi);
+    return target.holds(alo - bhi, blo - ahi, n);
   };
 
   // Depth first, the nearer child pair first: the pairs that limit the step are met early,
@@ -125,7 +160,7 @@ TriangleSlabStep triangleSlabStep(const BvhModel& a, const Pose& qa, const BvhMo
   while (!stack.empty()) {
     const NodePair pair = stack.back();
     stack.pop_back();
-    if (pair.distance >= reach) continue;
+    if (pair.distance >= target.reach()) continue;
     const auto& na = a.getBV(pair.a);
     const auto& nb = b.getBV(pair.b);
     if (na.isLeaf() && nb.isLeaf()) {
@@ -148,11 +183,123 @@ TriangleSlabStep triangleSlabStep(const BvhModel& a, const Pose& qa, const BvhMo
     first.distance = nodeDistance(first.a, first.b);
     second.distance = nodeDistance(second.a, second.b);
     if (first.distance > second.distance) std::swap(first, second);
-    if (second.distance < reach) stack.push_back(second);
-    if (first.distance < reach) stack.push_back(first);
+    if (second.distance < target.reach()) stack.push_back(second);
+    if (first.distance < target.reach()) stack.push_back(first);
   }
-  result.step = target;
-  result.improved = target > query.floor;
+  result.step = target.target();
+  result.improved = result.step > query.floor;
+  return result;
+}
+
+TriangleSlabStep triangleShapeSlabStep(const BvhModel& mesh, const Pose& q_mesh, const Body::Impl& shape,
+                                       const Pose& q_shape, bool mesh_is_a, const TriangleSlabQuery& query) {
+  TriangleSlabStep result;
+  result.step = query.floor;
+  // The shape's hull points (a cylinder's: its circumscribed prism) in the mesh's frame, where
+  // the mesh–primitive distances compute; the shape is those points' hull ⊕ a ball.
+  const Pose shape_in_mesh = q_mesh.inverse(Eigen::Isometry) * q_shape;
+  thread_local std::vector<Vec3> points;
+  points.clear();
+  const SupportPoints& hull = shape.hull_points;
+  for (std::size_t i = 0; i < hull.x.size(); ++i) points.push_back(shape_in_mesh * hull.point(static_cast<std::uint32_t>(i)));
+  if (points.empty()) return result;
+  const double inflation = shape.inflation;
+  const Vec3 centre = shape_in_mesh * shape.bounding_center;
+  const double radius = shape.bounding_radius;
+  // The interval of n·x over the shape.
+  auto shapeInterval = [&](const Vec3& n, double& lo, double& hi) {
+    lo = hi = n.dot(points[0]);
+    for (std::size_t i = 1; i < points.size(); ++i) {
+      const double v = n.dot(points[i]);
+      lo = std::min(lo, v), hi = std::max(hi, v);
+    }
+    lo -= inflation, hi += inflation;
+  };
+  Target target(query, q_mesh.linear(), mesh_is_a);
+  // The distance of a node's RSS to the shape's bounding ball: a lower bound for its triangles.
+  auto nodeDistance = [&](int node) {
+    ++result.node_pairs;
+    const auto& rss = mesh.getBV(node).bv.rss;
+    const Vec3 local = rss.axis.transpose() * (centre - rss.To);
+    return std::sqrt(pointRectangle(local, rss.l[0], rss.l[1])) - rss.r - radius;
+  };
+  // The slab along a node's rectangle normal (the mesh first, the shape second).
+  auto nodeSlabHolds = [&](const fcl::RSS<double>& rss) {
+    const Vec3 n = rss.axis.col(2);
+    double mlo, mhi, slo, shi;
+    rssInterval(n, rss.To, rss.axis.col(0), rss.axis.col(1), rss.l, rss.r, mlo, mhi);
+    shapeInterval(n, slo, shi);
+    return target.holds(mlo - shi, slo - mhi, n);
+  };
+  // The direction from the shape's closest point to the triangle's (mesh frame): exact for a
+  // box (in its own frame) and for a sphere or capsule (from its core); a cylinder's is its
+  // capsule's. Zero where they touch.
+  const Pose mesh_in_shape = shape_in_mesh.inverse(Eigen::Isometry);
+  const Vec3 core_p = shape_in_mesh * Vec3(0, 0, -shape.half_length), core_q = shape_in_mesh * Vec3(0, 0, shape.half_length);
+  auto closestDirection = [&](const Vec3 (&x)[3]) -> Vec3 {
+    Vec3 on_shape = Vec3::Zero(), on_triangle = Vec3::Zero();
+    if (shape.kind == ShapeKind::Box) {
+      triangleBoxDistance(mesh_in_shape * x[0], mesh_in_shape * x[1], mesh_in_shape * x[2], shape.half_extents,
+                          on_triangle, on_shape);
+      return shape_in_mesh.linear() * (on_triangle - on_shape);
+    }
+    segmentTriangle(core_p, core_q, x[0], x[1], x[2], on_shape, on_triangle);
+    return on_triangle - on_shape;
+  };
+  // One triangle against the shape: the slab along the closest points' direction, then, if
+  // that one limits the step, along the triangle's normal (a shape gliding over a large
+  // triangle whose closest points join on a slant).
+  auto leaf = [&](int tri) {
+    ++result.leaf_pairs;
+    const fcl::Triangle& t = mesh.tri_indices[tri];
+    const Vec3 x[3] = {mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]};
+    auto stepAlong = [&](const Vec3& n) {
+      const double a0 = n.dot(x[0]), a1 = n.dot(x[1]), a2 = n.dot(x[2]);
+      double slo, shi;
+      shapeInterval(n, slo, shi);
+      return target.step(std::min({a0, a1, a2}) - shi, slo - std::max({a0, a1, a2}), n);
+    };
+    double step = 0.0;
+    const Vec3 d = closestDirection(x);
+    const double length = d.norm();
+    if (length > 0) step = stepAlong(d / length);
+    if (step < target.target()) {
+      const Vec3 normal = unitNormal(x);
+      if (normal.squaredNorm() > 0) step = std::max(step, stepAlong(normal));
+    }
+    return target.take(step);
+  };
+
+  struct Node {
+    int index;
+    double distance;
+  };
+  thread_local std::vector<Node> stack;
+  stack.clear();
+  stack.push_back({0, nodeDistance(0)});
+  while (!stack.empty()) {
+    const Node node = stack.back();
+    stack.pop_back();
+    if (node.distance >= target.reach()) continue;
+    const auto& n = mesh.getBV(node.index);
+    if (n.isLeaf()) {
+      if (result.leaf_pairs >= query.max_leaf_pairs) {
+        result.over_budget = true;
+        return result;
+      }
+      if (!leaf(n.primitiveId())) return result;
+      continue;
+    }
+    if (nodeSlabHolds(n.bv.rss)) continue;
+    Node first{n.leftChild(), 0}, second{n.rightChild(), 0};
+    first.distance = nodeDistance(first.index);
+    second.distance = nodeDistance(second.index);
+    if (first.distance > second.distance) std::swap(first, second);
+    if (second.distance < target.reach()) stack.push_back(second);
+    if (first.distance < target.reach()) stack.push_back(first);
+  }
+  result.step = target.target();
+  result.improved = result.step > query.floor;
   return result;
 }
 

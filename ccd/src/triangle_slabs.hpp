@@ -1,5 +1,6 @@
 #pragma once
-// The step that the separating slabs of the near triangle pairs of two meshes allow.
+// The step that the separating slabs of the near triangle pairs of two meshes (or of a mesh's
+// near triangles and a primitive) allow.
 //
 // Near contact the loop's plain step is the distance left over the bodies' whole speed: a
 // bunny sliding 2e-4 above bumpy ground advances by about 2e-4 of its motion per turn, though
@@ -53,6 +54,13 @@ struct TriangleSlabStep {
 /// are also pruned by the slab along the normal of the thinner node's rectangle.
 TriangleSlabStep triangleSlabStep(const BvhModel& a, const Pose& qa, const BvhModel& b, const Pose& qb,
                                   const TriangleSlabQuery& query);
+
+/// The same for a mesh (triangles `mesh`, placed by q_mesh) and a primitive (`shape`, placed by
+/// q_shape: its hull points ⊕ its inflation radius, a cylinder's prism): one tree, node pairs
+/// against the shape's bounding ball and along the node's rectangle normal, each triangle
+/// against the shape along their closest points' direction or the triangle's normal. `mesh_is_a`: whether the mesh is the loop's body A (the query's bounds are A's, B's).
+TriangleSlabStep triangleShapeSlabStep(const BvhModel& mesh, const Pose& q_mesh, const Body::Impl& shape,
+                                       const Pose& q_shape, bool mesh_is_a, const TriangleSlabQuery& query);
 
 /// When a loop tries the slabs, and how far it aims (the state of one query). A try costs
 /// one to a few exact distances, so it is made only where it can pay:

@@ -102,7 +102,7 @@ const RegisterCommand kRegister{Command{[](CLI::App& top) {
                 "walk through every turn of a body spinning in place next to a static one, instead of stopping after "
                 "the first (its configuration repeats)");
   app->add_flag("--no-triangle-slabs", options->no_triangle_slabs,
-                "without the separating slabs of the near triangle pairs of two meshes (steps of the bodies' whole "
+                "without the separating slabs of a mesh's near triangles (steps of the bodies' whole "
                 "speed near contact, instead of their speed along each near pair's normal)");
   app->add_option("--max-iterations", options->max_iterations,
                   "budget of loop turns, evaluated and reused (overrides the scene's \"max_iterations\")");

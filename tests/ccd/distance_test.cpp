@@ -144,6 +144,42 @@ TEST(Distance, MeshCylinderLowerBoundHoldsFarApart) {
   }
 }
 
+// A cylinder standing, tilted or turned at random, 1.5e-4 … 1e-3 over bumpy ground: GJK
+// converges slowly face to face, and its direction alone left a certified lower bound of 0 for
+// such a triangle (the loop then stopped, unresolved, 2.7e-4 above the ground). The support gaps
+// along the triangle's normal keep the bound within a tenth of the distance.
+TEST(Distance, MeshCylinderLowerBoundIsTightWithAFlatEndOverTheGround) {
+  const Body ground = Body::mesh(testing::bumpyGround(16, 2.5, 0.06)), cylinder = Body::cylinder(0.15, 0.3);
+  const CcdChecker checker(cylinder, ground), swapped(ground, cylinder);
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int cases = 0;
+  for (int k = 0; k < 400; ++k) {
+    const double tilt = k % 2 ? 0.0 : 0.3 * u(rng), gap = 1.5e-4 * std::pow(10.0, 0.8 * (0.5 + 0.5 * u(rng)));
+    const Eigen::Quaterniond turn = k % 4 == 3 ? Eigen::Quaterniond::UnitRandom()
+                                               : Eigen::Quaterniond(Eigen::AngleAxisd(tilt, Vec3(u(rng), u(rng), 0).normalized()));
+    Pose start = Pose(Eigen::Translation3d(0.8 * u(rng), 0.8 * u(rng), 0.5)) * Pose(turn);
+    start = testing::placedAbove(cylinder, ground, start, gap);
+    const double truth = testing::fclReferenceDistance(cylinder, start, ground, Pose::Identity());
+    for (const Separation& s : {checker.separation(start, Pose::Identity()), swapped.separation(Pose::Identity(), start)}) {
+      EXPECT_LE(s.lower, truth + 1e-12) << k;
+      EXPECT_GE(s.lower, 0.9 * truth) << k << " gap " << gap << " tilt " << tilt;
+    }
+    ++cases;
+  }
+  EXPECT_EQ(cases, 400);
+  // The pose at which the loop stopped: a cylinder over the same ground, 2.7e-4 from it.
+  const Pose stopped = Pose(Eigen::Translation3d(0.25907784381483046, 0.51863843409127641, 0.17855940907339685)) *
+                       Pose(Eigen::Quaterniond(0.55294298800329578, -0.76533726019163406, 0.030914713075614397,
+                                               0.32795916010351445).normalized());
+  const double truth = testing::fclReferenceDistance(cylinder, stopped, ground, Pose::Identity());
+  EXPECT_GT(truth, 2e-4);
+  for (const Separation& s : {checker.separation(stopped, Pose::Identity()), swapped.separation(Pose::Identity(), stopped)}) {
+    EXPECT_LE(s.lower, truth + 1e-12);
+    EXPECT_GE(s.lower, 0.9 * truth);
+  }
+}
+
 // Boxes stacked face to face, 0 … 1e-6 apart, far from the origin and turned: FCL's GJK may
 // find them overlapping where its collision tests do not, which left no certified distance
 // (upper = ∞). The pair then takes its hulls' GJK (a cylinder's prism), whose bounds are exact

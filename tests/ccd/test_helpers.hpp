@@ -134,10 +134,12 @@ inline Mesh bumpyGround(int n, double size, double amp) {
   return m;
 }
 
-/// `start` moved along z (x, y kept) to where `body` is `gap` from `ground` (placed at the
-/// identity): a bisection on the reference distance between z = −1 and 2.
+/// `start` moved along z (x, y kept) to where `body` is `gap` above `ground` (placed at the
+/// identity): a bisection on the reference distance between z = 0, where the body must cut
+/// the ground (a height field about z = 0 whose bumps are lower than the body), and z = 2.
+/// (From further down, a body could end up below a ground that is only a surface.)
 inline Pose placedAbove(const Body& body, const Body& ground, Pose start, double gap) {
-  double lo = -1.0, hi = 2.0;
+  double lo = 0.0, hi = 2.0;
   for (int k = 0; k < 70; ++k) {
     start.translation().z() = 0.5 * (lo + hi);
     const double d = fclReferenceDistance(body, start, ground, Pose::Identity());

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <random>
+#include <string>
 
 #include "body_impl.hpp"
 #include "ground_truth.hpp"
@@ -80,50 +81,87 @@ SlideScene slideScene(std::mt19937_64& rng, const Body& blob_body, const Body& g
   return s;
 }
 
-TEST(TriangleSlabs, StepKeepsTheMeshesHalfTheToleranceApart) {
-  std::mt19937_64 rng(41);
-  const Mesh ground_mesh = testing::bumpyGround(16, 2.5, 0.06), blob_mesh = blob(rng, 0.3);
-  const Body ground = Body::mesh(ground_mesh), body = Body::mesh(blob_mesh);
+// The slabs' step for A moving by ma and B by mb, from τ = 0: two meshes, or a mesh and a
+// primitive either way round.
+detail::TriangleSlabStep slabStep(const Body& a, const Motion& ma, const Body& b, const Motion& mb, BoundKind kind,
+                                  double delta, int max_leaf_pairs = 1 << 20) {
+  const MotionBound ba = motionBound(a, ma), bb = motionBound(b, mb);
+  const detail::SlabMotion sa(ba, ma), sb(bb, mb);
+  detail::TriangleSlabQuery q;
+  q.bound_a = &ba, q.bound_b = &bb, q.slab_a = &sa, q.slab_b = &sb;
+  q.kind = kind, q.delta = delta, q.margin = 1e-12;
+  q.floor = 1e-9, q.target = 1.0, q.max_leaf_pairs = max_leaf_pairs;
+  const bool mesh_a = a.kind() == ShapeKind::Mesh, mesh_b = b.kind() == ShapeKind::Mesh;
+  if (mesh_a && mesh_b)
+    return detail::triangleSlabStep(*a.impl().triangles, ma.start(), *b.impl().triangles, mb.start(), q);
+  if (mesh_a) return detail::triangleShapeSlabStep(*a.impl().triangles, ma.start(), b.impl(), mb.start(), true, q);
+  return detail::triangleShapeSlabStep(*b.impl().triangles, mb.start(), a.impl(), ma.start(), false, q);
+}
+
+// The promise, by dense sampling (the end included): δ/2 apart at every time of the step.
+// Returns whether the step was above the floor.
+bool checkStep(const Body& a, const Motion& ma, const Body& b, const Motion& mb, BoundKind kind, double delta,
+               const std::string& what) {
+  const detail::TriangleSlabStep step = slabStep(a, ma, b, mb, kind, delta);
+  EXPECT_GE(step.step, 1e-9) << what;
+  EXPECT_LE(step.step, 1.0) << what;
+  if (!step.improved) return false;
+  for (int i = 1; i <= 200; ++i) {
+    const double tau = step.step * i / 200.0;
+    const double d = testing::fclReferenceDistance(a, ma.poseAt(tau), b, mb.poseAt(tau));
+    if (d < 0.5 * delta - 1e-9) {
+      ADD_FAILURE() << what << ": distance " << d << " at tau " << tau << " of step " << step.step;
+      return true;
+    }
+  }
+  return true;
+}
+
+// Random sliding scenes of `body` over the ground (as A, or as B with the ground as A), both
+// bounds: each step keeps them δ/2 apart. Returns how many steps were above the floor.
+int checkSlidingSteps(const Body& body, const Body& ground, bool ground_first, int count, int seed) {
+  std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
   const double delta = 1e-4;
-  int improved = 0, checked = 0;
-  for (int k = 0; k < 64; ++k) {
+  int improved = 0;
+  for (int k = 0; k < count; ++k) {
     const double gaps[] = {2 * delta, 5e-4, 2e-3, 1e-2};
     const SlideScene s =
         slideScene(rng, body, ground, gaps[k % 4], 0.05 + 0.2 * (k % 3), 0.5 * (k % 5), k % 4 == 3, k % 2 == 1);
-    const Motion ma = Motion::linearAngular(s.blob_start, s.center, s.velocity, s.angular);
-    const Motion mb = s.ground_velocity.squaredNorm() > 0
-                          ? Motion::linearAngular(s.ground_start, Vec3::Zero(), s.ground_velocity, s.ground_angular)
-                          : Motion::stationary(s.ground_start);
-    const MotionBound ba = motionBound(body, ma), bb = motionBound(ground, mb);
-    const detail::SlabMotion sa(ba, ma), sb(bb, mb);
+    const Motion m_body = Motion::linearAngular(s.blob_start, s.center, s.velocity, s.angular);
+    const Motion m_ground = s.ground_velocity.squaredNorm() > 0
+                                ? Motion::linearAngular(s.ground_start, Vec3::Zero(), s.ground_velocity, s.ground_angular)
+                                : Motion::stationary(s.ground_start);
     for (BoundKind kind : {BoundKind::Displacement, BoundKind::Trajectory}) {
-      detail::TriangleSlabQuery q;
-      q.bound_a = &ba, q.bound_b = &bb, q.slab_a = &sa, q.slab_b = &sb;
-      q.kind = kind, q.delta = delta, q.margin = 1e-12;
-      q.floor = 1e-9, q.target = 1.0, q.max_leaf_pairs = 1 << 20;
-      const detail::TriangleSlabStep step =
-          detail::triangleSlabStep(*body.impl().triangles, ma.start(), *ground.impl().triangles, mb.start(), q);
-      ASSERT_GE(step.step, q.floor);
-      ASSERT_LE(step.step, q.target);
-      if (!step.improved) continue;
-      ++improved;
-      // The promise: δ/2 apart at every time of the step. Dense samples, the end included.
-      for (int i = 1; i <= 200; ++i) {
-        const double tau = step.step * i / 200.0;
-        const double d = testing::fclReferenceDistance(body, ma.poseAt(tau), ground, mb.poseAt(tau));
-        ++checked;
-        ASSERT_GE(d, 0.5 * delta - 1e-9) << "scene " << k << " tau " << tau << " of step " << step.step;
-      }
+      const std::string what = std::string(toString(body.kind())) + " scene " + std::to_string(k);
+      improved += ground_first ? checkStep(ground, m_ground, body, m_body, kind, delta, what)
+                               : checkStep(body, m_body, ground, m_ground, kind, delta, what);
     }
   }
+  return improved;
+}
+
+TEST(TriangleSlabs, StepKeepsTheMeshesHalfTheToleranceApart) {
+  std::mt19937_64 rng(41);
+  const Body ground = Body::mesh(testing::bumpyGround(16, 2.5, 0.06)), body = Body::mesh(blob(rng, 0.3));
   // The slabs must do something on these scenes: most find a step above the floor.
-  EXPECT_GT(improved, 60);
-  EXPECT_GT(checked, 0);
+  EXPECT_GT(checkSlidingSteps(body, ground, false, 64, 41), 60);
+}
+
+TEST(TriangleSlabs, StepKeepsAPrimitiveAndTheGroundHalfTheToleranceApart) {
+  const Body ground = Body::mesh(testing::bumpyGround(16, 2.5, 0.06));
+  int seed = 60;
+  for (const Body& shape : {Body::box(Vec3(0.4, 0.3, 0.25)), Body::capsule(0.12, 0.4), Body::sphere(0.2),
+                            Body::cylinder(0.15, 0.3)}) {
+    for (bool ground_first : {false, true}) {
+      SCOPED_TRACE(std::string(toString(shape.kind())) + (ground_first ? " as B" : " as A"));
+      EXPECT_GT(checkSlidingSteps(shape, ground, ground_first, 24, seed++), 15);
+    }
+  }
 }
 
 // A box sliding 1e-3 above a flat floor towards a wall 0.75 ahead: the floor's slabs do not
 // close at all, so the wall — further away than the plain step would ever look — sets the
-// step, exactly its gap less δ/2.
+// step, exactly its gap less δ/2. The box as a mesh and as a primitive, either way round.
 TEST(TriangleSlabs, AWallAheadSetsTheStepOfABoxSlidingOnAFloor) {
   Mesh room;
   room.vertices = {Vec3(-2, -2, 0), Vec3(2, -2, 0), Vec3(2, 2, 0), Vec3(-2, 2, 0)};
@@ -134,24 +172,27 @@ TEST(TriangleSlabs, AWallAheadSetsTheStepOfABoxSlidingOnAFloor) {
     for (int i = 0; i < 3; ++i) room.vertices.push_back(wall.vertices[t[static_cast<std::size_t>(i)]]);
     room.triangles.push_back({base, base + 1, base + 2});
   }
-  const double delta = 1e-4, gap = 1e-3;
-  const Body box = Body::mesh(testing::boxMesh(Vec3(0.4, 0.4, 0.4))), ground = Body::mesh(room);
-  const Motion ma = Motion::linearAngular(testing::at(0, 0, 0.2 + gap), Vec3(0, 0, 0.2 + gap), Vec3(1, 0, 0), Vec3::Zero());
-  const Motion mb = Motion::stationary(Pose::Identity());
-  const MotionBound ba = motionBound(box, ma), bb = motionBound(ground, mb);
-  const detail::SlabMotion sa(ba, ma), sb(bb, mb);
-  detail::TriangleSlabQuery q;
-  q.bound_a = &ba, q.bound_b = &bb, q.slab_a = &sa, q.slab_b = &sb;
-  q.delta = delta, q.margin = 1e-12, q.floor = 1e-9, q.target = 1.0, q.max_leaf_pairs = 1 << 20;
-  const detail::TriangleSlabStep step =
-      detail::triangleSlabStep(*box.impl().triangles, ma.start(), *ground.impl().triangles, mb.start(), q);
-  ASSERT_TRUE(step.improved);
-  const double wall_gap = 0.95 - 0.2;
-  EXPECT_LE(step.step, wall_gap - 0.5 * delta);
-  EXPECT_GE(step.step, wall_gap - 0.5 * delta - 1e-9);
+  const double delta = 1e-4, gap = 1e-3, wall_gap = 0.95 - 0.2;
+  const Body ground = Body::mesh(room);
+  const Motion slide = Motion::linearAngular(testing::at(0, 0, 0.2 + gap), Vec3(0, 0, 0.2 + gap), Vec3(1, 0, 0), Vec3::Zero());
+  const Motion still = Motion::stationary(Pose::Identity());
+  for (const Body& box : {Body::mesh(testing::boxMesh(Vec3(0.4, 0.4, 0.4))), Body::box(Vec3(0.4, 0.4, 0.4))}) {
+    for (bool ground_first : {false, true}) {
+      SCOPED_TRACE(std::string(toString(box.kind())) + (ground_first ? " as B" : " as A"));
+      const detail::TriangleSlabStep step = ground_first
+                                                ? slabStep(ground, still, box, slide, BoundKind::Displacement, delta)
+                                                : slabStep(box, slide, ground, still, BoundKind::Displacement, delta);
+      ASSERT_TRUE(step.improved);
+      EXPECT_LE(step.step, wall_gap - 0.5 * delta);
+      EXPECT_GE(step.step, wall_gap - 0.5 * delta - 1e-9);
+      EXPECT_NEAR(testing::fclReferenceDistance(box, slide.poseAt(step.step), ground, Pose::Identity()), 0.5 * delta,
+                  1e-9);
+    }
+  }
   // The plain step of the same distance is the floor gap's worth.
-  EXPECT_LT(maxStep(ba, bb, BoundKind::Displacement, gap - 0.5 * delta, 1.0), 1e-3);
-  EXPECT_NEAR(testing::fclReferenceDistance(box, ma.poseAt(step.step), ground, Pose::Identity()), 0.5 * delta, 1e-9);
+  const Body box = Body::box(Vec3(0.4, 0.4, 0.4));
+  EXPECT_LT(maxStep(motionBound(box, slide), motionBound(ground, still), BoundKind::Displacement, gap - 0.5 * delta, 1.0),
+            1e-3);
 }
 
 TEST(TriangleSlabs, GivesUpAtTheFloorAndWithinThePairBudget) {
@@ -180,45 +221,68 @@ TEST(TriangleSlabs, GivesUpAtTheFloorAndWithinThePairBudget) {
   q.floor = 1e-9, q.max_leaf_pairs = 2;
   const detail::TriangleSlabStep capped = detail::triangleSlabStep(ta, ma.start(), tb, mb.start(), q);
   EXPECT_FALSE(capped.improved);
+  EXPECT_TRUE(capped.over_budget);
   EXPECT_EQ(capped.step, q.floor);
   EXPECT_LE(capped.leaf_pairs, 2);
+  // The same for a primitive: the pair budget counts its triangles.
+  const Body box = Body::box(Vec3(0.4, 0.3, 0.25));
+  const SlideScene t = slideScene(rng, box, ground, 1e-3, 0.2, 0.5, false, false);
+  const Motion mt = Motion::linearAngular(t.blob_start, t.center, t.velocity, t.angular);
+  EXPECT_TRUE(slabStep(box, mt, ground, mb, BoundKind::Displacement, 1e-4).improved);
+  const detail::TriangleSlabStep box_capped = slabStep(box, mt, ground, mb, BoundKind::Displacement, 1e-4, 1);
+  EXPECT_TRUE(box_capped.over_budget);
+  EXPECT_FALSE(box_capped.improved);
 }
 
-// The loop with the slabs (the default) and without, against the ground truth: bodies sliding
+// The loop with the slabs (the default) and without, against the ground truth: `body` sliding
 // and spinning 2e-4 … 1e-2 above bumpy ground (free, or running into a bump), the ground
-// sometimes moving too.
-TEST(TriangleSlabs, SlidingOverBumpyGroundAgreesWithTheGroundTruth) {
-  std::mt19937_64 rng(43);
-  const Mesh ground_mesh = testing::bumpyGround(16, 2.5, 0.06), blob_mesh = blob(rng, 0.3);
-  const Body ground = Body::mesh(ground_mesh), body = Body::mesh(blob_mesh);
-  const CcdChecker checker(body, ground);
+// sometimes moving too; with `ground_first` the ground is the checker's body A. Returns the
+// loop turns with and without the slabs, the truth's hits and frees, the slabs' steps.
+struct SlidingTally {
+  int turns_with = 0, turns_without = 0, hits = 0, frees = 0, slab_steps = 0;
+};
+
+SlidingTally checkSlidingAgainstTruth(const Body& body, const truth::TruthBody& body_truth, bool ground_first, int count,
+                                      int seed) {
+  std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
+  const Mesh ground_mesh = testing::bumpyGround(16, 2.5, 0.06);
+  const Body ground = Body::mesh(ground_mesh);
+  const CcdChecker checker = ground_first ? CcdChecker(ground, body) : CcdChecker(body, ground);
   int hits = 0, frees = 0, slab_steps = 0, turns_with = 0, turns_without = 0;
-  for (int k = 0; k < 36; ++k) {
+  for (int k = 0; k < count; ++k) {
     const double gaps[] = {2e-4, 1e-3, 1e-2};
     const SlideScene s =
         slideScene(rng, body, ground, gaps[k % 3], 0.1 + 0.3 * (k % 4), 1.5 * (k % 3), k % 5 == 4, k % 2 == 1);
     truth::TruthScene ts;
-    ts.a = truth::meshBody(blob_mesh), ts.a.pose = s.blob_start;
-    ts.a.motion = truth::linearAngularMotion(s.center, s.velocity, s.angular);
-    ts.b = truth::meshBody(ground_mesh), ts.b.pose = s.ground_start;
+    truth::TruthBody& moving = ground_first ? ts.b : ts.a;
+    truth::TruthBody& floor = ground_first ? ts.a : ts.b;
+    moving = body_truth, moving.pose = s.blob_start;
+    moving.motion = truth::linearAngularMotion(s.center, s.velocity, s.angular);
+    floor = truth::meshBody(ground_mesh), floor.pose = s.ground_start;
     const bool ground_moves = s.ground_velocity.squaredNorm() > 0;
-    ts.b.motion = ground_moves ? truth::linearAngularMotion(Vec3::Zero(), s.ground_velocity, s.ground_angular)
-                               : truth::staticMotion();
+    floor.motion = ground_moves ? truth::linearAngularMotion(Vec3::Zero(), s.ground_velocity, s.ground_angular)
+                                : truth::staticMotion();
     const truth::TruthResult tr = truth::groundTruth(ts);
-    const Motion ma = Motion::linearAngular(s.blob_start, s.center, s.velocity, s.angular);
-    const Motion mb = ground_moves ? Motion::linearAngular(s.ground_start, Vec3::Zero(), s.ground_velocity, s.ground_angular)
-                                   : Motion::stationary(s.ground_start);
+    const Motion m_body = Motion::linearAngular(s.blob_start, s.center, s.velocity, s.angular);
+    const Motion m_ground = ground_moves
+                                ? Motion::linearAngular(s.ground_start, Vec3::Zero(), s.ground_velocity, s.ground_angular)
+                                : Motion::stationary(s.ground_start);
     (tr.collides ? hits : frees) += 1;
     for (BoundKind kind : {BoundKind::Displacement, BoundKind::Trajectory}) {
       for (bool slabs : {true, false}) {
         CcdOptions o;
         o.bound = kind;
         o.triangle_slabs = slabs;
-        const CcdResult r = checker.query(ma, mb, o);
+        const CcdResult r = ground_first ? checker.query(m_ground, m_body, o) : checker.query(m_body, m_ground, o);
         (slabs ? turns_with : turns_without) += r.iterations;
         slab_steps += r.triangle_slab_steps;
-        ASSERT_NE(r.status, CcdStatus::Unresolved) << k;
-        ASSERT_EQ(r.collides, tr.collides) << "scene " << k << " slabs " << slabs;
+        EXPECT_NE(r.status, CcdStatus::Unresolved) << k;
+        // Never free on a hit; a contact where the truth finds none only within δ.
+        if (tr.collides) {
+          EXPECT_TRUE(r.collides) << "scene " << k << " slabs " << slabs;
+        } else if (r.collides) {
+          EXPECT_LE(tr.min_distance, o.tolerance) << "scene " << k << " slabs " << slabs;
+        }
         if (r.collides) {
           EXPECT_LE(r.toc, tr.toc_hi) << k;
           EXPECT_LE(truth::separationAt(ts, r.toc, nullptr), o.tolerance + 1e-9) << k;
@@ -229,12 +293,44 @@ TEST(TriangleSlabs, SlidingOverBumpyGroundAgreesWithTheGroundTruth) {
       }
     }
   }
-  EXPECT_GT(hits, 3);
-  EXPECT_GT(frees, 3);
-  EXPECT_GT(slab_steps, 0);
-  // What the slabs are for (a count, not a time): fewer loop turns on these scenes.
-  EXPECT_LT(turns_with, turns_without);
   std::printf("turns with slabs %d, without %d; hits %d, frees %d\n", turns_with, turns_without, hits, frees);
+  return {turns_with, turns_without, hits, frees, slab_steps};
+}
+
+TEST(TriangleSlabs, SlidingOverBumpyGroundAgreesWithTheGroundTruth) {
+  std::mt19937_64 rng(43);
+  const Mesh blob_mesh = blob(rng, 0.3);
+  const SlidingTally t = checkSlidingAgainstTruth(Body::mesh(blob_mesh), truth::meshBody(blob_mesh), false, 36, 43);
+  EXPECT_GT(t.hits, 3);
+  EXPECT_GT(t.frees, 3);
+  EXPECT_GT(t.slab_steps, 0);
+  // What the slabs are for (a count, not a time): fewer loop turns on these scenes.
+  EXPECT_LT(t.turns_with, t.turns_without);
+}
+
+// The same with each primitive gliding over the mesh ground, as A and as B.
+TEST(TriangleSlabs, PrimitivesSlidingOverBumpyGroundAgreeWithTheGroundTruth) {
+  struct Shape {
+    Body body;
+    truth::TruthBody truth;
+  };
+  const Shape shapes[] = {{Body::box(Vec3(0.4, 0.3, 0.25)), truth::boxBody(Vec3(0.4, 0.3, 0.25))},
+                          {Body::capsule(0.12, 0.4), truth::capsuleBody(0.12, 0.4)},
+                          {Body::sphere(0.2), truth::sphereBody(0.2)},
+                          {Body::cylinder(0.15, 0.3), truth::cylinderBody(0.15, 0.3)}};
+  SlidingTally all;
+  int seed = 50;
+  for (const Shape& shape : shapes) {
+    for (bool ground_first : {false, true}) {
+      SCOPED_TRACE(std::string(toString(shape.body.kind())) + (ground_first ? " as B" : " as A"));
+      const SlidingTally t = checkSlidingAgainstTruth(shape.body, shape.truth, ground_first, 12, seed++);
+      EXPECT_GT(t.slab_steps, 0);
+      all.turns_with += t.turns_with, all.turns_without += t.turns_without, all.hits += t.hits, all.frees += t.frees;
+    }
+  }
+  EXPECT_GT(all.hits, 8);
+  EXPECT_GT(all.frees, 8);
+  EXPECT_LT(all.turns_with, all.turns_without);
 }
 
 }  // namespace

@@ -109,12 +109,14 @@ struct CcdOptions {
   /// (CcdResult::period). Both bounds. false: the loop walks through every turn (what the
   /// bound comparison of bench/ccd measures).
   bool periodicity = true;
-  /// Near contact between two meshes, also step by the separating slabs of their near
-  /// triangle pairs: each pair closes only as fast as the bodies move along its own normal
-  /// (and turn across it), so a body sliding or spinning just above a non-convex surface —
-  /// resting contact in a dynamics engine, a part gliding over terrain — takes steps of the
-  /// motion along the surface's normal rather than of its whole speed. Pairs further apart
-  /// than the bodies can move in the step are pruned on the meshes' bounding-volume trees.
+  /// Near contact with a mesh (the other body a mesh or a primitive), also step by the
+  /// separating slabs of the near triangle pairs (or of each near triangle and the
+  /// primitive): each closes only as fast as the bodies move along its own normal (and turn
+  /// across it), so a body sliding or spinning just above a non-convex surface — resting
+  /// contact in a dynamics engine, a box or a part gliding over terrain — takes steps of the
+  /// motion along the surface's normal rather than of its whole speed. Triangles further
+  /// apart than the bodies can move in the step are pruned on the meshes' bounding-volume
+  /// trees.
   /// Both bounds. false: the plain steps (what the bound comparison of bench/ccd measures).
   bool triangle_slabs = true;
 };
