@@ -35,13 +35,15 @@ struct SlabMotion {
 };
 
 /// The projected bounds of A and B for the unit slab direction d (from B towards A).
-/// Rounding of d and of the dot products is covered by a relative 1e-12 increase.
+/// ‖P d‖ is ‖d × axis‖, accurate to a few ulps of 1 for any angle (sqrt(1 − (d·axis)²) loses
+/// up to 1.5e-8 near d ∥ axis, which under-counted the rotation of a body far from a nearly
+/// parallel axis); rounding of d and of the products is covered by a relative 1e-12 and an
+/// absolute 1e-14 increase.
 inline void slabBounds(const SlabMotion& a, const SlabMotion& b, const Vec3& d, MotionBound& pa, MotionBound& pb) {
   constexpr double kUp = 1.0 + 1e-12;
   auto across = [&](const Vec3& axis) {
     if (!(axis.squaredNorm() > 0)) return 0.0;  // no rotation: η is 0 anyway
-    const double c = d.dot(axis);
-    return std::min(1.0, std::sqrt(std::max(0.0, 1.0 - c * c)) * kUp + 1e-12);
+    return std::min(1.0, d.cross(axis).norm() * kUp + 1e-14);
   };
   pa = a.bound;
   pb = b.bound;

@@ -284,6 +284,66 @@ TEST(SlabBound, HoldsOverEverySubIntervalAndIsTighter) {
   }
 }
 
+// The part of a slab direction d across a rotation axis nearly parallel to it: ‖d × axis‖,
+// which sqrt(1 − (d·axis)²) rounded to 0 below tilts of about 1e-8 (then a body 1e5 from the
+// axis moved 6e-4 along d unaccounted). Checked against long double for tilts 1e-13 … 1e-2.
+TEST(SlabBound, ANearlyParallelAxisKeepsItsPartAcrossTheSlab) {
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 400; ++k) {
+    const double tilt = std::pow(10.0, -13.0 + 11.0 * (0.5 + 0.5 * u(rng)));
+    const Vec3 d = randomVec(rng).normalized();
+    const Vec3 side = d.cross(randomVec(rng)).normalized();
+    const Vec3 axis = (d + tilt * side).normalized();
+    const Motion m = Motion::screw(Pose::Identity(), Vec3::Zero(), axis, 3.0, 0.0);
+    MotionBound bound;
+    bound.eta = 1e5, bound.omega = m.angle();
+    const detail::SlabMotion sa(bound, m), sb(MotionBound{}, Motion::stationary(Pose::Identity()));
+    MotionBound pa, pb;
+    detail::slabBounds(sa, sb, d, pa, pb);
+    // ‖P d‖ in long double, from the axis as the motion stores it.
+    const Vec3 w = m.angularVelocity() / m.angle();
+    const long double cx = (long double)d.y() * w.z() - (long double)d.z() * w.y();
+    const long double cy = (long double)d.z() * w.x() - (long double)d.x() * w.z();
+    const long double cz = (long double)d.x() * w.y() - (long double)d.y() * w.x();
+    const long double across = std::sqrt(cx * cx + cy * cy + cz * cz) / std::sqrt((long double)w.squaredNorm());
+    EXPECT_GE((long double)pa.eta, (long double)bound.eta * across) << "tilt " << tilt;
+    EXPECT_LE(pa.eta, bound.eta * (tilt * (1 + 1e-9) + 1e-13)) << "tilt " << tilt;  // and tight
+  }
+}
+
+// A box 1e5 from an axis tilted 6e-9 from the vertical, turning half a turn over a floor it
+// starts 4.5e-4 above: the tilt brings it down by up to 6.5e-4 (the audit's scene). The slab
+// levels used to prove it free; the first contact must be found, within δ, at no later time
+// than where sampling first finds the box touching the floor.
+TEST(SlabBound, AFarBodyTurningAboutANearlyVerticalAxisHitsTheFloor) {
+  Mesh floor;
+  floor.vertices = {Vec3(-1e4, -1.1e5, 0), Vec3(1.1e5, -1.1e5, 0), Vec3(1.1e5, 1.1e5, 0), Vec3(-1e4, 1.1e5, 0)};
+  floor.triangles = {{0, 1, 2}, {0, 2, 3}};
+  Mesh spiked = floor;  // a far spike: the hulls then overlap, and the triangle slabs step
+  spiked.vertices.insert(spiked.vertices.end(), {Vec3(105000, 105000, 0), Vec3(105001, 105000, 0), Vec3(105000, 105000, 1000)});
+  spiked.triangles.push_back({4, 5, 6});
+  const Body box = Body::mesh(boxMesh(Vec3(1, 1, 0.5)));
+  const Vec3 axis(5.8117593820653707e-09, -1.2883727549649099e-09, 1);
+  const Motion turn = Motion::screw(testing::at(0, -1e5, 0.25044085494395052), Vec3::Zero(), axis, 3.14159, 0.0);
+  const Motion still = Motion::stationary(Pose::Identity());
+  CcdOptions o;
+  o.tolerance = 1.5e-4;
+  o.max_iterations = 100000;
+  for (const Mesh& ground : {floor, spiked}) {
+    const Body g = Body::mesh(ground);
+    // Where sampling first finds the box touching the floor.
+    double first = 2.0;
+    for (int i = 0; i <= 4000 && first > 1; ++i)
+      if (fclReferenceDistance(box, turn.poseAt(i / 4000.0), g, Pose::Identity()) <= 1e-9) first = i / 4000.0;
+    ASSERT_LT(first, 1.0);
+    const CcdResult r = CcdChecker(box, g).query(turn, still, o);
+    EXPECT_TRUE(r.collides) << toString(r.status);
+    EXPECT_LE(r.toc, first);
+    EXPECT_LE(fclReferenceDistance(box, turn.poseAt(r.toc), g, Pose::Identity()), o.tolerance);
+  }
+}
+
 // The step inversion on projected bounds (no velocity along the axis: Newton's method on a
 // concave sum): feasible, and maximal to 1e-9 against bisection, for one or both rotating,
 // below and past half a turn, with and without a closing speed.
