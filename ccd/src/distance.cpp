@@ -11,6 +11,7 @@
 
 #include "body_impl.hpp"
 #include "hull_gap.hpp"
+#include "mesh_mesh_distance.hpp"
 #include "mesh_traversal.hpp"
 
 namespace cdist::ccd::detail {
@@ -155,17 +156,17 @@ Separation PairDistance::trianglesFcl(const Pose& qa, const Pose& qb, DistanceHi
   bool settled = false;
   if (hint && hint->triangle_a >= 0 && hint->triangle_a < bvh_a->num_tris && hint->triangle_b >= 0 &&
       hint->triangle_b < bvh_b->num_tris) {
-    // Start from the hinted pair, exactly as FCL's traversal starts from its pair (0, 0): its
-    // distance (computed by FCL's own triangle distance, in A's frame) enters the result, and
-    // the traversal keeps the smaller of it and every pair it cannot prune. A DistanceResult
-    // accumulates over calls (FCL's broadphase relies on that), so the answer is FCL's.
+    // Start from the hinted pair, exactly as the traversal starts from its pair (0, 0): its
+    // exact distance (in A's frame) enters the result, and the traversal keeps the smaller of
+    // it and every pair it cannot prune. A DistanceResult accumulates over calls (FCL's
+    // broadphase relies on that), so the answer is the one without the hint.
     const fcl::Triangle& ta = bvh_a->tri_indices[hint->triangle_a];
     const fcl::Triangle& tb = bvh_b->tri_indices[hint->triangle_b];
     const Pose b_in_a = qa.inverse(Eigen::Isometry) * qb;
+    const Vec3 x[3] = {bvh_a->vertices[ta[0]], bvh_a->vertices[ta[1]], bvh_a->vertices[ta[2]]};
+    const Vec3 y[3] = {b_in_a * bvh_b->vertices[tb[0]], b_in_a * bvh_b->vertices[tb[1]], b_in_a * bvh_b->vertices[tb[2]]};
     Vec3 p, q;
-    const double d = fcl::detail::TriangleDistance<double>::triDistance(
-        bvh_a->vertices[ta[0]], bvh_a->vertices[ta[1]], bvh_a->vertices[ta[2]], bvh_b->vertices[tb[0]],
-        bvh_b->vertices[tb[1]], bvh_b->vertices[tb[2]], b_in_a, p, q);
+    const double d = triangleDistance(x, y, p, q);
     if (d > 0) {
       result.update(d, bvh_a, bvh_b, hint->triangle_a, hint->triangle_b, p, q);
     } else {
@@ -177,7 +178,10 @@ Separation PairDistance::trianglesFcl(const Pose& qa, const Pose& qb, DistanceHi
     }
   }
   if (!settled) {
-    fcl::distance(bvh_a, qa, bvh_b, qb, request, result);
+    // FCL's traversal, exact triangle distances at its leaves (mesh_mesh_distance.hpp).
+    ExactMeshDistanceNode node;
+    fcl::detail::initialize(node, *bvh_a, qa, *bvh_b, qb, request, result);
+    fcl::detail::distance(&node);
     s = fromFcl(result, qa, qb, *a_, *b_);
     if (hint && result.o1 == bvh_a && result.o2 == bvh_b) hint->triangle_a = result.b1, hint->triangle_b = result.b2;
   }

@@ -10,7 +10,7 @@ namespace cdist::ccd::detail {
 
 /// How the exact distance of a pair is computed.
 enum class DistancePath {
-  TrianglesFcl,    // mesh–mesh: FCL's BVH distance over both triangle sets
+  TrianglesFcl,    // mesh–mesh: FCL's BVH traversal over both triangle sets, exact triangle distances
   MeshBox,         // mesh–box: own BVH traversal, exact triangle–box distances
   MeshRound,       // mesh–sphere, mesh–capsule: own BVH traversal, point/segment–triangle
   MeshCylinder,    // mesh–cylinder: own BVH traversal, capsule bounds prune, GJK per surviving triangle

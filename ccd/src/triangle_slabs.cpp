@@ -1,7 +1,6 @@
 #include "triangle_slabs.hpp"
 
 #include <fcl/math/bv/RSS.h>
-#include <fcl/narrowphase/detail/primitive_shape_algorithm/triangle_distance.h>
 
 #include <algorithm>
 #include <cmath>
@@ -9,6 +8,7 @@
 #include <vector>
 
 #include "closest_points.hpp"
+#include "mesh_mesh_distance.hpp"
 #include "triangle_box.hpp"
 
 namespace cdist::ccd::detail {
@@ -127,7 +127,7 @@ TriangleSlabStep triangleSlabStep(const BvhModel& a, const Pose& qa, const BvhMo
     const Vec3 x[3] = {a.vertices[ia[0]], a.vertices[ia[1]], a.vertices[ia[2]]};
     const Vec3 y[3] = {b_in_a * b.vertices[ib[0]], b_in_a * b.vertices[ib[1]], b_in_a * b.vertices[ib[2]]};
     Vec3 p, q;
-    fcl::detail::TriangleDistance<double>::triDistance(x[0], x[1], x[2], y[0], y[1], y[2], p, q);
+    triangleDistance(x, y, p, q);
     const Vec3 d = p - q;  // from B's triangle towards A's
     const double length = d.norm();
     if (!(length > 0)) return false;

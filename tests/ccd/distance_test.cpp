@@ -8,6 +8,7 @@
 #include <cdist/error.hpp>
 #include <cdist/mesh.hpp>
 
+#include <fcl/narrowphase/detail/primitive_shape_algorithm/triangle_distance.h>
 #include <fcl/narrowphase/distance.h>
 #include <gtest/gtest.h>
 
@@ -22,6 +23,7 @@
 #include "closest_points.hpp"
 #include "distance.hpp"
 #include "hull_gap.hpp"
+#include "mesh_mesh_distance.hpp"
 #include "support/mesh_paths.hpp"
 #include "test_helpers.hpp"
 
@@ -142,6 +144,59 @@ TEST(Distance, MeshCylinderLowerBoundHoldsFarApart) {
       }
     }
   }
+}
+
+// Two triangles of size 1e-4 or 1e-6 (a model in metres with sub-millimetre triangles), as
+// one-triangle meshes, a few sizes apart: their distance equals that of the same scene scaled
+// up to size 1 (where FCL's triangle distance is accurate) divided by the scale. FCL's own
+// triangle distance skips its vertex–face tests below |cross|² = 1e-15 and was too long for
+// about 4.5 % of such pairs, by up to 3×.
+TEST(Distance, MeshMeshDistanceIsExactForTinyTriangles) {
+  std::mt19937_64 rng(23);
+  int cases = 0;
+  for (double size : {1e-4, 1e-6}) {
+    for (int k = 0; k < 300; ++k) {
+      Mesh ta, tb;
+      for (int i = 0; i < 3; ++i) ta.vertices.push_back(testing::randomVec(rng, size));
+      for (int i = 0; i < 3; ++i) tb.vertices.push_back(testing::randomVec(rng, size) + testing::randomVec(rng, 2 * size));
+      ta.triangles = {{0, 1, 2}};
+      tb.triangles = {{0, 1, 2}};
+      const double up = 1.0 / size;
+      const CcdChecker tiny(Body::mesh(ta), Body::mesh(tb)), scaled(Body::mesh(ta, up), Body::mesh(tb, up));
+      const Pose qa = testing::randomPose(rng, size), qb = testing::randomPose(rng, size);
+      Pose qa_up = qa, qb_up = qb;
+      qa_up.translation() *= up, qb_up.translation() *= up;
+      const double reference = testing::fclReferenceDistance(scaled.a(), qa_up, scaled.b(), qb_up) * size;
+      const Separation s = tiny.separation(qa, qb);
+      EXPECT_NEAR(s.upper, reference, 1e-9 * size) << "size " << size << " case " << k;
+      EXPECT_LE(s.lower, reference + 1e-12 * size);
+      ++cases;
+    }
+  }
+  EXPECT_EQ(cases, 600);
+}
+
+// cdist's closed-form triangle distance (used where FCL's skips tests) against FCL's at unit
+// size, where FCL's is exact: 2,000 random pairs, apart and crossing; the closest points are
+// on the triangles and as far apart as the distance.
+TEST(Distance, ExactTriangleDistanceAgreesWithFclAtUnitSize) {
+  std::mt19937_64 rng(29);
+  int crossing = 0;
+  for (int k = 0; k < 2000; ++k) {
+    Vec3 x[3], y[3];
+    for (Vec3& v : x) v = testing::randomVec(rng);
+    const Vec3 shift = testing::randomVec(rng, k % 2 ? 0.2 : 2.0);
+    for (Vec3& v : y) v = testing::randomVec(rng) + shift;
+    Vec3 p, q, fp, fq;
+    const double d = detail::exactTriangleDistance(x, y, p, q);
+    const double f = fcl::detail::TriangleDistance<double>::triDistance(x[0], x[1], x[2], y[0], y[1], y[2], fp, fq);
+    EXPECT_NEAR(d, f, 1e-12) << k;
+    EXPECT_NEAR((p - q).norm(), d, 1e-12) << k;
+    EXPECT_LT((detail::closestOnTriangle(p, x[0], x[1], x[2]) - p).norm(), 1e-12) << k;
+    EXPECT_LT((detail::closestOnTriangle(q, y[0], y[1], y[2]) - q).norm(), 1e-12) << k;
+    crossing += d < 1e-12;
+  }
+  EXPECT_GT(crossing, 100);
 }
 
 // A cylinder standing, tilted or turned at random, 1.5e-4 … 1e-3 over bumpy ground: GJK
