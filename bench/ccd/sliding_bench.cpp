@@ -132,7 +132,7 @@ int main(int argc, char** argv) {
   }
   const Vec3 box_sides(0.5, 0.4, 0.3);
   models.push_back({"box 0.5 × 0.4 × 0.3", Body::box(box_sides), truth::boxBody(box_sides)});
-  models.push_back({"capsule r 0.15, length 0.4", Body::capsule(0.15, 0.4), truth::capsuleBody(0.15, 0.4)});
+  models.push_back({"capsule r 0.15 length 0.4", Body::capsule(0.15, 0.4), truth::capsuleBody(0.15, 0.4)});
   for (const Model& model : models) {
     const char* name = model.name.c_str();
     const Body& body = model.body;
