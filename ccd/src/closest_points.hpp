@@ -57,6 +57,10 @@ inline Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const
 }
 
 /// Closest points of segments p1q1 and p2q2 (Ericson 5.1.9); returns the squared distance.
+/// For nearly parallel segments (under 0.01 rad) the unclamped parameter of the first one is
+/// written with cross products, s = (d1 × d2)·(d2 × r) / |d1 × d2|² (Lagrange's identity for
+/// Ericson's (bf − ce) / (ae − b²)): there ae − b² cancels (two long edges 3e-8 rad apart: 20 %
+/// off), and a wrong s put the points far from the crossing, overstating the distance.
 inline double segmentSegment(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2, Vec3& c1, Vec3& c2) {
   const Vec3 d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
   const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
@@ -70,9 +74,16 @@ inline double segmentSegment(const Vec3& p1, const Vec3& q1, const Vec3& p2, con
     if (e <= 0) {
       s = std::clamp(-c / a, 0.0, 1.0);
     } else {
-      const double b = d1.dot(d2), denom = a * e - b * b;
-      s = denom > 0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
-      t = (b * s + f) / e;
+      const double b = d1.dot(d2), classic = a * e - b * b;
+      if (classic > 1e-4 * a * e) {
+        // Over 0.01 rad apart: ae − b² is off by at most ulps / 1e-4, well within 1e-11.
+        s = std::clamp((b * f - c * e) / classic, 0.0, 1.0);
+      } else {
+        const Vec3 n = d1.cross(d2);
+        const double denom = n.squaredNorm();
+        s = denom > 0 ? std::clamp(n.dot(d2.cross(r)) / denom, 0.0, 1.0) : 0.0;
+      }
+      t = d2.dot(r + s * d1) / e;
       if (t < 0) t = 0, s = std::clamp(-c / a, 0.0, 1.0);
       else if (t > 1) t = 1, s = std::clamp((b - c) / a, 0.0, 1.0);
     }

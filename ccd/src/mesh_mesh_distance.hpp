@@ -7,10 +7,10 @@
 // 3× too long for 4.5 % of random pairs of size 1e-4 (found by an audit). A model in metres
 // with sub-millimetre triangles would have its distances overstated — a proof of "free" that
 // is not one. The distance of two triangles is the smallest distance of an edge of one to the
-// other (0 if they meet), six closed forms of closest_points.hpp with no size threshold; it
-// serves every pair with a triangle of |cross|² below 1e-13 (a hundredfold margin over FCL's
-// threshold, for the rounding of its transformed copy), FCL's faster one the others.
-#include <fcl/narrowphase/detail/primitive_shape_algorithm/triangle_distance.h>
+// other (0 if they meet), closed forms of closest_points.hpp with no size threshold. It serves
+// every pair: PQP also loses about 3e-9 of the coordinates' size on nearly parallel edges (a
+// second audit: two cubes of side 5e4 meeting ridge to ridge, 3e-8 rad apart, measured 1.3e-4
+// apart when 1e-5 apart — a false "free"), far more than the distance margin allows.
 #include <fcl/narrowphase/detail/traversal/collision_node.h>
 #include <fcl/narrowphase/detail/traversal/distance/mesh_distance_traversal_node.h>
 
@@ -22,32 +22,43 @@
 namespace cdist::ccd::detail {
 
 /// The distance of triangles x and y (one frame) and their closest points p on x, q on y, by
-/// closed forms (no size threshold).
-inline double exactTriangleDistance(const Vec3 (&x)[3], const Vec3 (&y)[3], Vec3& p, Vec3& q) {
-  double best = 1e300;
-  Vec3 on_edge = x[0], on_triangle = y[0];
-  p = x[0], q = y[0];
-  for (int i = 0; i < 3; ++i) {
-    const double dx = segmentTriangle(x[i], x[(i + 1) % 3], y[0], y[1], y[2], on_edge, on_triangle);
-    if (dx < best) best = dx, p = on_edge, q = on_triangle;
-    const double dy = segmentTriangle(y[i], y[(i + 1) % 3], x[0], x[1], x[2], on_edge, on_triangle);
-    if (dy < best) best = dy, p = on_triangle, q = on_edge;
-  }
-  return std::sqrt(best);
-}
-
-/// Whether FCL's triangle distance runs all its tests on these two triangles (see the file
-/// comment): both |cross|² well above its 1e-15.
-inline bool fclIsExact(const Vec3 (&x)[3], const Vec3 (&y)[3]) {
-  constexpr double kSafe = 1e-13;
-  return (x[1] - x[0]).cross(x[2] - x[0]).squaredNorm() > kSafe && (y[1] - y[0]).cross(y[2] - y[0]).squaredNorm() > kSafe;
-}
-
-/// The distance of triangles x and y (one frame) and their closest points p on x, q on y:
-/// FCL's where it is exact, else exactTriangleDistance.
+/// closed forms (no size threshold): the smallest of the vertex–triangle distances (each
+/// vertex of one to the other), the edge–edge distances (nine pairs), and 0 where an edge of
+/// one crosses the other inside it — the same as the six edge–triangle distances of
+/// closest_points.hpp, without measuring an edge pair twice.
 inline double triangleDistance(const Vec3 (&x)[3], const Vec3 (&y)[3], Vec3& p, Vec3& q) {
-  if (fclIsExact(x, y)) return fcl::detail::TriangleDistance<double>::triDistance(x[0], x[1], x[2], y[0], y[1], y[2], p, q);
-  return exactTriangleDistance(x, y, p, q);
+  double best = 1e300;
+  p = x[0], q = y[0];
+  auto consider = [&](const Vec3& on_x, const Vec3& on_y) {
+    const double d = (on_x - on_y).squaredNorm();
+    if (d < best) best = d, p = on_x, q = on_y;
+  };
+  for (int i = 0; i < 3; ++i) {
+    consider(x[i], closestOnTriangle(x[i], y[0], y[1], y[2]));
+    consider(closestOnTriangle(y[i], x[0], x[1], x[2]), y[i]);
+  }
+  Vec3 u, v;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      segmentSegment(x[i], x[(i + 1) % 3], y[j], y[(j + 1) % 3], u, v);
+      consider(u, v);
+    }
+  // An edge crossing the other triangle's plane: its crossing point (distance 0 if inside).
+  auto crossings = [&](const Vec3 (&e)[3], const Vec3 (&t)[3], bool e_is_x) {
+    const Vec3 n = (t[1] - t[0]).cross(t[2] - t[0]);
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 &a = e[i], &b = e[(i + 1) % 3];
+      const double da = n.dot(a - t[0]), db = n.dot(b - t[0]);
+      if (!((da < 0 && db > 0) || (da > 0 && db < 0))) continue;
+      const Vec3 c = a + (da / (da - db)) * (b - a);
+      const Vec3 on_t = closestOnTriangle(c, t[0], t[1], t[2]);
+      if (e_is_x) consider(c, on_t);
+      else consider(on_t, c);
+    }
+  };
+  crossings(x, y, true);
+  crossings(y, x, false);
+  return std::sqrt(best);
 }
 
 /// FCL's mesh–mesh distance node for OBBRSS trees with exact leaves (see the file comment).

@@ -176,9 +176,9 @@ TEST(Distance, MeshMeshDistanceIsExactForTinyTriangles) {
   EXPECT_EQ(cases, 600);
 }
 
-// cdist's closed-form triangle distance (used where FCL's skips tests) against FCL's at unit
-// size, where FCL's is exact: 2,000 random pairs, apart and crossing; the closest points are
-// on the triangles and as far apart as the distance.
+// cdist's closed-form triangle distance against FCL's at unit size, where FCL's is accurate
+// for random pairs (their edges are seldom nearly parallel): 2,000 pairs, apart and crossing;
+// the closest points are on the triangles and as far apart as the distance.
 TEST(Distance, ExactTriangleDistanceAgreesWithFclAtUnitSize) {
   std::mt19937_64 rng(29);
   int crossing = 0;
@@ -188,7 +188,7 @@ TEST(Distance, ExactTriangleDistanceAgreesWithFclAtUnitSize) {
     const Vec3 shift = testing::randomVec(rng, k % 2 ? 0.2 : 2.0);
     for (Vec3& v : y) v = testing::randomVec(rng) + shift;
     Vec3 p, q, fp, fq;
-    const double d = detail::exactTriangleDistance(x, y, p, q);
+    const double d = detail::triangleDistance(x, y, p, q);
     const double f = fcl::detail::TriangleDistance<double>::triDistance(x[0], x[1], x[2], y[0], y[1], y[2], fp, fq);
     EXPECT_NEAR(d, f, 1e-12) << k;
     EXPECT_NEAR((p - q).norm(), d, 1e-12) << k;
@@ -197,6 +197,38 @@ TEST(Distance, ExactTriangleDistanceAgreesWithFclAtUnitSize) {
     crossing += d < 1e-12;
   }
   EXPECT_GT(crossing, 100);
+}
+
+// Two cube meshes of side 5e4 meeting ridge to ridge, their ridges 3e-8 rad apart (an audit's
+// scene): FCL's PQP leaf lost about 3e-9 of the coordinates on the nearly parallel edges and
+// measured 1.3e-4 where the cubes are 1e-5 apart, so a query sliding them 6e-5 into each other
+// was "free". The distance is exact to the margin, and the loop finds the contact.
+TEST(Distance, NearlyParallelRidgesOfLargeCubesAreMeasuredExactly) {
+  const double side = 5e4, h = side / std::sqrt(2.0);
+  const Body cube = Body::mesh(testing::boxMesh(Vec3(side, side, side)));
+  const CcdChecker checker(cube, cube);
+  const Pose qa(Eigen::AngleAxisd(testing::kPi / 4, Vec3::UnitX()));
+  const Eigen::Matrix3d turned = Eigen::AngleAxisd(3e-8, Vec3::UnitZ()).toRotationMatrix() * qa.linear();
+  for (double gap : {1e-6, 1e-5, 3e-5, 1e-4, 3e-4}) {
+    Pose qb = Pose::Identity();
+    qb.linear() = turned;
+    qb.translation() = Vec3(0.3 * side, 0, 2 * h + gap);
+    const Separation s = checker.separation(qa, qb);
+    // The true distance: the ridges' gap along z less what the tilt 3e-8 lowers B's ridge by
+    // over the overlap (below 1e-11 here), to the pose's rounding.
+    const double margin = checker.distanceMargin(qa, qb);
+    EXPECT_LE(s.lower, gap + margin) << gap;
+    EXPECT_GE(s.upper, gap - 2 * margin) << gap;
+    EXPECT_LE(s.upper, gap + 2 * margin) << gap;
+  }
+  // B comes down 7e-5 from 1e-5 above: the ridges touch at τ = 1/7.
+  Pose start = Pose::Identity();
+  start.linear() = turned;
+  start.translation() = Vec3(0.3 * side, 0, 2 * h + 1e-5);
+  const CcdResult r = checker.query(Motion::stationary(qa),
+                                    Motion::linearAngular(start, start.translation(), Vec3(0, 0, -7e-5), Vec3::Zero()));
+  EXPECT_TRUE(r.collides);
+  EXPECT_LE(r.toc, 1.0 / 7 + 1e-9);
 }
 
 // A cylinder standing, tilted or turned at random, 1.5e-4 … 1e-3 over bumpy ground: GJK
