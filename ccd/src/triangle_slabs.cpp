@@ -1,6 +1,7 @@
 #include "triangle_slabs.hpp"
 
 #include <fcl/math/bv/RSS.h>
+#include <fcl/narrowphase/detail/primitive_shape_algorithm/triangle_distance.h>
 
 #include <algorithm>
 #include <cmath>
@@ -126,8 +127,11 @@ TriangleSlabStep triangleSlabStep(const BvhModel& a, const Pose& qa, const BvhMo
     const fcl::Triangle& ib = b.tri_indices[tb];
     const Vec3 x[3] = {a.vertices[ia[0]], a.vertices[ia[1]], a.vertices[ia[2]]};
     const Vec3 y[3] = {b_in_a * b.vertices[ib[0]], b_in_a * b.vertices[ib[1]], b_in_a * b.vertices[ib[2]]};
+    // Only the direction is needed (the gaps come from the corners), so FCL's faster triangle
+    // distance serves, however it rounds; where it finds no direction, the closed forms.
     Vec3 p, q;
-    triangleDistance(x, y, p, q);
+    fcl::detail::TriangleDistance<double>::triDistance(x[0], x[1], x[2], y[0], y[1], y[2], p, q);
+    if (!((p - q).squaredNorm() > 0)) triangleDistance(x, y, p, q);
     const Vec3 d = p - q;  // from B's triangle towards A's
     const double length = d.norm();
     if (!(length > 0)) return false;
