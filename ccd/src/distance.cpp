@@ -33,7 +33,7 @@ constexpr double kRoundingMargin = 1e-10;
 constexpr double kPlacementMargin = 1e-13;
 // FCL's GJK (cylinder–triangle, primitive pairs) stops at a distance tolerance: kGjkTolerance
 // × E, E the pair's extent in the frame GJK computes in (localExtent: not the scene's distance
-// from the origin). Its distances serve as upper bounds only; the lower bounds are support
+// from the origin; for a cylinder–triangle pair, about the cylinder's centre). Its distances serve as upper bounds only; the lower bounds are support
 // gaps along its directions (shapesFcl, CylinderQuery::leaf), certified whatever its accuracy.
 constexpr double kGjkTolerance = 1e-9;
 
@@ -261,10 +261,10 @@ Separation PairDistance::meshCylinder(const Pose& qa, const Pose& qb, DistanceHi
   const MeshAndShape m = meshAndShape(qa, qb, hint);
   const Body::Impl& cylinder = m.shape;
   CylinderQuery query{m.mesh.triangles.get(), static_cast<const fcl::Cylinder<double>*>(cylinder.geometry.get()),
-                      m.q_mesh.inverse(Eigen::Isometry) * m.q_shape, Vec3::Zero(), Vec3::Zero(), cylinder.radius, {}};
+                      m.q_mesh.inverse(Eigen::Isometry) * m.q_shape, Vec3::Zero(), Vec3::Zero(), cylinder.radius,
+                      kGjkTolerance};
   query.p = query.pose * Vec3(0, 0, -cylinder.half_length);
   query.q = query.pose * Vec3(0, 0, cylinder.half_length);
-  query.solver.gjk_tolerance = gjkTolerance(qa, qb);
   search(query, *m.mesh.triangles, m.hint);
   Separation s = meshShapeSeparation(std::max(0.0, query.best), m.q_mesh * query.on_mesh, m.q_mesh * query.on_cylinder);
   // Every triangle the search did not measure was pruned by a bound at least the distance

@@ -2,7 +2,8 @@
 // Cheap exact distances of a mesh to a primitive: depth-first traversals of the mesh's OBBRSS
 // tree (FCL's BVH, built with the Body) with closed-form bounds, for the paths of distance.hpp
 // that do not go through FCL's own mesh–shape distance.
-#include <fcl/narrowphase/detail/gjk_solver_indep.h>
+#include <fcl/geometry/shape/triangle_p.h>
+#include <fcl/narrowphase/detail/convexity_based_algorithm/gjk.h>
 
 #include <algorithm>
 #include <array>
@@ -94,8 +95,9 @@ struct CylinderQuery {
   Pose pose;    // cylinder frame → mesh frame
   Vec3 p, q;    // the axis segment's ends, mesh frame
   double radius;
-  fcl::detail::GJKSolver_indep<double> solver;
-  double best = 1e300;   // the smallest GJK distance: an upper bound (GJK's points are on the shapes)
+  double relative_tolerance;         // GJK's stopping tolerance per unit of a leaf's extent
+  unsigned int gjk_iterations = 128;  // FCL's default
+  double best = 1e300;   // the smallest distance found: an upper bound (its points are on the shapes)
   double lower = 1e300;  // certified: no measured triangle is nearer (see leaf)
   Vec3 on_mesh = Vec3::Zero(), on_cylinder = Vec3::Zero();
   int best_triangle = -1;
@@ -112,27 +114,49 @@ struct CylinderQuery {
     Vec3 cs, ct;
     const double capsule = std::sqrt(segmentTriangle(p, q, a, b, c, cs, ct)) - radius;
     if (capsule >= best) return;
-    double d = -1;
     Vec3 on_c, on_t;
-    // Not separated (or GJK gave up): distance 0 there, as FCL's mesh–shape distance takes it.
-    double certified = 0.0;
-    if (!solver.shapeTriangleDistance(*cylinder, pose, a, b, c, &d, &on_c, &on_t) || !(d > 0)) {
-      d = 0, on_c = on_t = ct;
-    } else {
-      // FCL gives GJK's points in the cylinder's frame (its MinkowskiDiff's shape 0).
-      on_c = pose * on_c, on_t = pose * on_t;
-      // GJK stops at a tolerance, and far apart its distance was measured up to 7e-6 of itself
-      // too long: a lower bound must not come from it. The support gap along GJK's direction
-      // is one whatever GJK's accuracy (min over the triangle of n·x − max over the cylinder
-      // of n·x), and so are the two bounds above. Where a flat end lies over the triangle GJK
-      // converges slowly and its direction can be off by more than the gap: the support gaps
-      // along the triangle's normal (either way) cover that case.
-      const Vec3 normal = (b - a).cross(c - a);
-      certified = std::max({axial, capsule, supportGap(on_t - on_c, a, b, c, axis, centre, half),
-                            supportGap(normal, a, b, c, axis, centre, half), supportGap(-normal, a, b, c, axis, centre, half)});
-    }
+    gjk(a - centre, b - centre, c - centre, on_c, on_t);
+    on_c += centre, on_t += centre;
+    const double d = (on_t - on_c).norm();
+    // GJK stops at a tolerance, and far apart its distance was measured up to 7e-6 of itself
+    // too long: a lower bound must not come from it. The support gap along GJK's direction
+    // is one whatever GJK's accuracy (min over the triangle of n·x − max over the cylinder
+    // of n·x), and so are the two bounds above. Where a flat end lies over the triangle GJK
+    // converges slowly and its direction can be off by more than the gap: the support gaps
+    // along the triangle's normal (either way) cover that case.
+    const Vec3 normal = (b - a).cross(c - a);
+    const double certified = std::max({axial, capsule, supportGap(on_t - on_c, a, b, c, axis, centre, half),
+                                       supportGap(normal, a, b, c, axis, centre, half),
+                                       supportGap(-normal, a, b, c, axis, centre, half)});
     lower = std::min(lower, certified);
     if (d < best) best = d, on_mesh = on_t, on_cylinder = on_c, best_triangle = tri;
+  }
+
+  // FCL's GJK on the cylinder and the triangle (la, lb, lc) given about the cylinder's centre;
+  // the points of its last simplex on each shape (mesh frame, about the centre). Whether GJK
+  // converged, found the shapes within its tolerance or ran out of iterations, they are
+  // convex combinations of support points, so on the shapes: their distance is an upper bound
+  // of the pair's. (FCL's shapeTriangleDistance keeps them only when GJK converged and reports
+  // nothing otherwise.) The tolerance is relative to the pair's extent about the centre: in
+  // the scene's extent (a map tile 1e5 from its mesh's origin) GJK took pairs 1e-4 apart as
+  // touching.
+  void gjk(const Vec3& la, const Vec3& lb, const Vec3& lc, Vec3& on_cylinder_out, Vec3& on_triangle_out) const {
+    const fcl::TriangleP<double> triangle(la, lb, lc);
+    fcl::detail::MinkowskiDiff<double> shapes;
+    shapes.shapes[0] = cylinder, shapes.shapes[1] = &triangle;
+    shapes.toshape1 = pose.linear();
+    shapes.toshape0 = Pose(pose.linear().transpose());
+    const double extent = std::max({la.norm(), lb.norm(), lc.norm(), cylinder->lz / 2 + radius, 1e-300});
+    fcl::detail::GJK<double> solver(gjk_iterations, relative_tolerance * extent);
+    solver.evaluate(shapes, -Vec3::UnitX());
+    const auto& simplex = *solver.getSimplex();
+    Vec3 w0 = Vec3::Zero(), w1 = Vec3::Zero();
+    for (std::size_t i = 0; i < simplex.rank; ++i) {
+      w0 += simplex.p[i] * shapes.support(simplex.c[i]->d, 0);
+      w1 += simplex.p[i] * shapes.support(-simplex.c[i]->d, 1);
+    }
+    // GJK works in the cylinder's frame (its MinkowskiDiff's shape 0).
+    on_cylinder_out = pose.linear() * w0, on_triangle_out = pose.linear() * w1;
   }
 
   // min over the triangle of n·x − max over the cylinder of n·x, n = dir / ‖dir‖ (0 for dir = 0).

@@ -24,6 +24,7 @@
 #include "distance.hpp"
 #include "hull_gap.hpp"
 #include "mesh_mesh_distance.hpp"
+#include "mesh_traversal.hpp"
 #include "support/mesh_paths.hpp"
 #include "test_helpers.hpp"
 
@@ -265,6 +266,64 @@ TEST(Distance, MeshCylinderLowerBoundIsTightWithAFlatEndOverTheGround) {
     EXPECT_LE(s.lower, truth + 1e-12);
     EXPECT_GE(s.lower, 0.9 * truth);
   }
+}
+
+// A flat square of ground whose vertices lie 1e5 from the mesh's own origin (a map tile in
+// world coordinates), and a tilted cylinder 1e-6 … 1e-3 above it. FCL's GJK works in the
+// mesh's coordinates and stops at a tolerance relative to them: it found every such pair
+// "not separated", which the traversal took as distance 0, a false contact. Each triangle is
+// now measured about the cylinder's centre, and a GJK that decides nothing leaves the
+// certified bounds (an upper one from the closest point to the axis). The distance is known
+// in closed form: the cylinder's lowest point over the plane.
+TEST(Distance, ACylinderOverGroundFarFromTheMeshOriginIsNotInContact) {
+  const double far = 1e5, radius = 0.15, half = 0.3;
+  Mesh tile;
+  for (const auto& [x, y] : {std::pair{-2.0, -2.0}, {2.0, -2.0}, {2.0, 2.0}, {-2.0, 2.0}})
+    tile.vertices.emplace_back(far + x, y, 0.0);
+  tile.triangles = {{0, 1, 2}, {0, 2, 3}};
+  const Body ground = Body::mesh(tile), cylinder = Body::cylinder(radius, 2 * half);
+  const CcdChecker checker(cylinder, ground), swapped(ground, cylinder);
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 300; ++k) {
+    const double gap = std::pow(10.0, -6.0 + 1.5 * (1.0 + u(rng)));
+    const double tilt = k % 3 == 0 ? 0.0 : k % 3 == 1 ? 1e-7 * u(rng) : 1.5 * u(rng);
+    const Eigen::Matrix3d turn = Eigen::AngleAxisd(tilt, Vec3(u(rng), u(rng), 0).normalized()).toRotationMatrix();
+    const Vec3 axis = turn.col(2);
+    const double lowest = std::abs(axis.z()) * half + radius * std::hypot(axis.x(), axis.y());
+    Pose at = Pose::Identity();
+    at.linear() = turn;
+    at.translation() = Vec3(far + 0.5 * u(rng), 0.5 * u(rng), lowest + gap);
+    for (const Separation& s : {checker.separation(at, Pose::Identity()), swapped.separation(Pose::Identity(), at)}) {
+      EXPECT_LE(s.lower, gap * (1 + 1e-6) + 1e-10) << k;
+      EXPECT_GE(s.upper, gap * (1 - 1e-6) - 1e-10) << k << " gap " << gap << " tilt " << tilt;
+      EXPECT_LE(s.upper, 2 * gap + 1e-9) << k;
+    }
+  }
+}
+
+// GJK given a single iteration gives up on nearly every triangle: the traversal must then
+// neither claim a contact where the shapes are apart (FCL's shapeTriangleDistance reports
+// nothing then, and the traversal took distance 0), nor a lower bound above the distance, nor
+// an upper one below it.
+TEST(Distance, MeshCylinderBoundsHoldWhereGjkGivesUp) {
+  const Body ground = Body::mesh(testing::bumpyGround(16, 2.5, 0.06)), cylinder = Body::cylinder(0.15, 0.3);
+  const BvhModel& bvh = *ground.impl().triangles;
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int apart = 0;
+  for (int k = 0; k < 200; ++k) {
+    Pose start = Pose(Eigen::Translation3d(0.8 * u(rng), 0.8 * u(rng), 0.5)) * Pose(Eigen::Quaterniond::UnitRandom());
+    start = testing::placedAbove(cylinder, ground, start, std::pow(10.0, -4.0 + 2.0 * (0.5 + 0.5 * u(rng))));
+    const double truth = testing::fclReferenceDistance(cylinder, start, ground, Pose::Identity());
+    detail::CylinderQuery query{&bvh, static_cast<const fcl::Cylinder<double>*>(cylinder.fclGeometry().get()),
+                                start, start * Vec3(0, 0, -0.15), start * Vec3(0, 0, 0.15), 0.15, 1e-9, 1};
+    detail::search(query, bvh);
+    EXPECT_LE(query.lower, truth + 1e-12) << k;
+    EXPECT_GE(query.best, truth * (1 - 1e-9)) << k;
+    if (query.lower > 0) ++apart;
+  }
+  EXPECT_GT(apart, 100);
 }
 
 // Boxes stacked face to face, 0 … 1e-6 apart, far from the origin and turned: FCL's GJK may
