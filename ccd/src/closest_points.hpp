@@ -10,9 +10,56 @@
 
 namespace cdist::ccd::detail {
 
-/// The point of triangle (a, b, c) closest to p (Ericson 5.1.5; degenerate triangles work).
+/// The point of segment uv closest to p.
+inline Vec3 closestOnSegment(const Vec3& p, const Vec3& u, const Vec3& v) {
+  const Vec3 e = v - u;
+  const double len = e.squaredNorm();
+  const double s = len > 0 ? std::clamp(e.dot(p - u) / len, 0.0, 1.0) : 0.0;
+  return u + s * e;
+}
+
+/// The point of a thin triangle (a, b, c) closest to p: the nearest of its three edges' points
+/// and, where p's foot lies inside, the foot. The foot is found in the frame of the longest
+/// edge and the third corner's offset from it, where the triangle's coordinates are known to
+/// rounding of its size however thin it is (Ericson's regions are not: see closestOnTriangle).
+inline Vec3 closestOnThinTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  Vec3 best = closestOnSegment(p, a, b);
+  double best_d = (p - best).squaredNorm();
+  for (const Vec3& q : {closestOnSegment(p, b, c), closestOnSegment(p, c, a)}) {
+    const double d = (p - q).squaredNorm();
+    if (d < best_d) best_d = d, best = q;
+  }
+  // The longest edge u→v and the third corner w: w's foot on uv lies between u and v.
+  const double ab = (b - a).squaredNorm(), bc = (c - b).squaredNorm(), ca = (a - c).squaredNorm();
+  const Vec3 &u = bc >= ab && bc >= ca ? b : ca >= ab ? c : a;
+  const Vec3 &v = &u == &a ? b : &u == &b ? c : a;
+  const Vec3 &w = &u == &a ? c : &u == &b ? a : b;
+  const double length = (v - u).norm();
+  if (!(length > 0)) return best;
+  const Vec3 along = (v - u) / length;
+  const double wx = along.dot(w - u);
+  const Vec3 offset = (w - u) - wx * along;
+  const double height = offset.norm();
+  if (!(height > 0)) return best;
+  const Vec3 across = offset / height;
+  // The triangle is (0, 0), (length, 0), (wx, height) in that frame, counter-clockwise.
+  const double x = along.dot(p - u), y = across.dot(p - u);
+  if (y >= 0 && (wx - length) * y - height * (x - length) >= 0 && height * x - wx * y >= 0) {
+    const Vec3 foot = u + x * along + y * across;
+    if ((p - foot).squaredNorm() < best_d) best = foot;
+  }
+  return best;
+}
+
+/// The point of triangle (a, b, c) closest to p (Ericson 5.1.5). Ericson's region tests lose
+/// about ε / sin² of the triangle's size for a sliver whose smallest height is sin × its
+/// longest edge (1.5e-8 at sin = 1e-6, the whole size at 1e-13, measured): triangles thinner
+/// than 1e-3 go to closestOnThinTriangle, exact to rounding of the size.
 inline Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const Vec3 ab = b - a, ac = c - a;
+  const double longest = std::max({ab.squaredNorm(), ac.squaredNorm(), (c - b).squaredNorm()});
+  if (!(ab.cross(ac).squaredNorm() > 1e-6 * longest * longest)) return closestOnThinTriangle(p, a, b, c);
+  const Vec3 ap = p - a;
   const double d1 = ab.dot(ap), d2 = ac.dot(ap);
   if (d1 <= 0 && d2 <= 0) return a;
   const Vec3 bp = p - b;
@@ -37,21 +84,6 @@ inline Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const
     return den > 0 ? Vec3(b + ((d4 - d3) / den) * (c - b)) : b;
   }
   const double sum = va + vb + vc;
-  if (!(sum > 0)) {
-    // Degenerate (zero-area) triangle: the closest of its three edges.
-    Vec3 best = a;
-    double best_d = (p - a).squaredNorm();
-    auto edge = [&](const Vec3& u, const Vec3& v) {
-      const Vec3 e = v - u;
-      const double len = e.squaredNorm();
-      const double s = len > 0 ? std::clamp(e.dot(p - u) / len, 0.0, 1.0) : 0.0;
-      const Vec3 q = u + s * e;
-      const double d = (p - q).squaredNorm();
-      if (d < best_d) best_d = d, best = q;
-    };
-    edge(a, b), edge(b, c), edge(c, a);
-    return best;
-  }
   const double v = vb / sum, w = vc / sum;
   return a + v * ab + w * ac;
 }

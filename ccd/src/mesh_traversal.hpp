@@ -212,12 +212,15 @@ struct BoxQuery {
     TriangleExtent triangle{a.cwiseMin(b).cwiseMin(c), a.cwiseMax(b).cwiseMax(c), Vec3::Zero()};
     const Vec3 gap = (triangle.lo - h).cwiseMax(-h - triangle.hi).cwiseMax(0.0);
     if (gap.squaredNorm() >= best_sq) return;
-    // So is the gap along the triangle's normal n (the triangle's plane against the box's
-    // support h·|n|): it prunes the triangles that face the box from afar.
+    // So is the gap along the triangle's normal n (the triangle's extent along n, from all
+    // three corners, against the box's support h·|n|): it prunes the triangles that face the
+    // box from afar. (One corner's n·a is the whole extent only where n is exact; a sliver's
+    // computed normal is rounding, and its corners spread along it.)
     const Vec3& n = triangle.normal = (b - a).cross(c - a);
     const double n2 = n.squaredNorm();
     if (n2 > 0) {
-      const double plane_gap = std::abs(n.dot(a)) - h.dot(n.cwiseAbs());
+      const double na = n.dot(a), nb = n.dot(b), nc = n.dot(c), support = h.dot(n.cwiseAbs());
+      const double plane_gap = std::max(std::min({na, nb, nc}) - support, -support - std::max({na, nb, nc}));
       if (plane_gap > 0 && plane_gap * plane_gap >= best_sq * n2) return;
     }
     Vec3 on_t, on_x;

@@ -429,6 +429,86 @@ TEST(ClosestPoints, SegmentRectangleEqualsItsTwoTriangles) {
   }
 }
 
+// Slivers: triangles whose height is 1e-3 … 1e-16 of their longest edge (the last ones
+// collinear to rounding, as STL exports and T-junction repairs leave them), each in the plane
+// z = 0, turned and moved by a random pose. Reference: the same point in the triangle's own
+// plane, long double: the distance in z and, in the plane, 0 inside or the nearest edge.
+// Ericson's regions were off by up to the whole triangle from sin 1e-13 on (a sphere on an
+// edge of such a triangle was "free").
+TEST(ClosestPoints, SliversAreMeasuredToRoundingOfTheirSize) {
+  std::mt19937_64 rng(41);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  using Ld = long double;
+  auto segment2 = [](Ld px, Ld py, Ld ux, Ld uy, Ld vx, Ld vy) {
+    const Ld ex = vx - ux, ey = vy - uy, len = ex * ex + ey * ey;
+    const Ld s = len > 0 ? std::clamp(((px - ux) * ex + (py - uy) * ey) / len, Ld(0), Ld(1)) : Ld(0);
+    const Ld dx = px - ux - s * ex, dy = py - uy - s * ey;
+    return dx * dx + dy * dy;
+  };
+  double worst = 0.0;
+  for (int k = 0; k < 20000; ++k) {
+    const double height = std::pow(10.0, -3.0 - 13.0 * (0.5 + 0.5 * u(rng))), foot = 0.5 + 0.5 * u(rng);
+    const Vec3 flat[3] = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(foot, height, 0)};
+    const Vec3 p_flat(0.5 + 0.7 * u(rng), 1e-3 * u(rng), std::pow(10.0, -4.0 * (0.5 + 0.5 * u(rng))) * u(rng));
+    Pose pose = randomPose(rng, 3.0);
+    Vec3 t[3];
+    for (int i = 0; i < 3; ++i) t[i] = pose * flat[i];
+    const Vec3 p = pose * p_flat;
+    // The reference of the placed points (placing rounds them; their own plane is kept).
+    Vec3 back[3];
+    for (int i = 0; i < 3; ++i) back[i] = pose.inverse(Eigen::Isometry) * t[i];
+    const Vec3 pb = pose.inverse(Eigen::Isometry) * p;
+    const Ld px = pb.x(), py = pb.y(), pz = pb.z();
+    const Ld x0 = back[0].x(), y0 = back[0].y(), x1 = back[1].x(), y1 = back[1].y(), x2 = back[2].x(), y2 = back[2].y();
+    auto side = [&](Ld ax, Ld ay, Ld bx, Ld by) { return (bx - ax) * (py - ay) - (by - ay) * (px - ax); };
+    const Ld s0 = side(x0, y0, x1, y1), s1 = side(x1, y1, x2, y2), s2 = side(x2, y2, x0, y0);
+    const bool inside = (s0 >= 0 && s1 >= 0 && s2 >= 0) || (s0 <= 0 && s1 <= 0 && s2 <= 0);
+    const Ld in_plane = inside ? Ld(0)
+                               : std::min({segment2(px, py, x0, y0, x1, y1), segment2(px, py, x1, y1, x2, y2),
+                                           segment2(px, py, x2, y2, x0, y0)});
+    const double reference = static_cast<double>(std::sqrt(in_plane + pz * pz));
+    const double measured = (p - detail::closestOnTriangle(p, t[0], t[1], t[2])).norm();
+    // Placing and bringing back round the corners by ~1e-16 of the pose's offset (3).
+    EXPECT_NEAR(measured, reference, 1e-14) << k << " height " << height;
+    worst = std::max(worst, std::abs(measured - reference));
+  }
+  std::printf("largest difference %.3g\n", worst);
+}
+
+// The auditor's two cases: a sphere whose centre lies on an edge of a collinear-to-rounding
+// triangle, and a box crossed by such a triangle (its computed normal is rounding, so the
+// triangle's plane through one corner is not where its other corners are). Both touch.
+TEST(Distance, ASliverThroughTheBodyTouchesIt) {
+  {
+    const Vec3 a(0.1, 0.2, 0.3), b(0.7, -0.4, 1.1), c = a + 0.2 * (b - a);
+    Mesh sliver;
+    sliver.vertices = {a, b, c};
+    sliver.triangles = {{0, 1, 2}};
+    const CcdChecker checker(Body::mesh(sliver), Body::sphere(0.05));
+    const Pose on_edge(Eigen::Translation3d(a + 0.65 * (b - a)));
+    EXPECT_EQ(checker.separation(Pose::Identity(), on_edge).upper, 0.0);
+    EXPECT_EQ(checker.query(Motion::stationary(Pose::Identity()), Motion::stationary(on_edge)).status,
+              CcdStatus::InitialContact);
+  }
+  {
+    const Vec3 a(-0.006, -0.9, 0.195), b(-0.018, 0.9, 0.186), c = a + 0.537 * (b - a);
+    Mesh mesh;
+    mesh.vertices = {a, b, c, Vec3(0.21, -0.05, -0.2), Vec3(0.21, 0.05, -0.2), Vec3(0.21, 0.0, -0.1)};
+    mesh.triangles = {{0, 1, 2}, {3, 4, 5}};  // the second triangle 0.01 from the box
+    const CcdChecker checker(Body::mesh(mesh), Body::box(Vec3(0.4, 0.3, 0.5)));
+    EXPECT_EQ(checker.separation(Pose::Identity(), Pose::Identity()).upper, 0.0);
+    EXPECT_EQ(checker.query(Motion::stationary(Pose::Identity()), Motion::stationary(Pose::Identity())).status,
+              CcdStatus::InitialContact);
+    // Warm from a query whose closest triangle was the other one.
+    CcdWarmStart warm;
+    checker.query(Motion::stationary(Pose::Identity()), Motion::stationary(Pose(Eigen::Translation3d(0, 0, -0.1))),
+                  CcdOptions(), warm);
+    EXPECT_EQ(checker.query(Motion::stationary(Pose::Identity()), Motion::stationary(Pose::Identity()), CcdOptions(), warm)
+                  .status,
+              CcdStatus::InitialContact);
+  }
+}
+
 TEST(Distance, MeshInsideASolidBoxTouchesIt) {
   std::mt19937_64 rng(27);
   const CcdChecker checker(Body::mesh(testing::jaggedOctahedron(rng, 0.2)), Body::box(Vec3(3, 3, 3)));
