@@ -4,15 +4,14 @@
 // A dynamics engine asks for CCD every step for a body resting on, or gliding over, the
 // ground. Near a mesh the plain loop then steps by the gap over the body's whole speed,
 // though the body moves almost along the ground. Generated queries (fixed seed), for each
-// real model present (bunny_lowres, dragon_res4, scaled to 0.6 across), a box and a capsule,
-// over a height field of 64 × 64 cells (8,192 triangles, 8 × 8, bumps of 0.05): the body
-// starts 2e-4, 1e-3 or 1e-2
-// above the ground and moves 0.02–0.5 along it (a slight vertical part) by linear + angular
-// motion about its centre — not turning, spinning about a near-vertical axis (up to 1 rad),
-// or tumbling about any axis (up to 0.5 rad); some run into a bump. Each query runs with the
-// library's default options and again with triangle_slabs off (the fastest of three runs
-// each), every answer checked against the ground truth (tests/ccd_truth: dense sampling with
-// bisection).
+// real model present (bunny_lowres, dragon_res4, scaled to 0.6 across), a box, a capsule and a
+// cylinder, over a height field of 64 × 64 cells (8,192 triangles, 8 × 8, bumps of 0.05): the
+// body starts 2e-4, 1e-3 or 1e-2 above the ground and moves 0.02–0.5 along it (a slight
+// vertical part) by linear + angular motion about its centre — not turning, spinning about a
+// near-vertical axis (up to 1 rad), or tumbling about any axis (up to 0.5 rad); some run
+// into a bump. Each query runs with the library's default options and again with
+// triangle_slabs off (the fastest of three runs each), every answer checked against the ground
+// truth (tests/ccd_truth: dense sampling with bisection).
 // Reported per model and starting gap: loop turns and exact distance calls per query
 // (median, p90), time per query (median, p90), contacts, missed collisions and late times of
 // contact, and the median ratios off / on.
@@ -133,6 +132,7 @@ int main(int argc, char** argv) {
   const Vec3 box_sides(0.5, 0.4, 0.3);
   models.push_back({"box 0.5 × 0.4 × 0.3", Body::box(box_sides), truth::boxBody(box_sides)});
   models.push_back({"capsule r 0.15 length 0.4", Body::capsule(0.15, 0.4), truth::capsuleBody(0.15, 0.4)});
+  models.push_back({"cylinder r 0.15 length 0.4", Body::cylinder(0.15, 0.4), truth::cylinderBody(0.15, 0.4)});
   for (const Model& model : models) {
     const char* name = model.name.c_str();
     const Body& body = model.body;

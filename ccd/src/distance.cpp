@@ -13,6 +13,7 @@
 #include "hull_gap.hpp"
 #include "mesh_mesh_distance.hpp"
 #include "mesh_traversal.hpp"
+#include "primitive_support.hpp"
 
 namespace cdist::ccd::detail {
 
@@ -33,26 +34,12 @@ constexpr double kRoundingMargin = 1e-10;
 constexpr double kPlacementMargin = 1e-13;
 // FCL's GJK (cylinder–triangle, primitive pairs) stops at a distance tolerance: kGjkTolerance
 // × E, E the pair's extent in the frame GJK computes in (localExtent: not the scene's distance
-// from the origin; for a cylinder–triangle pair, about the cylinder's centre). Its distances serve as upper bounds only; the lower bounds are support
-// gaps along its directions (shapesFcl, CylinderQuery::leaf), certified whatever its accuracy.
+// from the origin; for a cylinder–triangle pair, about the cylinder's centre). Its distances
+// serve as upper bounds only; the lower bounds are support gaps along its directions
+// (shapesFcl, CylinderQuery::leaf), certified whatever its accuracy.
 constexpr double kGjkTolerance = 1e-9;
 
 bool isRound(ShapeKind k) { return k == ShapeKind::Sphere || k == ShapeKind::Capsule; }
-
-// Support function max over the primitive of n·x, world frame (n need not be unit).
-double support(const Body::Impl& body, const Pose& q, const Vec3& n) {
-  const Vec3 nb = q.linear().transpose() * n;
-  const double base = n.dot(q.translation());
-  switch (body.kind) {
-    case ShapeKind::Box: return base + nb.cwiseAbs().dot(body.half_extents);
-    case ShapeKind::Sphere: return base + body.radius * n.norm();
-    case ShapeKind::Capsule: return base + std::abs(nb.z()) * body.half_length + body.radius * n.norm();
-    case ShapeKind::Cylinder:
-      return base + std::abs(nb.z()) * body.half_length + body.radius * std::hypot(nb.x(), nb.y());
-    case ShapeKind::Mesh: break;
-  }
-  return 1e300;  // not used for meshes
-}
 
 Separation fromFcl(const fcl::DistanceResult<double>& result, const Pose& qa, const Pose& qb, const Body::Impl& a,
                    const Body::Impl& b) {
@@ -296,7 +283,7 @@ Separation PairDistance::shapesFcl(const Pose& qa, const Pose& qb) const {
     double gap = 0;
     if (len > 0) {
       const Vec3 n = d / len;
-      gap = -support(*b_, rel, -n) - support(*a_, identity, n);
+      gap = -detail::primitiveSupport(*b_, rel, -n) - detail::primitiveSupport(*a_, identity, n);
     }
     s.lower = std::max(0.0, std::min(gap, s.upper));
     s.point_a = qa * pa, s.point_b = qa * pb;

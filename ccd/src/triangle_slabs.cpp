@@ -5,11 +5,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "closest_points.hpp"
 #include "mesh_mesh_distance.hpp"
+#include "primitive_support.hpp"
 #include "triangle_box.hpp"
 
 namespace cdist::ccd::detail {
@@ -92,6 +93,21 @@ Vec3 unitNormal(const Vec3 (&t)[3]) {
   const Vec3 n = (t[1] - t[0]).cross(t[2] - t[0]);
   const double length = n.norm();
   return length > 0 ? Vec3(n / length) : Vec3::Zero();
+}
+
+// Pushes a split's two parts (each with its lower bound `distance`) for a depth-first search,
+// the nearer on top (popped first); a part not nearer than the reach is dropped.
+template <class Part>
+void pushNearerOnTop(std::vector<Part>& stack, Part first, Part second, double reach) {
+  if (first.distance > second.distance) std::swap(first, second);
+  if (second.distance < reach) stack.push_back(second);
+  if (first.distance < reach) stack.push_back(first);
+}
+
+// A search that ran to its end: every part keeps the target.
+void finish(TriangleSlabStep& result, const Target& target, const TriangleSlabQuery& query) {
+  result.step = target.target();
+  result.improved = result.step > query.floor;
 }
 
 }  // namespace
@@ -186,12 +202,9 @@ TriangleSlabStep triangleSlabStep(const BvhModel& a, const Pose& qa, const BvhMo
     }
     first.distance = nodeDistance(first.a, first.b);
     second.distance = nodeDistance(second.a, second.b);
-    if (first.distance > second.distance) std::swap(first, second);
-    if (second.distance < target.reach()) stack.push_back(second);
-    if (first.distance < target.reach()) stack.push_back(first);
+    pushNearerOnTop(stack, first, second, target.reach());
   }
-  result.step = target.target();
-  result.improved = result.step > query.floor;
+  finish(result, target, query);
   return result;
 }
 
@@ -199,25 +212,14 @@ TriangleSlabStep triangleShapeSlabStep(const BvhModel& mesh, const Pose& q_mesh,
                                        const Pose& q_shape, bool mesh_is_a, const TriangleSlabQuery& query) {
   TriangleSlabStep result;
   result.step = query.floor;
-  // The shape's hull points (a cylinder's: its circumscribed prism) in the mesh's frame, where
-  // the mesh–primitive distances compute; the shape is those points' hull ⊕ a ball.
+  // The shape placed in the mesh's frame, where the mesh–primitive distances compute.
   const Pose shape_in_mesh = q_mesh.inverse(Eigen::Isometry) * q_shape;
-  thread_local std::vector<Vec3> points;
-  points.clear();
-  const SupportPoints& hull = shape.hull_points;
-  for (std::size_t i = 0; i < hull.x.size(); ++i) points.push_back(shape_in_mesh * hull.point(static_cast<std::uint32_t>(i)));
-  if (points.empty()) return result;
-  const double inflation = shape.inflation;
   const Vec3 centre = shape_in_mesh * shape.bounding_center;
   const double radius = shape.bounding_radius;
-  // The interval of n·x over the shape.
+  // The interval of n·x over the shape, from its closed-form support function.
   auto shapeInterval = [&](const Vec3& n, double& lo, double& hi) {
-    lo = hi = n.dot(points[0]);
-    for (std::size_t i = 1; i < points.size(); ++i) {
-      const double v = n.dot(points[i]);
-      lo = std::min(lo, v), hi = std::max(hi, v);
-    }
-    lo -= inflation, hi += inflation;
+    lo = -primitiveSupport(shape, shape_in_mesh, -n);
+    hi = primitiveSupport(shape, shape_in_mesh, n);
   };
   Target target(query, q_mesh.linear(), mesh_is_a);
   // The distance of a node's RSS to the shape's bounding ball: a lower bound for its triangles.
@@ -298,12 +300,9 @@ TriangleSlabStep triangleShapeSlabStep(const BvhModel& mesh, const Pose& q_mesh,
     Node first{n.leftChild(), 0}, second{n.rightChild(), 0};
     first.distance = nodeDistance(first.index);
     second.distance = nodeDistance(second.index);
-    if (first.distance > second.distance) std::swap(first, second);
-    if (second.distance < target.reach()) stack.push_back(second);
-    if (first.distance < target.reach()) stack.push_back(first);
+    pushNearerOnTop(stack, first, second, target.reach());
   }
-  result.step = target.target();
-  result.improved = result.step > query.floor;
+  finish(result, target, query);
   return result;
 }
 

@@ -56,9 +56,10 @@ TriangleSlabStep triangleSlabStep(const BvhModel& a, const Pose& qa, const BvhMo
                                   const TriangleSlabQuery& query);
 
 /// The same for a mesh (triangles `mesh`, placed by q_mesh) and a primitive (`shape`, placed by
-/// q_shape: its hull points ⊕ its inflation radius, a cylinder's prism): one tree, node pairs
-/// against the shape's bounding ball and along the node's rectangle normal, each triangle
-/// against the shape along their closest points' direction or the triangle's normal. `mesh_is_a`: whether the mesh is the loop's body A (the query's bounds are A's, B's).
+/// q_shape; its intervals along a direction by its closed-form support function): one tree,
+/// node pairs against the shape's bounding ball and along the node's rectangle normal, each
+/// triangle against the shape along their closest points' direction or the triangle's normal.
+/// `mesh_is_a`: whether the mesh is the loop's body A (the query's bounds are A's, B's).
 TriangleSlabStep triangleShapeSlabStep(const BvhModel& mesh, const Pose& q_mesh, const Body::Impl& shape,
                                        const Pose& q_shape, bool mesh_is_a, const TriangleSlabQuery& query);
 
