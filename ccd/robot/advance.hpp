@@ -106,7 +106,10 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
     const Pose qa = bound.linkPose(unit.link) * origin_a;
     const Pose qb = unit.other >= 0 ? Pose(bound.linkPose(unit.other) * ccd.linkShapes(unit.other)[unit.target].origin)
                                     : ccd.environment()[unit.target].pose;
-    const double margin = checker.distanceMargin(qa, qb);
+    // The pair's rounding of its placement (the exact distance's lower bound has it already),
+    // and of the joint values that placed it.
+    const double value_rounding = bound.pairValueRounding(unit.link, unit.other);
+    const double margin = checker.distanceMargin(qa, qb) + value_rounding;
     const Vec3 ca = qa * body_a.boundingCenter(), cb = qb * body_b.boundingCenter();
     const double ball = (cb - ca).norm() - radii - margin;
     // How far the link (pair) can move over all the rest: balls further apart settle the pair.
@@ -182,7 +185,17 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
     if (exact) {
       // Checked here, where a distance is needed, as in the rigid loop: an obstacle too far
       // out for δ that the balls or slabs settle does not refuse the whole query.
-      if (!(margin < 0.25 * delta)) throw detail::toleranceTooSmall("robot CCD", "RobotCcdOptions", delta, margin);
+      if (!(margin < 0.25 * delta)) {
+        if (!(value_rounding < 0.25 * delta))
+          throw Error(ErrorCode::InvalidArgument,
+                      "robot CCD tolerance " + formatNumber(delta) +
+                          " is too small for these joint values: the rounding of the joint angles (about 4 ulps of " +
+                          "each value) can move link '" + ccd.model().links()[unit.link].name + "' by " +
+                          formatNumber(value_rounding) +
+                          ", and the tolerance (RobotCcdOptions::tolerance, --tolerance) must exceed 4 × that = " +
+                          formatNumber(4 * value_rounding) + " (or unwind continuous joints: the same pose at q mod 2π)");
+        throw detail::toleranceTooSmall("robot CCD", "RobotCcdOptions", delta, margin);
+      }
       // The containment test (a mesh inside a solid box) is needed at τ = 0 only: later the
       // surfaces would have had to come within δ/2 first, which every step excludes.
       const Separation s = exact_distance(qa, qb, t == 0.0);
@@ -196,7 +209,7 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
       }
       if (s.upper < closest.distance) closest = w;
       // The exact path's own lower bound may be loose (GJK on primitives): keep the slab's too.
-      lower = std::max({s.lower, ball, slab_lower});
+      lower = std::max({s.lower - value_rounding, ball, slab_lower});
       witness_a = qa.inverse(Eigen::Isometry) * s.point_a;
       witness_b = qb.inverse(Eigen::Isometry) * s.point_b;
       have_witness = true;

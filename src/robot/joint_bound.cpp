@@ -15,6 +15,13 @@ constexpr double kPi = 3.14159265358979323846;
 // 2 sin(min(x, π)/2) for x ≥ 0: the chord of a unit circle turned by x.
 double chordOfAngle(double x) { return 2 * std::sin(0.5 * std::min(x, kPi)); }
 
+// How far the angle that forward kinematics turns by at q(t) can be from the exact one, for a
+// joint value of magnitude up to `value`: q0 + t (q1 − q0) rounds its difference, product and
+// sum, a mimic its product and offset, and the rotation's sine and cosine are of the rounded
+// angle — about 4 ulps of the value. Around 1e11 rad that is 1e-4 rad: a point 100 from the
+// axis lands 1e-2 from where the exact motion puts it, beyond any clearance the bound keeps.
+double angleRounding(double value) { return 4 * std::numeric_limits<double>::epsilon() * value; }
+
 // The angle α between the 4-vectors a and b (π if b is zero), stably.
 double angleBetween(const double a[4], const double b[4]) {
   double na = 0, nb = 0;
@@ -95,12 +102,17 @@ void JointSegmentBound::prepareTerms(int k, const double* q0, const double* q1, 
       switch (joint.type) {
         case JointType::Revolute:
         case JointType::Continuous: {
-          const double rate = joint.mimic_of >= 0
-                                  ? joint.mimic_multiplier * (q1[m.joints()[joint.mimic_of].value_index] -
-                                                              q0[m.joints()[joint.mimic_of].value_index])
-                                  : q1[joint.value_index] - q0[joint.value_index];
+          const int source = joint.mimic_of >= 0 ? m.joints()[joint.mimic_of].value_index : joint.value_index;
+          const double scale = joint.mimic_of >= 0 ? joint.mimic_multiplier : 1.0;
+          const double rate = scale * (q1[source] - q0[source]);
           term.rotation_rate = std::abs(rate);
           term.eta = link.maxDistanceToLine(origin, axis);
+          if (rate != 0) {
+            const double offset = joint.mimic_of >= 0 ? joint.mimic_offset : 0.0;
+            term.value_rounding = angleRounding(std::abs(scale) * std::max(std::abs(q0[source]), std::abs(q1[source])) +
+                                                std::abs(offset)) *
+                                  term.eta;
+          }
           break;
         }
         case JointType::Prismatic: {
@@ -116,6 +128,8 @@ void JointSegmentBound::prepareTerms(int k, const double* q0, const double* q1, 
           term.translation_rate = std::hypot(d[0] - q0[joint.value_index], d[1] - q0[joint.value_index + 1]);
           term.rotation_rate = std::abs(d[2] - q0[joint.value_index + 2]);
           term.eta = link.maxDistanceToLine(origin, axis);
+          if (term.rotation_rate != 0)
+            term.value_rounding = angleRounding(std::max(std::abs(d[2]), std::abs(q0[joint.value_index + 2]))) * term.eta;
           break;
         case JointType::Floating: {
           const double* a = q0 + joint.value_index;
@@ -143,6 +157,18 @@ int JointSegmentBound::sharedJoints(int link_a, int link_b) const {
 }
 
 double JointSegmentBound::bound(int link, double delta, BoundForm form) const { return sumTerms(link, 0, delta, form); }
+
+double JointSegmentBound::pairValueRounding(int link_a, int link_b) const {
+  const int first = sharedJoints(link_a, link_b);
+  double sum = 0;
+  for (int k : {link_a, link_b}) {
+    if (k < 0) continue;
+    if (!prepared(k, first)) return std::numeric_limits<double>::infinity();
+    const std::vector<Term>& terms = terms_[static_cast<std::size_t>(k)];
+    for (std::size_t i = static_cast<std::size_t>(first); i < terms.size(); ++i) sum += terms[i].value_rounding;
+  }
+  return sum;
+}
 
 double JointSegmentBound::pairBound(int link_a, int link_b, double delta, BoundForm form) const {
   if (link_b < 0) return bound(link_a, delta, form);

@@ -384,6 +384,38 @@ void expectError(const std::function<void()>& f, ErrorCode code, const std::stri
   }
 }
 
+// A continuous joint wound to q0 (a wheel after a long run) turns a box 100 out by 0.02 rad,
+// past a small cube 0.3 δ beyond the box's path at τ = 0.5. At 1e11 rad the rounding of
+// q(τ) alone is 1e-5 rad, 1e-3 at the box: the computed poses stray from the exact motion by
+// far more than the δ/2 every step keeps, and the loop reported contact up to 7e-5 of the
+// edge late. Now that rounding is part of the margin: there the tolerance is refused with
+// its cause, and at smaller values the answers agree with the ground truth.
+TEST(RobotCcdChain, AJointWoundToAHugeAngleCountsItsRounding) {
+  const robot::RobotModel model = robot::loadUrdfString(R"(<robot name="wheel"><link name="base"/>
+    <link name="arm"><collision><origin xyz="100 0 0"/><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link>
+    <joint name="spin" type="continuous"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/></joint></robot>)",
+                                                        "wheel.urdf");
+  const double delta = 1e-4;
+  RobotCcdOptions options;
+  options.tolerance = delta;
+  for (const double wound : {0.0, 1e6, 1e8, 1e11}) {
+    const std::vector<double> q0 = {wound}, q1 = {wound + 0.02}, half = {wound + 0.01};
+    const Pose arm = model.forwardKinematics(half)[1];
+    const Vec3 ahead = arm * Vec3(100.05 + 0.01 + 0.3 * delta, 0, 0);
+    Pose cube_pose = Pose::Identity();
+    cube_pose.linear() = arm.linear(), cube_pose.translation() = ahead;
+    const std::vector<BoxObstacle> placed = {{Vec3::Constant(0.02), cube_pose}};
+    const RobotCcd ccd(model, ccdObstacles(placed));
+    if (wound == 1e11) {
+      expectError([&] { ccd.query(q0, q1, options); }, ErrorCode::InvalidArgument, "rounding of the joint angles");
+      continue;
+    }
+    const TruthScene truth(model, truthObstacles(placed));
+    Tally tally;
+    expectAgrees(ccd.query(q0, q1, options), truth, q0, q1, delta, {}, tally, "wound to " + std::to_string(wound));
+  }
+}
+
 // An obstacle so far out that δ cannot be honoured there (1e9 from the base: margin 2e-4)
 // but that the bounding balls settle at once does not refuse the query; the answers are those
 // of the environment without it. (The tolerance used to be checked for every pair at once.)

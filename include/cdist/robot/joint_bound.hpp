@@ -89,6 +89,14 @@ class JointSegmentBound {
   /// The largest Δ ∈ [0, max_delta] with pairBound(link_a, link_b, Δ) ≤ budget: the step of
   /// two links that must stay apart (solved as above; link_b = −1: one link).
   double largestStep(int link_a, int link_b, double budget, BoundForm form, double max_delta) const;
+  /// How far the rounding of the joint values at q(t) (of the last prepare) can place the
+  /// points of links a and b relative to each other, away from where the exact values would:
+  /// about 4 ulps of each moving rotational joint's value times its η, over the joints the two
+  /// links do not share (link_b = −1: link a alone). Negligible for angles of a few turns; a
+  /// continuous joint wound to 1e11 rad turns its link by 1e-4 rad of rounding. A loop adds it
+  /// to its distance margin. (A prismatic or floating joint's rounding is a few ulps of the
+  /// link's position, which a placement margin relative to the scene's extent covers.)
+  double pairValueRounding(int link_a, int link_b) const;
 
   /// η_jk of the last prepare(): for link k, one entry per moving joint on its path from the
   /// base (base first), with the joint's index into RobotModel::joints().
@@ -98,6 +106,7 @@ class JointSegmentBound {
     double translation_rate = 0;  ///< ‖d(translation)/dτ‖ (prismatic, planar, floating)
     double eta = 0;          ///< distance of link k to the axis (or to the origin for floating);
                              ///< +∞: not computed (a shared joint of the last prepareLinks pair)
+    double value_rounding = 0;  ///< how far the rounding of the joint's value moves link k (see pairValueRounding)
     bool floating = false;   ///< rotation given by the quaternion below instead of rotation_rate
     double quat[4] = {0, 0, 0, 0};   ///< floating: quaternion 4-vector at t
     double dquat[4] = {0, 0, 0, 0};  ///< floating: its rate d/dτ
