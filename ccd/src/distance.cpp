@@ -130,7 +130,9 @@ Separation PairDistance::operator()(const Pose& qa, const Pose& qb, bool check_c
     case DistancePath::MeshCylinder: s = meshCylinder(qa, qb, hint); break;
     case DistancePath::ShapeShapeFcl: s = shapesFcl(qa, qb); break;
   }
-  s.lower = std::max(0.0, std::min(s.lower, s.upper - margin(qa, qb)));
+  // Both bounds are of the bodies as placed with rounded poses; the margin reaches the exact
+  // placement. (A certified lower bound below the upper one — GJK's paths — needs it too.)
+  s.lower = std::max(0.0, std::min(s.lower, s.upper) - margin(qa, qb));
   return s;
 }
 
