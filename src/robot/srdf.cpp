@@ -32,8 +32,7 @@ SrdfCollisions parseSrdf(const std::string& xml, const std::string& name, const 
   TiXmlDocument doc;
   doc.Parse(xml.c_str(), nullptr, TIXML_ENCODING_UTF8);
   if (doc.Error())
-    throw Error(ErrorCode::UnreadableFile,
-                name + ":" + std::to_string(doc.ErrorRow()) + ": not a valid XML document: " + doc.ErrorDesc());
+    throw Error(ErrorCode::UnreadableFile, detail::xmlParseError(name, doc.ErrorRow(), doc.ErrorDesc()));
   const TiXmlElement* robot = doc.FirstChildElement("robot");
   if (!robot) throw Error(ErrorCode::UnreadableFile, name + ": no <robot> element (is this an SRDF file?)");
   SrdfCollisions out;

@@ -66,8 +66,7 @@ Scan scanXml(const std::string& xml, const std::string& where) {
   TiXmlDocument doc;
   doc.Parse(xml.c_str(), nullptr, TIXML_ENCODING_UTF8);
   if (doc.Error())
-    fail(ErrorCode::UnreadableFile,
-         where + ":" + std::to_string(doc.ErrorRow()) + ": not a valid XML document: " + doc.ErrorDesc());
+    fail(ErrorCode::UnreadableFile, detail::xmlParseError(where, doc.ErrorRow(), doc.ErrorDesc()));
   const TiXmlElement* robot = doc.FirstChildElement("robot");
   if (!robot) fail(ErrorCode::UnreadableFile, where + ": no <robot> element (is this a URDF file?)");
   if (const TiXmlElement* second = robot->NextSiblingElement("robot"))

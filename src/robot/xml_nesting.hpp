@@ -11,4 +11,10 @@ namespace cdist::robot::detail {
 /// declarations), not a parse: a document it lets through may still be malformed.
 void checkXmlNesting(const std::string& xml, const std::string& where, int max_depth = 256);
 
+/// The message for a document TinyXML could not parse: `where:row: not a valid XML document:
+/// desc`, without the row where TinyXML has none (a text with no element in it: row 0).
+inline std::string xmlParseError(const std::string& where, int row, const std::string& desc) {
+  return where + (row > 0 ? ":" + std::to_string(row) : std::string()) + ": not a valid XML document: " + desc;
+}
+
 }  // namespace cdist::robot::detail

@@ -52,6 +52,8 @@ TEST(Srdf, ReadsTheThreeKindsOfEntriesAndIgnoresTheRest) {
 TEST(Srdf, ErrorsNameTheFileTheLineAndTheProblem) {
   expectError("<robot><disable_collisions link1=\"base\"", ErrorCode::UnreadableFile, "robot.srdf:1: not a valid XML");
   expectError("<srdf/>", ErrorCode::UnreadableFile, "robot.srdf: no <robot> element");
+  // Text with no element at all: TinyXML knows no line, and the message gives none (not ":0:").
+  expectError("junk", ErrorCode::UnreadableFile, "robot.srdf: not a valid XML document");
   expectError("<robot>\n  <disable_collisions link1=\"base\"/>\n</robot>", ErrorCode::InvalidModel,
               "robot.srdf:2: <disable_collisions> has no link2 attribute");
   expectError("<robot>\n\n  <enable_collisions link1=\"base\" link2=\"elbow\"/>\n</robot>", ErrorCode::InvalidModel,

@@ -84,6 +84,7 @@ TEST(UrdfErrors, MissingMesh) {
 
 TEST(UrdfErrors, NotXmlNotUrdfAndUrdfdomRejections) {
   expectError("<robot name=\"r\"><link name=\"a\">", ErrorCode::UnreadableFile, {"bad.urdf", "XML"});
+  expectError("junk", ErrorCode::UnreadableFile, {"/nonexistent/bad.urdf: not a valid XML document"});
   expectError("<model/>", ErrorCode::UnreadableFile, {"bad.urdf", "<robot>"});
   // A revolute joint needs <limit>: urdfdom's own reason is passed on.
   expectError(kHead + joint("j1", "revolute", "a", "b") + joint("j2", "fixed", "b", "c") + "</robot>",
