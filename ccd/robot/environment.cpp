@@ -35,7 +35,12 @@ Environment sceneEnvironment(const std::string& path) {
 }  // namespace
 
 Environment loadEnvironment(const std::string& path) {
-  if (endsWithJson(path)) return sceneEnvironment(path);
+  // A scene by its extension, or an input that exists but is not a regular file (a pipe:
+  // `--env <(generate)` is /dev/fd/N), which only a scene can be: meshes are read from regular
+  // files. (A directory then gets the text reader's "is a directory".)
+  std::error_code ec;
+  const bool regular = std::filesystem::is_regular_file(path, ec);
+  if (endsWithJson(path) || (!regular && std::filesystem::exists(path, ec))) return sceneEnvironment(path);
   const Mesh mesh = loadMesh(path);  // its errors name the file
   Environment env;
   try {

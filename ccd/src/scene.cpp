@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <initializer_list>
 #include <set>
 
@@ -111,7 +112,7 @@ class Parser {
       if (kind == "mesh") {
         if (!j.is_string()) fail(ErrorCode::InvalidArgument, key, "expected a file path (string)");
         const std::string rel = j.get<std::string>();
-        mesh_path = !rel.empty() && rel[0] == '/' ? rel : base_dir_ + "/" + rel;
+        mesh_path = !rel.empty() && rel[0] == '/' ? rel : (std::filesystem::path(base_dir_) / rel).string();
         const double scale = body.contains("scale") ? number(body.at("scale"), join(prefix, "scale")) : 1.0;
         if (!(scale > 0)) fail(ErrorCode::InvalidArgument, join(prefix, "scale"), "must be positive");
         return Body::mesh(loadMesh(mesh_path), scale);
@@ -330,8 +331,8 @@ SceneObstacles parseSceneObstacles(const std::string& text, const std::string& n
 
 Scene loadScene(const std::string& path) {
   const std::string text = readTextFile(path, "scene file");
-  const auto slash = path.find_last_of('/');
-  return parseScene(text, path, slash == std::string::npos ? "." : path.substr(0, slash));
+  // The folder of the file ("/" for a file in the root: not "", which would mean ".").
+  return parseScene(text, path, std::filesystem::path(path).parent_path().string());
 }
 
 }  // namespace cdist::ccd

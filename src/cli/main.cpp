@@ -1,6 +1,7 @@
 // The cdist command-line tool: dispatches to the subcommands registered in cmd_*.cpp.
 #include <cdist/error.hpp>
 
+#include <csignal>
 #include <iostream>
 #include <string>
 
@@ -16,6 +17,10 @@ std::vector<Command>& commands() {
 }  // namespace cdist::cli
 
 int main(int argc, char** argv) {
+  // A reader that goes away (`cdist disp ... | head`) makes a write fail like any other failed
+  // write to stdout — one error line and exit 2 (docs/cli.md) — instead of killing the
+  // process with SIGPIPE (exit status 141, no message).
+  std::signal(SIGPIPE, SIG_IGN);
   CLI::App app{"cdist: distance in configuration space (DISP) and certified continuous collision detection"};
   // At most one subcommand; that there is one is checked after parsing, so that an unknown
   // option or subcommand is reported as such (CLI11 would first say "A subcommand is required").

@@ -145,7 +145,9 @@ void writeResult(const std::string& path, const std::string& text) {
   }
 
   const std::filesystem::path folder = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
-  std::string pattern = (folder / ("." + target.filename().string() + ".tmp.XXXXXX")).string();
+  // The temporary beside the target: "." + its name (cut to 200 bytes, so that the 12 added
+  // bytes stay within NAME_MAX = 255 for any valid name) + ".tmp.XXXXXX".
+  std::string pattern = (folder / ("." + target.filename().string().substr(0, 200) + ".tmp.XXXXXX")).string();
   std::vector<char> name(pattern.begin(), pattern.end());
   name.push_back('\0');
   const int fd = ::mkstemp(name.data());

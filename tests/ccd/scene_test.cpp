@@ -190,6 +190,23 @@ TEST_F(SceneFiles, BadFiles) {
   }
 }
 
+// Mesh paths are relative to the scene file's folder, also when that is the root: a scene
+// "/s.json" used to resolve its meshes against the current folder (its folder taken as ""),
+// silently reading another file of the same name there.
+TEST_F(SceneFiles, MeshPathsOfASceneInTheRootAreInTheRoot) {
+  const std::string text =
+      R"({"a": {"mesh": "no_such_mesh_7f3a.off", "pose": [0,0,0,1,0,0,0]}, "b": {"sphere": 1, "pose": [0,0,0,1,0,0,0]}})";
+  try {
+    parseScene(text, "/s.json", "/");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::FileNotFound);
+    EXPECT_NE(std::string(e.what()).find("/no_such_mesh_7f3a.off"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find("//no_such"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find("./no_such"), std::string::npos) << e.what();
+  }
+}
+
 // ---- the audit of FORMATS.md: what a lenient reader would silently get wrong ----
 
 namespace strict {

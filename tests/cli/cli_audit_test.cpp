@@ -114,6 +114,32 @@ TEST_F(AuditCli, OutputThroughASymlinkReplacesItsTargetAndKeepsTheLink) {
   EXPECT_EQ(files(), (std::set<std::string>{"tet.obj", "p.csv", "real.csv", "link.csv"}));
 }
 
+TEST_F(AuditCli, OutputNamesUpToTheLongestValidOneAreWritten) {
+  // Before: the temporary ("." + name + ".tmp.XXXXXX") exceeded NAME_MAX for names of 244 to
+  // 255 bytes, and the command failed ("File name too long") where `> name` works.
+  const std::string name(255, 'y');
+  const std::string expected = disp("0,0,0,1,0,0,0,1,2,2,1,0,0,0\n").out;
+  const CliRun r = disp("0,0,0,1,0,0,0,1,2,2,1,0,0,0\n", {"--output", name});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(readFile(dir / name), expected);
+  EXPECT_EQ(files(), (std::set<std::string>{"tet.obj", "p.csv", name}));
+}
+
+TEST_F(AuditCli, AReaderThatGoesAwayIsAFailedWriteNotASignal) {
+  // Before: `cdist disp ... | head -c 10` died of SIGPIPE (status 141, no message). 20,000
+  // result lines are far more than a pipe holds, so the write after head has gone fails.
+  std::string csv;
+  for (int i = 0; i < 20000; ++i) csv += "0,0,0,1,0,0,0,1,2,2,1,0,0,0\n";
+  writeFile(dir / "p.csv", csv);
+  const std::string command = "cd " + shellQuote(dir.string()) + " && (" + shellQuote(binary()) +
+                              " disp --mesh tet.obj --poses p.csv 2> err.txt; echo $? > rc.txt) | head -c 10 > /dev/null";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  EXPECT_EQ(readFile(dir / "rc.txt"), "2\n") << readFile(dir / "err.txt");
+  const std::string err = readFile(dir / "err.txt");
+  EXPECT_EQ(err.rfind("cdist: error: ", 0), 0u) << err;
+  EXPECT_EQ(err.find('\n'), err.size() - 1) << "one line: " << err;
+}
+
 TEST_F(AuditCli, OutputIntoAFifoWritesIntoIt) {
   // Before: a temporary was renamed over the FIFO (as over /dev/null, when run as root).
   const auto fifo = dir / "pipe";

@@ -107,6 +107,23 @@ TEST_F(CcdRobotCli, FreeMeshEnvironmentTrajectoryBoundAndOutputFile) {
   EXPECT_EQ(nlohmann::json::parse(mesh.out)["status"], "initial_contact");
 }
 
+// An environment scene from a pipe (`--env <(generate)` is /dev/fd/N; here /dev/stdin):
+// docs/cli.md allows it, and a path without ".json" that is not a regular file can only be a
+// scene. It was taken as a mesh and refused ("not a regular file (a FIFO)").
+TEST_F(CcdRobotCli, EnvironmentSceneFromAPipe) {
+  const CliRun file = run({"ccd-robot", "--urdf", "arm.urdf", "--env", "env.json", "--from", "0,0", "--to", "1.5,0"});
+  ASSERT_EQ(file.exit_code, 0) << file.err;
+  const std::string command = "cd " + shellQuote(dir.string()) + " && cat env.json | " +
+                              shellQuote(binary()) +
+                              " ccd-robot --urdf arm.urdf --env /dev/stdin --from 0,0 --to 1.5,0 > piped.json 2> err.txt";
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << readFile(dir / "err.txt");
+  const auto piped = nlohmann::json::parse(readFile(dir / "piped.json"));
+  const auto direct = nlohmann::json::parse(file.out);
+  EXPECT_EQ(piped["status"], direct["status"]);
+  EXPECT_EQ(piped["toc"], direct["toc"]);
+}
+
 // A free answer settled by hull slabs alone (an open triangle turning beside a small box,
 // 5e-3 away) reports the closest pair it computed: points 5e-3 apart, not zeros.
 TEST_F(CcdRobotCli, FreeAnswerSettledBySlabsReportsItsClosestPoints) {
