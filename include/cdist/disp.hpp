@@ -84,7 +84,9 @@ class RigidModel {
   /// @param[in] q0, q1  the two configurations (body to world)
   /// @param[in] method  how to compute it; every method gives the same value
   /// @return DISP and a vertex realising it; DISP is +∞ when it exceeds the double range
-  ///         (finite translations beyond about 1e154 apart), which `cdist disp` reports as an error.
+  ///         (finite translations beyond about 1e154 apart), which `cdist disp` reports as an
+  ///         error. A tiny motion (DISP below 1e-140, down to the smallest doubles) is measured
+  ///         by a rescaled hull scan, since the squared lengths the methods compare underflow.
   /// @throws Error (NonFiniteValue) if a pose holds a NaN or infinite number.
   DispResult disp(const Pose& q0, const Pose& q1, DispMethod method = DispMethod::Auto) const;
 

@@ -25,6 +25,10 @@ using detail::PointArrays;
 
 namespace {
 
+// Squared displacements below this (DISP below 1e-140) have lost digits to underflow, and
+// below 1e-308 they are 0: such queries go to a rescaled scan (dispBruteForce).
+constexpr double kSquaresUnderflow = 1e-280;
+
 // DISP works with squared lengths, which must stay within double range: coordinates up to
 // 1e150 and, for a model that is not a single point, a size of at least 1e-150.
 void checkRange(const std::vector<Vec3>& points) {
@@ -195,6 +199,12 @@ DispResult RigidModel::disp(const Pose& q0, const Pose& q1, DispMethod method) c
   if (!(q1.translation() - q0.translation()).allFinite())
     return DispResult{std::numeric_limits<double>::infinity(), impl_->hull.source_index[0]};
   const Candidate c = impl_->run(q0, q1, m);
+  if (c.value < kSquaresUnderflow) {
+    // A tiny motion: the methods compare squares, which underflow; the hull scan rescales.
+    DispResult tiny = dispBruteForce(impl_->hull.vertices, q0, q1);
+    tiny.vertex = impl_->hull.source_index[tiny.vertex];
+    return tiny;
+  }
   DispResult result;
   result.disp = std::sqrt(std::max(0.0, c.value));
   result.vertex = m == DispMethod::Brute ? c.index : impl_->hull.source_index[c.index];
@@ -254,12 +264,29 @@ DispResult dispBruteForce(const std::vector<Vec3>& points, const Pose& q0, const
   const Vec3 c = 0.5 * (lo + hi);
   const Mat3 M = q1.linear() - q0.linear();
   const Vec3 b = detail::centreOffset(q0, q1, M, c, (hi - lo).cwiseAbs().maxCoeff());
-  double best = -1;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const double d = (M * (points[i] - c) + b).squaredNorm();
-    if (d > best) best = d, result.vertex = static_cast<std::uint32_t>(i);
+  auto scan = [&](const Mat3& m, const Vec3& offset) {
+    double best = -1;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const double d = (m * (points[i] - c) + offset).squaredNorm();
+      if (d > best) best = d, result.vertex = static_cast<std::uint32_t>(i);
+    }
+    return std::max(0.0, best);
+  };
+  const double best = scan(M, b);
+  if (best >= kSquaresUnderflow) {
+    result.disp = std::sqrt(best);
+    return result;
   }
-  result.disp = std::sqrt(std::max(0.0, best));
+  // Displacements below 1e-140: their squares lose digits and, below 1e-154, vanish (a
+  // translation of 1e-165 gave DISP 0). Each displacement is linear in (R1 − R0, b): scaled by
+  // a power of two that brings the largest term near 1, the scan is exact, and so is scaling back.
+  const double largest = std::max(M.cwiseAbs().maxCoeff() * (hi - lo).cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff());
+  if (!(largest > 0)) {
+    result.disp = 0.0;
+    return result;
+  }
+  const int exponent = std::ilogb(largest);
+  result.disp = std::ldexp(std::sqrt(scan(std::ldexp(1.0, -exponent) * M, std::ldexp(1.0, -exponent) * b)), exponent);
   return result;
 }
 

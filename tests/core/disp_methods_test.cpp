@@ -496,3 +496,39 @@ TEST(DispMethods, SmallPureRotationsMeetTheRelativeContract) {
     }
   }
 }
+
+TEST(DispMethods, TinyMotionsAreNotLostToUnderflow) {
+  // The methods compare squared displacements, which vanish below 1e-154: a translation of
+  // 1e-165 gave DISP 0 (two distinct poses at distance 0), one of 1e-160 was 6e-6 off. Such
+  // queries are answered by a rescaled scan. A translation's DISP is its length; a rotation
+  // by θ about a fixed line (from the identity) scales its DISP by θ, so θ = 1e-170 gives
+  // 1e-70 of the DISP at θ = 1e-100.
+  std::mt19937_64 rng(53);
+  const auto points = randomCloud(300, rng);
+  const RigidModel model(points);
+  const DispMethod methods[] = {DispMethod::Auto, DispMethod::Brute, DispMethod::Hull, DispMethod::Axis,
+                                DispMethod::Walk, DispMethod::Ssv};
+  std::normal_distribution<double> N;
+  for (double length : {1e-140, 1e-160, 1e-165, 1e-200, 1e-300}) {
+    const Vec3 direction = Vec3(N(rng), N(rng), N(rng)).normalized();
+    const Pose q0 = Pose::Identity();
+    Pose q1 = Pose::Identity();
+    q1.translation() = length * direction;
+    const double expected = q1.translation().stableNorm();  // norm() itself would underflow
+    for (DispMethod m : methods)
+      EXPECT_NEAR(model.disp(q0, q1, m).disp, expected, 1e-14 * expected) << toString(m) << " " << length;
+    EXPECT_NEAR(dispBruteForce(points, q0, q1).disp, expected, 1e-14 * expected) << length;
+  }
+  const Vec3 axis = Vec3(N(rng), N(rng), N(rng)).normalized();
+  Pose reference = Pose::Identity();
+  reference.linear() = Eigen::AngleAxisd(1e-100, axis).toRotationMatrix();
+  const double per_radian = 1e100 * dispBruteForce(points, Pose::Identity(), reference).disp;
+  for (double theta : {1e-150, 1e-170, 1e-250}) {
+    Pose q1 = Pose::Identity();
+    q1.linear() = Eigen::AngleAxisd(theta, axis).toRotationMatrix();
+    for (DispMethod m : methods) {
+      const double disp = model.disp(Pose::Identity(), q1, m).disp;
+      EXPECT_NEAR(disp / theta, per_radian, 1e-12 * per_radian) << toString(m) << " θ " << theta;
+    }
+  }
+}
