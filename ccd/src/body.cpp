@@ -8,6 +8,7 @@
 #include <fcl/geometry/shape/sphere.h>
 
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -79,12 +80,15 @@ const char* toString(ShapeKind kind) noexcept {
 Body Body::mesh(const Mesh& mesh, double scale) {
   requirePositive(scale, "mesh scale");
   validateMesh(mesh, "body mesh");
-  if (mesh.triangles.empty())
-    throw Error(ErrorCode::InvalidArgument, "body mesh has no triangles (a point set has no distance in FCL)");
   auto impl = std::make_shared<Impl>();
   impl->kind = ShapeKind::Mesh;
   impl->parameters = Vec3(scale, 0, 0);
   impl->mesh = mesh;
+  // A point set (vertices, no faces: a scan, a PLY of points): each point becomes a triangle of
+  // three equal corners, which FCL's tree holds and every distance of this layer measures
+  // exactly (closest_points.hpp, triangle_box.hpp and GJK take it as the point it is).
+  if (impl->mesh.triangles.empty())
+    for (std::uint32_t i = 0; i < impl->mesh.vertices.size(); ++i) impl->mesh.triangles.push_back({i, i, i});
   if (scale != 1.0)
     for (auto& v : impl->mesh.vertices) v *= scale;
   // The DISP model first: it rejects coordinates out of range (e.g. after scaling) with a

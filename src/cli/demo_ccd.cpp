@@ -35,24 +35,20 @@ std::string describe(const ccd::CcdResult& r) {
 
 void ccdSection(const DemoContext& ctx) {
   using namespace ccd;
-  const bool has_triangles = !ctx.mesh.triangles.empty();
-  // A point set has no triangles for FCL to measure: its bounding cube (side ≥ 1) stands in.
-  const double cube = std::max(modelSize(ctx.mesh.vertices), 1.0);
   // The scene is built about the model's bounding-box centre: the story is the same anywhere,
   // and a model far from its file's origin (meshes/far_knot.obj, 1e6 away) would need a
-  // tolerance above the rounding of its coordinates, not 1e-4 of its size.
+  // tolerance above the rounding of its coordinates, not 1e-4 of its size. (A point set is
+  // a body of its points.)
   Mesh centred = ctx.mesh;
-  if (has_triangles) {
-    Vec3 lo = centred.vertices[0], hi = lo;
-    for (const Vec3& v : centred.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-    const Vec3 middle = 0.5 * (lo + hi);
-    for (Vec3& v : centred.vertices) v -= middle;
-  }
-  const Body model = has_triangles ? Body::mesh(centred) : Body::box(Vec3::Constant(cube));
+  Vec3 lo = centred.vertices[0], hi = lo;
+  for (const Vec3& v : centred.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  const Vec3 middle = 0.5 * (lo + hi);
+  for (Vec3& v : centred.vertices) v -= middle;
+  const Body model = Body::mesh(centred);
   const Vec3 c = model.boundingCenter();
   const Motion probe = Motion::screw(Pose::Identity(), c, Vec3::UnitZ(), 1.0, 0.0);
   const double eta = motionBound(model, probe).eta;  // radius of the disc the model sweeps
-  const double size = 2 * model.boundingRadius();
+  const double size = model.boundingRadius() > 0 ? 2 * model.boundingRadius() : 1.0;  // one point: unit scale
   const Body wall = Body::box(Vec3(4 * size, 0.1 * size, 4 * size));
   const CcdChecker checker(model, wall);
 
@@ -62,7 +58,6 @@ void ccdSection(const DemoContext& ctx) {
              "late. The bound decides the step: the displacement bound lambda (Eq. 5) is the exact largest\n"
              "displacement of a screw and never exceeds 2*eta however many turns, while the trajectory-length\n"
              "bound mu = theta*eta grows with the angle.\n\n";
-  if (!has_triangles) ctx.out << "(The model has no triangles; its bounding cube stands in for it.)\n\n";
   ctx.out << row("The model spins about the z axis through its centre (eta = %.4g) next to a wall; tolerance 1e-4 x size.\n",
                  eta)
           << "calls = exact BVH distances, hull = certified convex-hull bounds, ms = time of the query; both\n"

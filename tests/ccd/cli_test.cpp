@@ -76,6 +76,23 @@ TEST_F(CcdCli, ContactAsJson) {
   }
 }
 
+// A PLY of points without faces is a point set, as for `cdist disp`: its points hit the box.
+// The point (1, 0, 0), moved by 3 along x, reaches the face x = 2.25 at τ = 1.25 / 3. (Before:
+// "body mesh has no triangles".)
+TEST_F(CcdCli, APointSetSceneBodyIsItsPoints) {
+  std::ofstream(dir_ / "points.ply") << "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                                         "property float z\nend_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
+  const std::string path = scene(R"({"a": {"mesh": "points.ply", "pose": [0,0,0,1,0,0,0],
+    "motion": {"type": "screw_to", "pose": [3,0,0,1,0,0,0]}},
+    "b": {"box": [0.5,0.5,0.5], "pose": [2.5,0.1,0.1,1,0,0,0]}})");
+  const CliRun r = run("ccd --scene " + path);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "contact");
+  EXPECT_LE(j["toc"].get<double>(), 1.25 / 3);
+  EXPECT_GE(j["toc"].get<double>(), (1.25 - 1e-4) / 3);
+}
+
 TEST_F(CcdCli, FreeHasNullTocAndOptionsOverride) {
   const std::string path = scene(R"({"a": {"capsule": [0.2, 1], "pose": [0,0,0,1,0,0,0],
     "motion": {"type": "screw", "axis_point": [0,0,0], "axis_direction": [1,0,0], "angle": 62.83, "translation": 0}},

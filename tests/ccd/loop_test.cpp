@@ -545,5 +545,92 @@ TEST(Loop, MovingTheWholeSceneRigidlyKeepsTheAnswer) {
   }
 }
 
+// A point set (a mesh without triangles: a scan) is its points. Reference: the least over the
+// points of each one's exact distance to the other body — a box's clamp, a sphere's or
+// capsule's core distance less the radius, a cylinder's radial and axial parts, every
+// triangle of a mesh — with no tree, no FCL and no GJK. Static distances at random poses,
+// then moving clouds against dense sampling of that reference (20,000 samples): no free
+// answer where a sample penetrates, no time of contact after the first penetrating sample,
+// and within δ (plus margin) at the reported time.
+double pointToShape(const Body& shape, const Pose& q, const Vec3& world) {
+  const Vec3 x = q.inverse(Eigen::Isometry) * world;
+  const Vec3& s = shape.parameters();
+  switch (shape.kind()) {
+    case ShapeKind::Box: return (x.cwiseAbs() - 0.5 * s).cwiseMax(0.0).norm();
+    case ShapeKind::Sphere: return std::max(0.0, x.norm() - s.x());
+    case ShapeKind::Capsule: {
+      const double z = std::clamp(x.z(), -0.5 * s.y(), 0.5 * s.y());
+      return std::max(0.0, (x - Vec3(0, 0, z)).norm() - s.x());
+    }
+    case ShapeKind::Cylinder: {
+      const double radial = std::max(0.0, std::hypot(x.x(), x.y()) - s.x()), axial = std::max(0.0, std::abs(x.z()) - 0.5 * s.y());
+      return std::hypot(radial, axial);
+    }
+    case ShapeKind::Mesh: {
+      const Mesh& m = shape.triangleMesh();
+      double best = 1e300;
+      for (const auto& t : m.triangles)
+        best = std::min(best, (x - detail::closestOnTriangle(x, m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]])).norm());
+      return best;
+    }
+  }
+  return 1e300;
+}
+
+double cloudDistance(const std::vector<Vec3>& cloud, const Pose& qa, const Body& other, const Pose& qb) {
+  double best = 1e300;
+  for (const Vec3& p : cloud) best = std::min(best, pointToShape(other, qb, qa * p));
+  return best;
+}
+
+TEST(Loop, APointSetIsItsPoints) {
+  std::mt19937_64 rng(61);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::vector<Vec3> cloud;
+  for (int i = 0; i < 60; ++i) cloud.push_back(testing::randomVec(rng, 0.5));
+  Mesh points;
+  points.vertices = cloud;
+  const Body scan = Body::mesh(points);
+  const Body others[] = {Body::box(Vec3(0.6, 0.4, 0.5)), Body::sphere(0.3), Body::capsule(0.2, 0.6),
+                         Body::cylinder(0.25, 0.5), Body::mesh(testing::boxMesh(Vec3(0.5, 0.7, 0.4)))};
+  int contacts = 0, frees = 0;
+  for (const Body& other : others) {
+    const CcdChecker checker(scan, other);
+    for (int k = 0; k < 40; ++k) {
+      const Pose qa = testing::randomPose(rng, 1.0), qb = testing::randomPose(rng, 1.0);
+      const double reference = cloudDistance(cloud, qa, other, qb);
+      const Separation s = checker.separation(qa, qb);
+      EXPECT_LE(s.lower, reference + 1e-12) << toString(other.kind()) << " " << k;
+      // (GJK's tolerance for the cylinder: 1e-9 of the pair's extent.)
+      EXPECT_NEAR(s.upper, reference, 1e-8 * (1 + reference)) << toString(other.kind()) << " " << k;
+    }
+    for (int k = 0; k < 12; ++k) {
+      const Pose qb = testing::randomPose(rng, 0.3);
+      // Odd k pass 1.1 to the side: near misses and frees.
+      const Pose start = testing::at(2.0, k % 2 ? 1.1 : 0.0, 0) * testing::randomPose(rng, 0.3);
+      const Motion a = Motion::linearAngular(start, start.translation(), Vec3(-3.0 - u01(rng), 0.4 * u01(rng), 0),
+                                             testing::randomVec(rng, 6.0));
+      const CcdResult r = checker.query(a, Motion::stationary(qb));
+      double first = 2.0;
+      for (int i = 0; i <= 20000 && first > 1; ++i)
+        if (cloudDistance(cloud, a.poseAt(i / 20000.0), other, qb) <= 0) first = i / 20000.0;
+      if (first <= 1) {
+        ++contacts;
+        EXPECT_TRUE(r.collides) << toString(other.kind()) << " " << k << ": penetrates at " << first;
+        if (r.collides) {
+          EXPECT_LE(r.toc, first) << toString(other.kind()) << " " << k;
+        }
+      }
+      if (r.collides) {
+        EXPECT_LE(cloudDistance(cloud, a.poseAt(r.toc), other, qb), 1.01e-4) << toString(other.kind()) << " " << k;
+      } else {
+        ++frees;
+      }
+    }
+  }
+  EXPECT_GT(contacts, 10);
+  EXPECT_GT(frees, 5);
+}
+
 }  // namespace
 }  // namespace cdist::ccd

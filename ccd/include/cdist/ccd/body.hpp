@@ -43,9 +43,10 @@ const char* toString(ShapeKind kind) noexcept;
 /// A rigid body: FCL geometry + DISP model (see the file comment).
 class Body {
  public:
-  /// A triangle mesh (or soup). The mesh is scaled uniformly by `scale` about its origin.
-  /// @throws Error EmptyModel, NonFiniteValue, InvalidArgument (bad index, scale ≤ 0,
-  ///         a mesh without triangles: FCL needs triangles to measure distance).
+  /// A triangle mesh (or soup). The mesh is scaled uniformly by `scale` about its origin. A
+  /// mesh without triangles is a point set: the body is its points. (In a mesh with
+  /// triangles, vertices that no triangle uses count only for a mesh inside a solid box.)
+  /// @throws Error EmptyModel, NonFiniteValue, InvalidArgument (bad index, scale ≤ 0).
   static Body mesh(const Mesh& mesh, double scale = 1.0);
   /// An axis-aligned box centred at the origin. @param[in] sides full side lengths, all ≥ 0
   /// (zero sides give a rectangle, a segment or a point).
@@ -64,7 +65,8 @@ class Body {
   /// The shape's parameters as given: box (sx, sy, sz); sphere (r, 0, 0); capsule and
   /// cylinder (r, length, 0); mesh (scale, 0, 0).
   const Vec3& parameters() const;
-  /// The (scaled) mesh of a Mesh body; empty for primitives.
+  /// The (scaled) mesh of a Mesh body, as measured (a point set's points as triangles of three
+  /// equal corners); empty for primitives.
   const Mesh& triangleMesh() const;
 
   /// True for a Mesh body recognised as a closed convex surface (its triangles cover its
