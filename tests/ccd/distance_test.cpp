@@ -269,12 +269,12 @@ TEST(Distance, MeshCylinderLowerBoundIsTightWithAFlatEndOverTheGround) {
 }
 
 // A flat square of ground whose vertices lie 1e5 from the mesh's own origin (a map tile in
-// world coordinates), and a tilted cylinder 1e-6 … 1e-3 above it. FCL's GJK works in the
-// mesh's coordinates and stops at a tolerance relative to them: it found every such pair
-// "not separated", which the traversal took as distance 0, a false contact. Each triangle is
-// now measured about the cylinder's centre, and a GJK that decides nothing leaves the
-// certified bounds (an upper one from the closest point to the axis). The distance is known
-// in closed form: the cylinder's lowest point over the plane.
+// world coordinates), and a tilted cylinder 1e-6 … 1e-3 above it. GJK's tolerance was
+// relative to the scene's extent (1e-4 here): GJK stopped as "inside" on every such pair, and
+// FCL's shapeTriangleDistance then reports nothing, which the traversal took as distance 0,
+// a false contact. Each triangle is now measured about the cylinder's centre with a
+// tolerance relative to the pair, and GJK's points are kept whatever its status. The
+// distance is known in closed form: the cylinder's lowest point over the plane.
 TEST(Distance, ACylinderOverGroundFarFromTheMeshOriginIsNotInContact) {
   const double far = 1e5, radius = 0.15, half = 0.3;
   Mesh tile;
