@@ -52,9 +52,10 @@ inline Vec3 closestOnThinTriangle(const Vec3& p, const Vec3& a, const Vec3& b, c
 }
 
 /// The point of triangle (a, b, c) closest to p (Ericson 5.1.5). Ericson's region tests lose
-/// about ε / sin² of the triangle's size for a sliver whose smallest height is sin × its
-/// longest edge (1.5e-8 at sin = 1e-6, the whole size at 1e-13, measured): triangles thinner
-/// than 1e-3 go to closestOnThinTriangle, exact to rounding of the size.
+/// precision on a sliver whose smallest height is sin × its longest edge: measured, 2e-13 of
+/// the triangle's size at sin = 1e-4, 4.6e-11 at 1e-5, 1.5e-8 at 1e-6 and the whole size at
+/// 1e-13 (rounding only, 3e-16, at 1e-3). Triangles thinner than 1e-3 go to
+/// closestOnThinTriangle, exact to rounding of the size.
 inline Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 ab = b - a, ac = c - a;
   const double longest = std::max({ab.squaredNorm(), ac.squaredNorm(), (c - b).squaredNorm()});
