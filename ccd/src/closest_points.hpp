@@ -126,6 +126,15 @@ inline double segmentSegment(const Vec3& p1, const Vec3& q1, const Vec3& p2, con
   return (c1 - c2).squaredNorm();
 }
 
+/// Whether segment pq crosses the plane through `a` with normal n (n need not be unit), its
+/// ends strictly on opposite sides; the crossing point in x.
+inline bool crossesPlane(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& n, Vec3& x) {
+  const double dp = n.dot(p - a), dq = n.dot(q - a);
+  if (!((dp < 0 && dq > 0) || (dp > 0 && dq < 0))) return false;
+  x = p + (dp / (dp - dq)) * (q - p);
+  return true;
+}
+
 /// Closest points of segment pq and triangle (a, b, c); returns the squared distance.
 /// cs is on the segment, ct on the triangle.
 inline double segmentTriangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c, Vec3& cs,
@@ -144,12 +153,7 @@ inline double segmentTriangle(const Vec3& p, const Vec3& q, const Vec3& a, const
     consider(u, v);
   }
   // A segment crossing the triangle's plane: its crossing point (distance 0 if inside).
-  const Vec3 n = (b - a).cross(c - a);
-  const double dp = n.dot(p - a), dq = n.dot(q - a);
-  if ((dp < 0 && dq > 0) || (dp > 0 && dq < 0)) {
-    const Vec3 x = p + (dp / (dp - dq)) * (q - p);
-    consider(x, closestOnTriangle(x, a, b, c));
-  }
+  if (Vec3 x; crossesPlane(p, q, a, (b - a).cross(c - a), x)) consider(x, closestOnTriangle(x, a, b, c));
   return best;
 }
 

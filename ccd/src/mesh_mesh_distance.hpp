@@ -47,10 +47,8 @@ inline double triangleDistance(const Vec3 (&x)[3], const Vec3 (&y)[3], Vec3& p, 
   auto crossings = [&](const Vec3 (&e)[3], const Vec3 (&t)[3], bool e_is_x) {
     const Vec3 n = (t[1] - t[0]).cross(t[2] - t[0]);
     for (int i = 0; i < 3; ++i) {
-      const Vec3 &a = e[i], &b = e[(i + 1) % 3];
-      const double da = n.dot(a - t[0]), db = n.dot(b - t[0]);
-      if (!((da < 0 && db > 0) || (da > 0 && db < 0))) continue;
-      const Vec3 c = a + (da / (da - db)) * (b - a);
+      Vec3 c;
+      if (!crossesPlane(e[i], e[(i + 1) % 3], t[0], n, c)) continue;
       const Vec3 on_t = closestOnTriangle(c, t[0], t[1], t[2]);
       if (e_is_x) consider(c, on_t);
       else consider(on_t, c);

@@ -11,6 +11,7 @@
 
 #include "body_impl.hpp"
 #include "closest_points.hpp"
+#include "primitive_support.hpp"
 #include "triangle_box.hpp"
 
 namespace cdist::ccd::detail {
@@ -165,10 +166,7 @@ struct CylinderQuery {
     const double len = dir.norm();
     if (!(len > 0)) return 0.0;
     const Vec3 n = dir / len;
-    const double along = n.dot(axis);
-    const double across = (n - along * axis).norm();
-    const double cylinder_max = n.dot(centre) + std::abs(along) * half + radius * across;
-    return std::min({n.dot(a), n.dot(b), n.dot(c)}) - cylinder_max;
+    return std::min({n.dot(a), n.dot(b), n.dot(c)}) - cylinderSupport(centre, axis, half, radius, n);
   }
 
   double bound(int node) const { return nodeLowerBound(bvh->getBV(node).bv.rss, p, q, true) - radius; }
