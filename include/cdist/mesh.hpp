@@ -22,11 +22,13 @@ struct Mesh {
 /// Reads every format that assimp reads (OBJ, STL, PLY, OFF, DAE, glTF, ...). All meshes of
 /// the file's scene are merged into one, each transformed by its scene-graph node into the
 /// file's own coordinates. Files with vertices and no faces (point sets) are accepted.
-/// PLY and OFF files are read by cdist's own strict readers, in double precision (assimp
-/// reads them in float and accepts truncated files), recognised by their first line (`ply`,
-/// `OFF`, `COFF`, …) whatever the file's extension; the other formats go through assimp,
-/// whose coordinates are single precision. The path must name a regular file (assimp opens
-/// it by name, so a pipe cannot serve).
+/// PLY, OFF and OBJ files are read by cdist's own strict readers, in double precision
+/// (assimp reads them in float, accepts truncated files and misreads some numbers). PLY and
+/// OFF are recognised by their first line (`ply`, `OFF`, `COFF`, …) whatever the file's
+/// extension, OBJ by its extension `.obj`; in an OBJ file with faces, lines or points, the
+/// vertices none of them uses are dropped (as assimp does). The other formats go through
+/// assimp, whose coordinates are single precision. The path must name a regular file
+/// (assimp opens it by name, so a pipe cannot serve).
 /// @param[in] path the file to read
 /// @throws Error FileNotFound (no such file, or not a regular file), UnreadableFile (not parsable),
 ///         EmptyModel (no vertices), NonFiniteValue (a NaN or infinite coordinate);

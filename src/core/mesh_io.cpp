@@ -1,16 +1,17 @@
-// Reading models: PLY and OFF with our own strict readers (ply_reader.hpp, off_reader.hpp),
-// every other format with assimp — every mesh of the scene, placed by its scene-graph node,
-// in the file's coordinates. A file is PLY or OFF by its first line (`ply`, `OFF`, `COFF`,
-// ...) whatever its name, else by its extension; only regular files are read (a FIFO or a
-// device would block or never end), and a file is opened once.
+// Reading models: PLY, OFF and OBJ with our own strict readers (ply_reader.hpp,
+// off_reader.hpp, obj_reader.hpp), every other format with assimp — every mesh of the scene,
+// placed by its scene-graph node, in the file's coordinates. A file is PLY or OFF by its
+// first line (`ply`, `OFF`, `COFF`, ...) whatever its name, else by its extension; only
+// regular files are read (a FIFO or a device would block or never end), and a file is
+// opened once.
 //
 // What assimp 5.2 does that matters here (checked on this version):
-//  - it reads into float (ai_real), so OBJ/STL/DAE/... coordinates carry float precision;
-//  - it keeps PLY and OBJ point sets (vertices, no faces) when no post-processing runs, and
-//    drops OBJ vertices that no face uses; it refuses an OFF file without faces;
+//  - it reads into float (ai_real), so STL/DAE/glTF/... coordinates carry float precision;
+//  - it keeps PLY point sets (vertices, no faces) when no post-processing runs; it refuses
+//    an OFF file without faces;
 //  - it reads a truncated PLY or OFF file without complaint (hence our readers), and hangs
 //    eating memory on a PLY cut inside its header (hence PLY recognised by its content);
-//  - it reads a file of garbage bytes named .obj as an empty scene (hence the text check);
+//  - its OBJ reader is float too, and lax (obj_reader.hpp lists what it gets wrong);
 //  - it turns a Collada Z_UP file into Y up by rotating the root; we ask it not to, so the
 //    vertices stay in the file's own axes (the unit scale of a Collada file is applied).
 #include <cdist/error.hpp>
@@ -32,6 +33,7 @@
 #include <system_error>
 
 #include "message_text.hpp"
+#include "obj_reader.hpp"
 #include "off_reader.hpp"
 #include "ply_reader.hpp"
 
@@ -65,7 +67,7 @@ std::string lowerExtension(const std::string& path) {
   return ext;
 }
 
-// How much of a file is read to choose its reader (and to check an OBJ file is text).
+// How much of a file is read to choose its reader.
 constexpr std::size_t kHeadBytes = 65536;
 
 // ": Permission denied" for errno `err`, or nothing when the library did not set errno.
@@ -82,7 +84,7 @@ void readUpTo(std::ifstream& in, const std::string& path, std::size_t limit, std
   if (in.bad()) throw Error(ErrorCode::UnreadableFile, path + ": reading the file failed" + because(errno));
 }
 
-enum class Reader { Ply, Off, Assimp };
+enum class Reader { Ply, Off, Obj, Assimp };
 
 // The reader for a file whose first bytes are `head`: PLY and OFF by their keyword line
 // whatever the extension (assimp would get a PLY named .txt or without extension, and
@@ -95,18 +97,8 @@ Reader chooseReader(std::string_view head, const std::string& ext) {
   if (detail::isOffKeyword(head.substr(0, end))) return Reader::Off;
   if (ext == ".ply") return Reader::Ply;  // the reader says why it is not PLY
   if (ext == ".off") return Reader::Off;  // an OFF file may start with its counts
+  if (ext == ".obj") return Reader::Obj;
   return Reader::Assimp;
-}
-
-// A text format (OBJ) holding a NUL or other non-text control byte in `head`, its first
-// 64 KiB, is not that format; assimp's OBJ reader would silently skip such lines.
-void requireText(const std::string& path, std::string_view head) {
-  for (std::size_t i = 0; i < head.size(); ++i) {
-    const auto c = static_cast<unsigned char>(head[i]);
-    if (c < 0x20 && c != '\n' && c != '\r' && c != '\t' && c != '\f' && c != '\v')
-      throw Error(ErrorCode::UnreadableFile, path + ": cannot read the model: byte " + std::to_string(i) +
-                                                 " is binary data, but the format is text");
-  }
 }
 
 Mesh loadWithAssimp(const std::string& path, bool root_transform) {
@@ -167,8 +159,9 @@ Mesh loadMesh(const std::string& path, const MeshLoadOptions& options) {
     mesh = detail::readPly(path, data);
   } else if (reader == Reader::Off) {
     mesh = detail::readOff(path, std::move(data));
+  } else if (reader == Reader::Obj) {
+    mesh = detail::readObj(path, data);
   } else {
-    if (ext == ".obj") requireText(path, data);
     mesh = loadWithAssimp(path, options.root_transform);
   }
   try {

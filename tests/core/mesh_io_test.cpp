@@ -94,15 +94,16 @@ struct Counts {
   std::size_t triangles;
 };
 
-// What loadMesh returns for each project model. assimp gives each OBJ/STL face corner its own
-// vertex (tetrahedron.obj: 4 triangles -> 12 vertices); our PLY reader keeps shared vertices.
+// What loadMesh returns for each project model. assimp gives each STL/DAE face corner its own
+// vertex (cube.stl: 12 triangles -> 36 vertices); our PLY, OFF and OBJ readers keep shared
+// vertices.
 TEST(MeshIo, ProjectModelsLoadWithTheirCounts) {
   const Counts models[] = {
-      {"tetrahedron.obj", 12, 4},     {"cube.off", 8, 12},        {"cube.stl", 36, 12},
-      {"flat_square.obj", 96, 32},    {"segment.obj", 20, 0},     {"point.ply", 1, 0},
+      {"tetrahedron.obj", 4, 4},      {"cube.off", 8, 12},        {"cube.stl", 36, 12},
+      {"flat_square.obj", 25, 32},    {"segment.obj", 11, 0},     {"point.ply", 1, 0},
       {"repeated_point.obj", 256, 0}, {"duplicates.ply", 400, 0}, {"torus_knot.ply", 3072, 6144},
-      {"cloud.ply", 500, 0},          {"cloud.obj", 300, 0},      {"multi_object.obj", 48, 16},
-      {"scene.dae", 60, 20},          {"scene.gltf", 16, 20},     {"far_knot.obj", 3456, 1152},
+      {"cloud.ply", 500, 0},          {"cloud.obj", 300, 0},      {"multi_object.obj", 12, 16},
+      {"scene.dae", 60, 20},          {"scene.gltf", 16, 20},     {"far_knot.obj", 576, 1152},
   };
   for (const auto& m : models) {
     SCOPED_TRACE(m.file);
@@ -389,11 +390,14 @@ TEST_F(MeshIoTest, ByteOrderMarkIsSkipped) {
 }
 
 TEST_F(MeshIoTest, SinglePrecisionOverflowIsExplained) {
-  // 1e39 is a finite number in the file, but assimp reads OBJ in float: say so.
-  expectError(write("big.obj", "v 0 0 0\nv 1e39 0 0\nv 0 1 0\nf 1 2 3\n"), ErrorCode::NonFiniteValue,
-              "single precision");
+  // 1e39 is a finite number in the file, but assimp reads STL in float: say so.
+  expectError(write("big.stl",
+                    "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1e39 0 0\n"
+                    "vertex 0 1 0\nendloop\nendfacet\nendsolid s\n"),
+              ErrorCode::NonFiniteValue, "single precision");
   // The double-precision readers keep it.
   EXPECT_EQ(loadMesh(write("big.off", "OFF\n1 0 0\n1e39 0 0\n")).vertices[0].x(), 1e39);
+  EXPECT_EQ(loadMesh(write("big.obj", "v 0 0 0\nv 1e39 0 0\nv 0 1 0\nf 1 2 3\n")).vertices[1].x(), 1e39);
 }
 
 TEST_F(MeshIoTest, PlusThenSignIsNotANumber) {
@@ -501,6 +505,79 @@ TEST_F(MeshIoTest, PlyVersionAndDuplicateProperties) {
                                             "element extra 1\nproperty float x\nend_header\n1 2 3\n4\n"))
                 .vertices.size(),
             1u);
+}
+
+TEST_F(MeshIoTest, ObjIsReadInDoublePrecisionWithSharedVertices) {
+  // assimp read OBJ in float: a unit model 1e6 from the origin came out on a 0.0625 grid.
+  const Mesh far = loadMesh(write("far.obj",
+                                  "v 1000000.1 2000000.2 -3000000.3\nv 1000001.1 2000000.2 -3000000.3\n"
+                                  "v 1000000.1 2000001.2 -3000000.3\nv 1000000.1 2000000.2 -2999999.3\n"
+                                  "f 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n"));
+  ASSERT_EQ(far.vertices.size(), 4u);
+  EXPECT_EQ(far.vertices[0], Vec3(1000000.1, 2000000.2, -3000000.3));
+  EXPECT_EQ(far.vertices[3], Vec3(1000000.1, 2000000.2, -2999999.3));
+  ASSERT_EQ(far.triangles.size(), 4u);
+  EXPECT_EQ(far.triangles[3], (std::array<std::uint32_t, 3>{1, 2, 3}));
+}
+
+TEST_F(MeshIoTest, ObjStatementsAndCorners) {
+  // Every corner form, negative indices, a quad (fanned), w, colours, a continued line,
+  // comments after values, CRLF, and the statements without geometry.
+  const Mesh mesh = loadMesh(write("forms.obj",
+                                   "mtllib none.mtl\r\no thing\r\ng a b\r\ns off\r\nusemtl m\r\n"
+                                   "v 0 0 0 # origin\r\nv 2 0 0 2\r\nv 0 1 \\\r\n 0\r\nv 1 1 0 0.5 0.5 0.5\r\n"
+                                   "vt 0 0\r\nvn nan nan nan\r\nvp 0.5\r\n"
+                                   "f 1/1/1 2/1/1 -2//1\r\nf 1/1 2 3 4\r\n"));
+  ASSERT_EQ(mesh.vertices.size(), 4u);
+  EXPECT_EQ(mesh.vertices[1], Vec3(1, 0, 0));  // x/w
+  EXPECT_EQ(mesh.vertices[2], Vec3(0, 1, 0));  // continued over two lines
+  EXPECT_EQ(mesh.vertices[3], Vec3(1, 1, 0));  // colour ignored
+  ASSERT_EQ(mesh.triangles.size(), 3u);
+  EXPECT_EQ(mesh.triangles[0], (std::array<std::uint32_t, 3>{0, 1, 2}));
+  EXPECT_EQ(mesh.triangles[2], (std::array<std::uint32_t, 3>{0, 2, 3}));
+}
+
+TEST_F(MeshIoTest, ObjKeepsTheVerticesItsElementsUse) {
+  // As assimp does: with elements, unused vertices are dropped (file order kept); lines and
+  // points keep theirs; without elements the file is a point set.
+  const Mesh used = loadMesh(write("used.obj", "v 9 9 9\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 5 5 5\nv 7 7 7\n"
+                                               "f 2 3 4\nl 5 2\n"));
+  EXPECT_EQ(used.vertices, (std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {5, 5, 5}}));
+  ASSERT_EQ(used.triangles.size(), 1u);
+  EXPECT_EQ(used.triangles[0], (std::array<std::uint32_t, 3>{0, 1, 2}));
+  const Mesh points = loadMesh(write("points.obj", "v 1 2 3\nv 4 5 6\np 2\n"));
+  EXPECT_EQ(points.vertices, (std::vector<Vec3>{{4, 5, 6}}));
+  EXPECT_EQ(loadMesh(write("cloud.obj", "v 1 2 3\nv 4 5 6\n")).vertices.size(), 2u);
+}
+
+TEST_F(MeshIoTest, MalformedObj) {
+  const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  const std::pair<const char*, const char*> bad[] = {
+      // assimp read these as 0, as 1.5, as a face, or refused a valid line with a comment.
+      {"v 0x10 0 0\n", "line 1: '0x10' is not a number"},
+      {"v 1,5 0 0\n", "line 1: '1,5' is not a number"},
+      {"foo bar\n", "line 1: 'foo' is not an OBJ statement"},
+      {"v1.0 2 3\n", "line 1: 'v1.0' is not an OBJ statement"},
+      {"v 1 2\n", "line 1: a vertex of 2 numbers"},
+      {"v 1 2 3 4 5\n", "line 1: a vertex of 5 numbers"},
+      {"f 1 2 3\n", "line 1: corner '1' refers to vertex 1, but 0 vertices are defined before it"},
+      {"v 0 0 0\nf 1 1 2\n", "line 2: corner '2' refers to vertex 2, but 1 vertex is defined before it"},
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", "line 4: corner '0' refers to vertex 0"},
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf -4 1 2\n", "line 4: corner '-4' refers to vertex -4"},
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n", "line 4: a face of 2 vertices (it needs 3)"},
+      {"v 0 0 0\nl 1\n", "line 2: a line of 1 vertices (it needs 2)"},
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/ 2 3\n", "line 4: '1/' is not a corner"},
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/x/1 2 3\n", "line 4: '1/x/1' is not a corner"},
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1/1/1 2 3\n", "line 4: '1/1/1/1' is not a corner"},
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf a 2 3\n", "line 4: 'a' is not a corner"},
+      {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n\x01\n", "line 5: binary data (byte \\x01)"},
+  };
+  for (const auto& [text, fragment] : bad) {
+    SCOPED_TRACE(text);
+    expectError(write("bad.obj", text), ErrorCode::UnreadableFile, fragment);
+  }
+  expectError(write("w0.obj", tri + "v 1 1 1 0\n"), ErrorCode::NonFiniteValue, "line 4: vertex 3 has weight w = 0");
+  expectError(write("big.obj", tri + "v 1e999 0 0\n"), ErrorCode::NonFiniteValue, "line 4: vertex 3 has a NaN");
 }
 
 TEST_F(MeshIoTest, UppercaseExtensionUsesThePlyReader) {

@@ -152,9 +152,9 @@ TEST(UrdfFk, MeshPathsPackagesAndScale) {
   options.packages["envpkg"] = (dir.path / "envroot" / "envpkg").string();
   const RobotModel m = loadUrdf(urdf, options);
   const auto& a = m.links()[m.linkIndex("a")].points;
-  ASSERT_EQ(a.size(), 24u);  // two tetrahedra, scaled and plain; assimp gives OBJ vertices per corner
+  ASSERT_EQ(a.size(), 8u);  // two tetrahedra, scaled and plain
   Vec3 hi = Vec3::Zero();
-  for (std::size_t i = 0; i < 12; ++i) hi = hi.cwiseMax(a[i]);
+  for (std::size_t i = 0; i < 4; ++i) hi = hi.cwiseMax(a[i]);
   EXPECT_EQ(hi, Vec3(2, 3, 4));
   EXPECT_EQ(m.links()[m.linkIndex("a")].triangles, 8u);
   // The environment variable: folders holding packages.
