@@ -11,9 +11,11 @@
 /// largest distance of A to the screw axis (Eq. 3).
 ///
 /// A RigidModel is built once per model (convex hull, swept-sphere-volume tree, Gauss map)
-/// and then answers queries without allocating. It is immutable after construction: every
-/// const member may be called from many threads at once, and copies share the preprocessed
-/// data.
+/// and then answers queries without allocating. (One exception: on hulls of more than about
+/// 13,000 vertices the tree search keeps its work lists per thread, 8–20 KB sized by that
+/// thread's first query; a batch split over threads sizes them again in each new worker.)
+/// It is immutable after construction: every const member may be called from many threads
+/// at once, and copies share the preprocessed data.
 
 #include <cstddef>
 #include <cstdint>

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <random>
 #include <thread>
@@ -223,12 +224,29 @@ void RigidModel::dispBatch(const Pose& q0, const Pose* q1, std::size_t count, Di
   const unsigned available = max_threads > 0 ? max_threads : hardware;
   const std::size_t threads = std::min<std::size_t>(available, count / 2048);
   if (threads <= 1) return range(0, count);
-  std::vector<std::thread> workers;
+  // Chunk t's error is kept until every thread has joined (an exception leaving a thread, or
+  // unwinding past a joinable one, would terminate the process); the first chunk's is thrown.
   const std::size_t chunk = (count + threads - 1) / threads;
-  for (std::size_t t = 1; t < threads; ++t)
-    workers.emplace_back(range, std::min(count, t * chunk), std::min(count, (t + 1) * chunk));
-  range(0, std::min(count, chunk));
+  std::vector<std::exception_ptr> errors(threads);
+  auto guarded = [&](std::size_t t) {
+    try {
+      range(std::min(count, t * chunk), std::min(count, (t + 1) * chunk));
+    } catch (...) {
+      errors[t] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> workers;
+  workers.reserve(threads - 1);
+  std::size_t started = 1;
+  try {
+    for (; started < threads; ++started) workers.emplace_back(guarded, started);
+  } catch (...) {  // no more threads to be had: this one does the chunks not started
+  }
+  guarded(0);
+  for (std::size_t t = started; t < threads; ++t) guarded(t);
   for (auto& worker : workers) worker.join();
+  for (const auto& error : errors)
+    if (error) std::rethrow_exception(error);
 }
 
 double RigidModel::maxDistanceToLine(const Vec3& point, const Vec3& direction, std::uint32_t* vertex) const {

@@ -62,6 +62,25 @@ TEST(DispMethods, BatchEqualsSingleQueries) {
     }
 }
 
+// A non-finite pose in a batch split over threads: one typed error once every thread has
+// finished, never std::terminate (an error thrown in a worker, or one thrown on the calling
+// thread while the workers were still joinable, aborted the process). Any chunk may hold it.
+TEST(DispMethods, BatchOverThreadsReportsABadPoseAsAnError) {
+  std::mt19937_64 rng(5);
+  const RigidModel model(randomCloud(200, rng));
+  std::vector<Pose> q1(6000);
+  for (auto& q : q1) q = randomPose(rng, 1.0);
+  std::vector<DispResult> out(q1.size());
+  for (std::size_t bad : {std::size_t{10}, std::size_t{2999}, q1.size() - 1})
+    for (unsigned threads : {0u, 2u, 3u}) {
+      std::vector<Pose> poses = q1;
+      poses[bad].matrix()(0, 3) = std::numeric_limits<double>::quiet_NaN();
+      EXPECT_THROW(model.dispBatch(Pose::Identity(), poses.data(), poses.size(), out.data(), DispMethod::Auto, threads),
+                   Error)
+          << "bad pose " << bad << ", threads " << threads;
+    }
+}
+
 // Edge poses: identical poses, pure translation, a quaternion and its negation, tiny angles,
 // angles at and near π, and a model far from the origin.
 TEST(DispMethods, EdgePosesEqualBruteForce) {

@@ -200,7 +200,11 @@ struct Separation {
 
 /// Continuous collision checker for one pair of bodies. Build once per pair (this selects
 /// the distance path and caches everything), then query as often as needed: queries are
-/// const, thread-safe and do not allocate in cdist's code (FCL's GJK path may).
+/// const, thread-safe and do not allocate in cdist's code (FCL's GJK path may) once the
+/// calling thread has made one. The swept-set check and the triangle slabs keep scratch
+/// buffers per thread (about 2 KB), sized by the thread's first query that uses them and
+/// grown when a deeper traversal needs more; a dynamics engine's own threads pay this once.
+/// A batch call starts its worker threads anew on each call, so those allocate again.
 class CcdChecker {
  public:
   /// @param[in] a, b the two bodies (shared, not copied)
