@@ -41,6 +41,10 @@ RobotCcdResult RobotCcd::query(const double* q0, const double* q1, Workspace& ws
   if (options.max_iterations < 1)
     throw Error(ErrorCode::InvalidArgument,
                 "robot CCD max_iterations must be at least 1, got " + std::to_string(options.max_iterations));
+  // Another robot's workspace holds that robot's bounds: its η would prove segments free.
+  if (&ws.bound.robot() != robot_.get())
+    throw Error(ErrorCode::InvalidArgument,
+                "robot CCD: the workspace was made for another robot (use this RobotCcd's makeWorkspace())");
   const auto start = std::chrono::steady_clock::now();
   RobotCcdResult r;
   Counters count;

@@ -30,10 +30,14 @@ void requirePositive(double value, const char* what) {
 // Sizes of primitives may be zero: a sphere of radius 0 is a point, a box with a zero side
 // is a rectangle, a segment or a point, a cylinder of length 0 a disc (FCL's GJK and the
 // convex paths take them as they are; tests/ccd/convex_test.cpp checks them against the
-// ground truth).
+// ground truth). Above 1e150 squared distances overflow, as for mesh coordinates (RigidModel
+// refuses those; a sphere's radius never reaches it, and two spheres of radius 1e300 2e300
+// apart were in contact).
 void requireNonNegative(double value, const char* what) {
   if (!std::isfinite(value)) throw Error(ErrorCode::NonFiniteValue, std::string(what) + " is not finite");
   if (!(value >= 0)) throw Error(ErrorCode::InvalidArgument, std::string(what) + " must not be negative");
+  if (value > 1e150)
+    throw Error(ErrorCode::InvalidArgument, std::string(what) + " is beyond 1e150 (squared distances would overflow)");
 }
 
 std::shared_ptr<BvhModel> buildBvh(const std::vector<Vec3>& vertices,

@@ -495,6 +495,12 @@ void runBatch(std::size_t count, unsigned threads, CcdResult* out, const Query& 
   }
 }
 
+// checkers[i], or an error for a null entry (that query's error, like any other).
+const CcdChecker& checkerAt(const CcdChecker* const* checkers, std::size_t i) {
+  if (checkers[i] == nullptr) throw Error(ErrorCode::InvalidArgument, "the checker is null");
+  return *checkers[i];
+}
+
 }  // namespace
 
 void ccdBatch(const CcdChecker& checker, const CcdQuery* queries, std::size_t count, CcdResult* out,
@@ -505,13 +511,13 @@ void ccdBatch(const CcdChecker& checker, const CcdQuery* queries, std::size_t co
 void ccdBatch(const CcdChecker* const* checkers, const CcdQuery* queries, std::size_t count, CcdResult* out,
               const CcdOptions& options, unsigned threads) {
   runBatch(count, threads, out,
-           [&](std::size_t i) { return checkers[i]->query(queries[i].a, queries[i].b, options); });
+           [&](std::size_t i) { return checkerAt(checkers, i).query(queries[i].a, queries[i].b, options); });
 }
 
 void ccdBatch(const CcdChecker* const* checkers, const CcdQuery* queries, std::size_t count, CcdResult* out,
               CcdWarmStart* warm, const CcdOptions& options, unsigned threads) {
   runBatch(count, threads, out,
-           [&](std::size_t i) { return checkers[i]->query(queries[i].a, queries[i].b, options, warm[i]); });
+           [&](std::size_t i) { return checkerAt(checkers, i).query(queries[i].a, queries[i].b, options, warm[i]); });
 }
 
 }  // namespace cdist::ccd

@@ -62,9 +62,8 @@ Motion Motion::screw(const Pose& start, const Vec3& axis_point, const Vec3& axis
   requireFinite(axis_direction, "axis direction");
   if (!std::isfinite(angle)) throw Error(ErrorCode::NonFiniteValue, "motion angle is not finite");
   if (!std::isfinite(translation)) throw Error(ErrorCode::NonFiniteValue, "motion translation is not finite");
-  const double n = axis_direction.stableNorm();  // no overflow or underflow for any finite length
-  if (!(n > 0)) throw Error(ErrorCode::InvalidArgument, "the screw axis direction is zero");
-  const Vec3 u = axis_direction / n;
+  if (axis_direction.isZero(0.0)) throw Error(ErrorCode::InvalidArgument, "the screw axis direction is zero");
+  const Vec3 u = unitVector(axis_direction);  // any finite length, subnormal components too
   Motion m;
   m.kind_ = MotionKind::Screw;
   m.start_ = start;
@@ -110,6 +109,12 @@ Motion Motion::linearAngular(const Pose& start, const Vec3& center, const Vec3& 
   requireFinite(center, "center");
   requireFinite(velocity, "velocity");
   requireFinite(angular_velocity, "angular velocity");
+  // Finite components whose length overflows (1.7e308 each): the angle would be infinite and
+  // every pose NaN, which the loop read as free.
+  if (!std::isfinite(velocity.stableNorm()))
+    throw Error(ErrorCode::NonFiniteValue, "motion velocity is too large: its length overflows a double");
+  if (!std::isfinite(rotationAngle(angular_velocity)))
+    throw Error(ErrorCode::NonFiniteValue, "motion angular velocity is too large: its length overflows a double");
   Motion m;
   m.kind_ = MotionKind::LinearAngular;
   m.start_ = start;

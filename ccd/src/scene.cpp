@@ -158,7 +158,11 @@ class Parser {
       const Vec3 c = vec3(required(j, key, "center"), join(key, "center"));
       const Vec3 v = vec3(required(j, key, "velocity"), join(key, "velocity"));
       const Vec3 w = vec3(required(j, key, "angular_velocity"), join(key, "angular_velocity"));
-      return Motion::linearAngular(start, c, v, w);
+      try {
+        return Motion::linearAngular(start, c, v, w);
+      } catch (const Error& e) {  // speeds whose length overflows
+        fail(e.code(), key, e.what());
+      }
     }
     fail(ErrorCode::InvalidArgument, join(key, "type"),
          "unknown motion '" + t + "' (expected screw, screw_to, linear_angular or static)");

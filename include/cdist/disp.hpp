@@ -131,8 +131,9 @@ class RigidModel {
 };
 
 /// DISP by definition over every vertex, without preprocessing (the reference for tests).
-/// @throws Error (NonFiniteValue) if a pose holds a NaN or infinite number, (EmptyModel) if
-///         there are no points (as RigidModel: a DISP of nothing has no realising vertex).
+/// @throws Error (NonFiniteValue) if a pose or a point holds a NaN or infinite number,
+///         (EmptyModel) if there are no points (as RigidModel: a DISP of nothing has no
+///         realising vertex).
 DispResult dispBruteForce(const std::vector<Vec3>& points, const Pose& q0, const Pose& q1);
 
 }  // namespace cdist

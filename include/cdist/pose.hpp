@@ -25,11 +25,23 @@ using Mat3 = Eigen::Matrix3d;
 /// makePose builds one from any non-zero quaternion.
 using Pose = Eigen::Isometry3d;
 
+/// `v` scaled to unit length, for every finite non-zero v — components of 1e308 or
+/// subnormal ones included, where v / v.norm() overflows, underflows or rounds off the unit
+/// sphere: v is first divided by its largest component. The zero vector gives zero.
+template <class Derived>
+typename Derived::PlainObject unitVector(const Eigen::MatrixBase<Derived>& v) {
+  using Plain = typename Derived::PlainObject;
+  const double largest = v.cwiseAbs().maxCoeff();
+  if (!(largest > 0)) return Plain::Zero(v.rows(), v.cols());
+  const Plain scaled = v / largest;
+  return scaled / scaled.norm();
+}
+
 /// Builds a pose from a translation and a quaternion (scalar first: w, x, y, z). The
 /// quaternion need not be of unit length; it is normalised.
 /// @throws Error (NonFiniteValue) if any number is NaN or infinite,
 ///         Error (InvalidArgument) if the quaternion is zero (any other finite length is
-///         normalised, 1e-300 and 1e300 included).
+///         normalised, subnormal components and 1.7e308 included).
 Pose makePose(const Vec3& translation, double qw, double qx, double qy, double qz);
 
 /// Builds a pose from seven numbers `x y z qw qx qy qz` (the file format of FORMATS.md).

@@ -16,11 +16,11 @@ Pose makePose(const Vec3& translation, double qw, double qx, double qy, double q
   if (!std::isfinite(qw) || !std::isfinite(qx) || !std::isfinite(qy) || !std::isfinite(qz))
     throw Error(ErrorCode::NonFiniteValue, "pose quaternion is not finite");
   Eigen::Quaterniond q(qw, qx, qy, qz);
-  // stableNorm: the plain norm squares the components, so 1e160 overflowed (the quaternion
-  // became the identity) and 1e-160 underflowed; any finite non-zero length is a rotation.
-  const double norm = q.coeffs().stableNorm();
-  if (!(norm > 0)) throw Error(ErrorCode::InvalidArgument, "pose quaternion is zero");
-  q.coeffs() /= norm;
+  // unitVector: the plain norm squares the components, so 1e160 overflowed (the quaternion
+  // became the identity) and 1e-160 underflowed; even the scaled stableNorm overflows at
+  // 1e308 and rounds subnormal components off the unit sphere.
+  if (q.coeffs().isZero(0.0)) throw Error(ErrorCode::InvalidArgument, "pose quaternion is zero");
+  q.coeffs() = unitVector(q.coeffs());
   Pose pose = Pose::Identity();
   pose.linear() = q.toRotationMatrix();
   pose.translation() = translation;

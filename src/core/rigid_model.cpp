@@ -252,9 +252,10 @@ void RigidModel::dispBatch(const Pose& q0, const Pose* q1, std::size_t count, Di
 double RigidModel::maxDistanceToLine(const Vec3& point, const Vec3& direction, std::uint32_t* vertex) const {
   if (!point.allFinite()) throw Error(ErrorCode::NonFiniteValue, "the line's point is not finite");
   if (!direction.allFinite()) throw Error(ErrorCode::NonFiniteValue, "the line's direction is not finite");
-  const double n = direction.stableNorm();  // any finite length: 1e200 and 1e-200 too
   const Vec3 a = point - impl_->centre;
-  const Candidate c = n > 0 ? impl_->tree.farthestFromLine(a, direction / n) : impl_->tree.farthestFromPoint(a);
+  // unitVector: any finite length, 1e308 and subnormal components too.
+  const Candidate c = direction.isZero(0.0) ? impl_->tree.farthestFromPoint(a)
+                                            : impl_->tree.farthestFromLine(a, unitVector(direction));
   if (vertex) *vertex = impl_->hull.source_index[c.index];
   return std::sqrt(std::max(0.0, c.value));
 }
@@ -278,7 +279,10 @@ DispResult dispBruteForce(const std::vector<Vec3>& points, const Pose& q0, const
   // second term compensated (centre_offset.hpp): for a model far from its frame's origin the
   // plain q1 p − q0 p lost ~1e-16 of the distance from the origin.
   Vec3 lo = points[0], hi = lo;
-  for (const auto& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  for (const auto& p : points) {
+    if (!p.allFinite()) throw Error(ErrorCode::NonFiniteValue, "DISP by brute force: a point is not finite");
+    lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  }
   const Vec3 c = 0.5 * (lo + hi);
   const Mat3 M = q1.linear() - q0.linear();
   const Vec3 b = detail::centreOffset(q0, q1, M, c, (hi - lo).cwiseAbs().maxCoeff());
@@ -303,8 +307,10 @@ DispResult dispBruteForce(const std::vector<Vec3>& points, const Pose& q0, const
     result.disp = 0.0;
     return result;
   }
+  // Entry by entry: below 2^-1022 the factor 2^-exponent itself would overflow.
   const int exponent = std::ilogb(largest);
-  result.disp = std::ldexp(std::sqrt(scan(std::ldexp(1.0, -exponent) * M, std::ldexp(1.0, -exponent) * b)), exponent);
+  auto scaled = [exponent](double x) { return std::ldexp(x, -exponent); };
+  result.disp = std::ldexp(std::sqrt(scan(M.unaryExpr(scaled), b.unaryExpr(scaled))), exponent);
   return result;
 }
 

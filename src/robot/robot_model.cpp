@@ -70,6 +70,12 @@ RobotModel::RobotModel(std::vector<Link> links, std::vector<Joint> joints, const
                      "' and '" + joint.name + "' (a robot is a tree; closed chains are not supported)");
     child.parent_joint = int(j);
     if (!joint.origin.matrix().allFinite()) fail(what, "joint '" + joint.name + "' has a non-finite origin");
+    // NaN limits let every value pass checkJointLimits; crossed ones refuse every value.
+    if (std::isnan(joint.lower) || std::isnan(joint.upper))
+      fail(what, "joint '" + joint.name + "' has a NaN limit");
+    if (joint.lower > joint.upper)
+      fail(what, "joint '" + joint.name + "' has its lower limit " + formatNumber(joint.lower) + " above its upper limit " +
+                     formatNumber(joint.upper));
     if (joint.type != JointType::Fixed && joint.type != JointType::Floating) {
       const double norm = joint.axis.norm();
       if (!std::isfinite(norm) || norm < 1e-12)
@@ -228,13 +234,20 @@ void RobotModel::checkJointLimits(const double* q, const std::string& what) cons
 }
 
 Pose RobotModel::jointMotion(int index, const double* q) const {
+  if (index < 0 || static_cast<std::size_t>(index) >= joints_.size())
+    throw Error(ErrorCode::InvalidArgument, "joint index " + std::to_string(index) + " is out of range (the robot has " +
+                                                std::to_string(joints_.size()) + " joints)");
   const Joint& joint = joints_[index];
   Pose motion = Pose::Identity();
   if (joint.type == JointType::Fixed) return motion;
   if (joint.type == JointType::Floating) {
     const double* v = q + joint.value_index;
     Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
-    q.coeffs() /= q.coeffs().stableNorm();  // any finite non-zero length (normalized() squares)
+    // Any finite non-zero length (normalized() squares). Zero, where a segment between
+    // antipodal quaternions passes (the checked queries refuse those), is no rotation: the
+    // identity stands in, so that distances to the joint's origin and the axes after it, all
+    // that a segment bound takes at such a point (joint_bound.hpp), stay right.
+    q.coeffs() = q.coeffs().isZero(0.0) ? Eigen::Vector4d(0, 0, 0, 1) : unitVector(q.coeffs());
     motion.linear() = q.toRotationMatrix();
     motion.translation() = Vec3(v[0], v[1], v[2]);
     return motion;

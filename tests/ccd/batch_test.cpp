@@ -191,5 +191,21 @@ TEST(CcdBatch, BadOptionsThrowFromTheBatch) {
   EXPECT_THROW(ccdBatch(checker, queries.data(), queries.size(), out.data(), bad), Error);
 }
 
+// A null entry among the checkers is that query's error, not a crash.
+TEST(CcdBatch, ANullCheckerIsThatQuerysError) {
+  const CcdChecker checker(Body::sphere(0.5), Body::sphere(0.5));
+  const CcdChecker* checkers[3] = {&checker, nullptr, &checker};
+  const std::vector<CcdQuery> queries(3, CcdQuery{Motion::stationary(at(0, 0, 0)), Motion::stationary(at(2, 0, 0))});
+  CcdResult out[3];
+  try {
+    ccdBatch(checkers, queries.data(), 3, out);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::InvalidArgument);
+    EXPECT_NE(std::string(e.what()).find("query 1: the checker is null"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(out[2].status, CcdStatus::Free);  // the others are answered
+}
+
 }  // namespace
 }  // namespace cdist::ccd

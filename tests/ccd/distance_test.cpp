@@ -704,5 +704,15 @@ TEST(Distance, NonFinitePosesAreRefusedBeforeFcl) {
   }
 }
 
+// Sizes beyond 1e150 are refused, as mesh coordinates are: two spheres of radius 1e300,
+// 2e300 apart, were in contact (squared distances overflow).
+TEST(Distance, PrimitiveSizesBeyond1e150AreRefused) {
+  EXPECT_THROW(Body::sphere(1e300), Error);
+  EXPECT_THROW(Body::box(Vec3(1, 1e151, 1)), Error);
+  EXPECT_THROW(Body::capsule(1, 1e200), Error);
+  EXPECT_THROW(Body::cylinder(1e160, 1), Error);
+  EXPECT_NO_THROW(Body::sphere(1e150));
+}
+
 }  // namespace
 }  // namespace cdist::ccd

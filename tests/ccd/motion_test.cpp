@@ -124,5 +124,29 @@ TEST(Motion, RejectsBadInput) {
   }
 }
 
+// Components that are finite but whose length overflows (1.7e308 each): the angle was
+// infinite, every pose NaN, and a rod spinning into a ball was reported free.
+TEST(Motion, SpeedsWhoseLengthOverflowsAreRefused) {
+  const Pose q = Pose::Identity();
+  const double big = 1.7e308;
+  EXPECT_THROW(Motion::linearAngular(q, Vec3::Zero(), Vec3::Zero(), Vec3(big, big, big)), Error);
+  EXPECT_THROW(Motion::linearAngular(q, Vec3::Zero(), Vec3(big, big, big), Vec3::Zero()), Error);
+  // Just in range: a finite angle.
+  const Motion fast = Motion::linearAngular(q, Vec3::Zero(), Vec3::Zero(), Vec3(1e307, 1e307, 1e307));
+  EXPECT_TRUE(std::isfinite(fast.angle()));
+  EXPECT_TRUE(fast.poseAt(0.5).matrix().allFinite());
+}
+
+// A screw axis of any finite non-zero length is normalised: (1e-323, 1e-323, 0) was taken
+// as (1, 1, 0) (the norm of subnormals rounds) and turned the body by 1.414 rad, not 1.
+TEST(Motion, ScrewAxesOfExtremeLengthAreNormalised) {
+  const double tiny = 4.9406564584124654e-324;
+  for (const Vec3& axis : {Vec3(tiny, tiny, 0), Vec3(1e-320, 1e-320, 0), Vec3(1.7e308, 1.7e308, 0)}) {
+    const Motion m = Motion::screw(Pose::Identity(), Vec3::Zero(), axis, 1.0, 0.0);
+    EXPECT_NEAR(decomposeScrew(m.poseAt(1.0)).angle, 1.0, 1e-15) << axis.transpose();
+    EXPECT_NEAR(m.angle(), 1.0, 1e-15) << axis.transpose();
+  }
+}
+
 }  // namespace
 }  // namespace cdist::ccd

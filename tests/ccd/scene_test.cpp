@@ -176,6 +176,13 @@ TEST_F(SceneFiles, OutOfRangeValues) {
               ErrorCode::InvalidArgument, "a.capsule");
   expectError(R"({"a": {"mesh": "models/tet.obj", "scale": 0, "pose": [0,0,0,1,0,0,0]}, "b": {"sphere": 1, "pose": [0,0,0,1,0,0,0]}})",
               ErrorCode::InvalidArgument, "a.scale");
+  // Finite numbers whose length overflows: the rod spinning into the ball was reported free.
+  expectError(R"({"a": {"box": [4, 0.1, 0.1], "pose": [0,0,0,1,0,0,0], "motion": {"type": "linear_angular",
+                 "center": [0,0,0], "velocity": [0,0,0], "angular_velocity": [1.7e308, 1.7e308, 1.7e308]}},
+                 "b": {"sphere": 0.4, "pose": [0,2.3,0,1,0,0,0]}})",
+              ErrorCode::NonFiniteValue, "a.motion");
+  expectError(R"({"a": {"sphere": 1e300, "pose": [0,0,0,1,0,0,0]}, "b": {"sphere": 1, "pose": [0,0,0,1,0,0,0]}})",
+              ErrorCode::InvalidArgument, "a.sphere");
 }
 
 TEST_F(SceneFiles, BadFiles) {

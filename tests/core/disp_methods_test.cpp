@@ -340,6 +340,24 @@ TEST(DispMethods, DirectionsAndQuaternionsOfAnyLengthAreNormalised) {
     EXPECT_NEAR(model.disp(Pose::Identity(), half_turn).disp, 4.0, 1e-14) << length;  // (0, 2, 0) → (0, −2, 0)
   }
   EXPECT_THROW(makePose(Vec3::Zero(), 0, 0, 0, 0), Error);
+  // Even stableNorm overflows for four components of 1e308 (the identity came out) and rounds
+  // subnormal ones off the unit sphere ((1e-323, 1e-323, 0, 0) gave a matrix of determinant 5).
+  const double tiny = 4.9406564584124654e-324;
+  const Mat3 third_turn = makePose(Vec3::Zero(), 1, 1, 1, 1).linear();  // 120° about (1, 1, 1)
+  for (double s : {1e308, 1.7e308, 1e-320, tiny}) {
+    EXPECT_NEAR((makePose(Vec3::Zero(), s, s, s, s).linear() - third_turn).norm(), 0.0, 1e-15) << s;
+    const Mat3 r = makePose(Vec3::Zero(), s, s, 0, 0).linear();
+    EXPECT_NEAR((r * r.transpose() - Mat3::Identity()).norm(), 0.0, 1e-15) << s;
+    EXPECT_DOUBLE_EQ(model.maxDistanceToLine(Vec3::Zero(), Vec3(0, 0, s)), eta) << s;
+  }
+}
+
+TEST(DispMethods, BruteForceRefusesNonFinitePoints) {
+  // It returned 0 (a NaN drops out of every comparison); RigidModel already refused them.
+  const std::vector<Vec3> points = {Vec3(1, 0, 0), Vec3(std::nan(""), 0, 0)};
+  Pose q1 = Pose::Identity();
+  q1.translation() = Vec3(1, 0, 0);
+  EXPECT_THROW(dispBruteForce(points, Pose::Identity(), q1), Error);
 }
 
 // Points that tie in single precision: a regular prism around the query line puts every
@@ -528,15 +546,22 @@ TEST(DispMethods, TinyMotionsAreNotLostToUnderflow) {
   const DispMethod methods[] = {DispMethod::Auto, DispMethod::Brute, DispMethod::Hull, DispMethod::Axis,
                                 DispMethod::Walk, DispMethod::Ssv};
   std::normal_distribution<double> N;
-  for (double length : {1e-140, 1e-160, 1e-165, 1e-200, 1e-300}) {
+  // Down to subnormal translations (below 2^-1022 the rescaling factor itself overflowed and
+  // DISP came out 0).
+  for (double length : {1e-140, 1e-160, 1e-165, 1e-200, 1e-300, 1e-310, 1e-320}) {
     const Vec3 direction = Vec3(N(rng), N(rng), N(rng)).normalized();
     const Pose q0 = Pose::Identity();
     Pose q1 = Pose::Identity();
     q1.translation() = length * direction;
-    const double expected = q1.translation().stableNorm();  // norm() itself would underflow
+    // The length of the translation as stored (norm() would underflow), scaled exactly.
+    const int e = std::ilogb(length);
+    const double expected =
+        std::ldexp(q1.translation().unaryExpr([e](double x) { return std::ldexp(x, -e); }).norm(), e);
+    // Subnormal results are spaced by denorm_min.
+    const double tolerance = std::max(1e-14 * expected, 4 * std::numeric_limits<double>::denorm_min());
     for (DispMethod m : methods)
-      EXPECT_NEAR(model.disp(q0, q1, m).disp, expected, 1e-14 * expected) << toString(m) << " " << length;
-    EXPECT_NEAR(dispBruteForce(points, q0, q1).disp, expected, 1e-14 * expected) << length;
+      EXPECT_NEAR(model.disp(q0, q1, m).disp, expected, tolerance) << toString(m) << " " << length;
+    EXPECT_NEAR(dispBruteForce(points, q0, q1).disp, expected, tolerance) << length;
   }
   const Vec3 axis = Vec3(N(rng), N(rng), N(rng)).normalized();
   Pose reference = Pose::Identity();

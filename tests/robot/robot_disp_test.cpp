@@ -4,8 +4,12 @@
 // equal joint vectors; culling skips links on the real arms.
 #include <cdist/error.hpp>
 #include <cdist/robot/robot_disp.hpp>
+#include <cdist/robot/robot_model.hpp>
 #include <cdist/robot/urdf.hpp>
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <tuple>
 
 #include "robot_test_util.hpp"
 #include "support/mesh_paths.hpp"
@@ -105,6 +109,43 @@ TEST(RobotDisp, TiesNameTheFirstLinkWithEveryMethod) {
 TEST(RobotDisp, RejectsBadJointVectors) {
   const RobotDisp robot(loadUrdfString(test_util::kAllJointsUrdf, "/nonexistent/all.urdf"));
   EXPECT_THROW(robot.disp(std::vector<double>(12, 0.0), std::vector<double>(13, 0.0)), Error);
+}
+
+// A floating joint's quaternion of any finite non-zero length is normalised: four
+// components of 1.7e308 gave the identity (DISP 0) and subnormal ones a non-rigid pose.
+TEST(RobotDisp, FloatingQuaternionsOfExtremeLength) {
+  const RobotDisp robot(loadUrdfString(test_util::kAllJointsUrdf, "/nonexistent/all.urdf"));
+  std::vector<double> q0(13, 0.0), q1(13, 0.0), scaled(13, 0.0);
+  q0[6] = 1;  // the identity at q0 (the floating joint: x y z at 3-5, qw qx qy qz at 6-9)
+  for (double s : {1.7e308, 1e-320, 4.9406564584124654e-324}) {
+    for (int c = 0; c < 4; ++c) q1[6 + c] = 1, scaled[6 + c] = s;  // 120° about (1, 1, 1)
+    const auto want = robot.model().forwardKinematics(q1), got = robot.model().forwardKinematics(scaled);
+    for (std::size_t k = 0; k < want.size(); ++k)
+      EXPECT_NEAR((want[k].matrix() - got[k].matrix()).norm(), 0.0, 1e-14) << s << " link " << k;
+    EXPECT_NEAR(robot.disp(q0, scaled).disp, robot.disp(q0, q1).disp, 1e-14) << s;
+  }
+}
+
+TEST(RobotDisp, BadJointIndicesAndLimitsAreErrors) {
+  const auto model = loadUrdfString(test_util::kAllJointsUrdf, "/nonexistent/all.urdf");
+  const std::vector<double> q(13, 0.0);
+  EXPECT_THROW(model.jointMotion(-1, q.data()), Error);  // read outside the joints before
+  EXPECT_THROW(model.jointMotion(int(model.joints().size()), q.data()), Error);
+  EXPECT_NO_THROW(model.jointMotion(0, q.data()));
+  // NaN limits let every value pass the limit check; crossed ones refused every value.
+  for (const auto& [lower, upper, fragment] :
+       {std::tuple{std::nan(""), 1.0, "has a NaN limit"}, std::tuple{0.0, std::nan(""), "has a NaN limit"},
+        std::tuple{1.0, -1.0, "has its lower limit 1 above its upper limit -1"}}) {
+    auto joints = model.joints();
+    for (auto& j : joints)
+      if (j.name == "shoulder") j.lower = lower, j.upper = upper;
+    try {
+      RobotModel bad(model.links(), joints);
+      ADD_FAILURE() << "accepted limits " << lower << " " << upper;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("joint 'shoulder' ") + fragment), std::string::npos) << e.what();
+    }
+  }
 }
 
 // Links without collision geometry are ignored; a robot with none left is refused (it used to

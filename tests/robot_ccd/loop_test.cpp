@@ -53,6 +53,23 @@ struct TipScene {
   const double q1[3] = {0.5, 0, 0};
 };
 
+// A workspace holds its robot's segment bounds: another robot's would let the loop step by
+// that robot's η (a colliding segment came out free, or the query read past its arrays).
+TEST(RobotCcdLoop, AWorkspaceOfAnotherRobotIsRefused) {
+  TipScene near(0.01), other(0.02);
+  const double q0[3] = {0, 0, 0}, q1[3] = {0.5, 0, 0};
+  EXPECT_NO_THROW(near.ccd.query(q0, q1, near.ws));
+  RobotCcd::Workspace own(near.ccd.robotDisp());  // built on the same robot: fine
+  EXPECT_NO_THROW(near.ccd.query(q0, q1, own));
+  try {
+    near.ccd.query(q0, q1, other.ws);
+    ADD_FAILURE() << "accepted another robot's workspace";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::InvalidArgument);
+    EXPECT_NE(std::string(e.what()).find("made for another robot"), std::string::npos) << e.what();
+  }
+}
+
 TEST(RobotCcdLoop, LooseLowerBoundCannotStepAndIsUnresolvedAtOnce) {
   const RobotCcdOptions options;  // δ = 1e-4
   const double delta = options.tolerance;

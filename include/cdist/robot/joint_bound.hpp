@@ -39,11 +39,15 @@ enum class BoundForm {
 /// Per-link displacement bounds for sub-intervals [t, t + Δ] of a joint-space segment.
 /// Prepare once per sub-interval start t (it computes every η_jk at q(t)); then chord() and
 /// trajectory() are cheap functions of Δ. Not thread-safe (it owns scratch memory); use one
-/// per thread. Keeps a reference to the RobotDisp, which must outlive it.
+/// per thread. Keeps a reference to the RobotDisp, which must outlive it. Like the other
+/// unchecked fast paths, its members take link indices as given: each must be an index of
+/// RobotModel::links() (or −1 where said), which they do not check.
 class JointSegmentBound {
  public:
   /// @param[in] robot  the preprocessed robot (its per-link hulls give the η)
   explicit JointSegmentBound(const RobotDisp& robot);
+  /// The robot it was made for.
+  const RobotDisp& robot() const { return robot_; }
 
   /// Prepares the bounds for sub-intervals starting at τ = t of the segment from q0 to q1.
   /// @param[in] q0, q1  the segment's ends (RobotModel::jointVectorSize() values each, checked

@@ -163,7 +163,9 @@ class RobotModel {
   std::vector<Pose> forwardKinematics(const std::vector<double>& q) const;
 
   /// The motion of one joint for a given joint vector: motion(value) of the Joint docs
-  /// (identity for fixed joints). Mimic joints take their source's value.
+  /// (identity for fixed joints). Mimic joints take their source's value. A floating joint's
+  /// quaternion is normalised; a zero one gives no rotation.
+  /// @throws Error (InvalidArgument) if `joint` is not an index of joints().
   Pose jointMotion(int joint, const double* q) const;
 
  private:

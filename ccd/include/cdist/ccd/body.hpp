@@ -58,6 +58,8 @@ class Body {
   static Body capsule(double radius, double length);
   /// A solid cylinder along z centred at the origin, height `length`. radius ≥ 0, length ≥ 0
   /// (0: a segment, resp. a disc).
+  /// The primitives' sizes must be finite and at most 1e150 (as mesh coordinates must be:
+  /// squared distances would overflow). @throws Error NonFiniteValue, InvalidArgument.
   static Body cylinder(double radius, double length);
 
   /// The kind of geometry.

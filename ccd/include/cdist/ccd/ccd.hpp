@@ -268,7 +268,7 @@ void ccdBatch(const CcdChecker& checker, const CcdQuery* queries, std::size_t co
               const CcdOptions& options = {}, unsigned threads = 0);
 
 /// Runs queries of many pairs as above: out[i] = checkers[i]->query(queries[i].a,
-/// queries[i].b, options).
+/// queries[i].b, options). A null checkers[i] is that query's error (InvalidArgument).
 void ccdBatch(const CcdChecker* const* checkers, const CcdQuery* queries, std::size_t count, CcdResult* out,
               const CcdOptions& options = {}, unsigned threads = 0);
 

@@ -203,8 +203,9 @@ class RobotCcd {
   /// CCD of the segment from q0 to q1, without checking the joint vectors (nor rescaling a
   /// floating joint's quaternions, which should then have lengths within about 1e±100).
   /// @param[in] q0, q1  model().jointVectorSize() values each
-  /// @param[in,out] ws  from makeWorkspace()
-  /// @throws Error InvalidArgument for a bad tolerance or budget (as CcdChecker::query).
+  /// @param[in,out] ws  from makeWorkspace() (or built on robotDisp())
+  /// @throws Error InvalidArgument for a bad tolerance or budget (as CcdChecker::query), or a
+  ///         workspace made for another robot.
   RobotCcdResult query(const double* q0, const double* q1, Workspace& ws, const RobotCcdOptions& options = {}) const;
 
   /// CCD of the segment from q0 to q1, checked: lengths and finiteness
