@@ -98,6 +98,9 @@ MotionBound motionBound(const Body& body, const Motion& motion) {
 
 double maxStep(const MotionBound& a, const MotionBound& b, BoundKind kind, double budget, double max_delta) {
   if (!(budget > 0) || !(max_delta > 0)) return 0.0;
+  // A NaN constant fails every comparison below, which then took the whole max_delta.
+  auto hasNaN = [](const MotionBound& m) { return std::isnan(m.eta + m.omega + m.v_perp + m.v_par); };
+  if (hasNaN(a) || hasNaN(b)) return 0.0;
   // A valid lower end: λ ≤ μ and μ is linear, so Δ = budget / μ'(·) satisfies the inequality
   // for both bounds (re-checked in floating point below).
   const double rate = a.trajectory(1.0) + b.trajectory(1.0);

@@ -106,6 +106,8 @@ class RigidModel {
   /// η: the largest distance of the model (body coordinates) to the line through `point`
   /// along `direction` (need not be unit; a zero direction means distance to the point).
   /// @param[out] vertex  if not null, receives the index of a vertex realising it.
+  /// A line more than about 1e154 away from the model gives +∞ (squared distances overflow):
+  /// an upper bound, never too small.
   /// @throws Error (NonFiniteValue) if the point or the direction is not finite.
   double maxDistanceToLine(const Vec3& point, const Vec3& direction,
                            std::uint32_t* vertex = nullptr) const;

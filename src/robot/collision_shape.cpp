@@ -12,6 +12,7 @@ namespace cdist::robot {
 void addCollisionShape(Link& link, CollisionShape shape, const std::string& what) {
   if (!shape.size.allFinite() || !shape.origin.matrix().allFinite())
     throw Error(ErrorCode::NonFiniteValue, what + ": non-finite size or origin");
+  if ((shape.size.array() < 0).any()) throw Error(ErrorCode::InvalidArgument, what + ": a negative size");
   detail::ElementPoints element;
   switch (shape.type) {
     case ShapeType::Box:

@@ -187,5 +187,19 @@ TEST(Bounds, ParsesBoundNames) {
   EXPECT_THROW(parseBoundKind("fast"), Error);
 }
 
+// A NaN constant (a MotionBound filled by hand) fails every comparison of the search, which
+// then returned the whole interval.
+TEST(Bounds, StepIsZeroForANaNConstant) {
+  const MotionBound fine{1, 1, 1, 1}, none{};
+  const double nan = std::nan("");
+  for (const MotionBound& bad : {MotionBound{nan, 1, 0, 0}, MotionBound{1, nan, 0, 0}, MotionBound{1, 1, nan, 0},
+                                 MotionBound{1, 1, 0, nan}})
+    for (BoundKind kind : {BoundKind::Displacement, BoundKind::Trajectory}) {
+      EXPECT_EQ(maxStep(bad, none, kind, 0.5, 1.0), 0.0);
+      EXPECT_EQ(maxStep(fine, bad, kind, 0.5, 1.0), 0.0);
+    }
+  EXPECT_GT(maxStep(fine, none, BoundKind::Displacement, 0.5, 1.0), 0.0);
+}
+
 }  // namespace
 }  // namespace cdist::ccd

@@ -148,6 +148,15 @@ TEST(RobotDisp, BadJointIndicesAndLimitsAreErrors) {
   }
 }
 
+TEST(RobotDisp, NegativeShapeSizesAreRefused) {
+  Link link;
+  link.name = "l";
+  EXPECT_THROW(addCollisionShape(link, {ShapeType::Sphere, Pose::Identity(), Vec3(-1, 0, 0), {}}), Error);
+  EXPECT_THROW(addCollisionShape(link, {ShapeType::Box, Pose::Identity(), Vec3(1, -1, 1), {}}), Error);
+  EXPECT_NO_THROW(addCollisionShape(link, {ShapeType::Box, Pose::Identity(), Vec3(1, 0, 1), {}}));  // a rectangle
+  EXPECT_EQ(link.shapes.size(), 1u);
+}
+
 // Links without collision geometry are ignored; a robot with none left is refused (it used to
 // answer DISP 0 for every motion).
 TEST(RobotDisp, NoGeometryAtAllIsAnError) {

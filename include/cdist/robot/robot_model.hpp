@@ -104,8 +104,9 @@ struct Link {
 /// Appends a collision element to a link: to `shapes`, and its point model (mesh vertices,
 /// box corners, the circumscribing polytopes of urdf.hpp for cylinders and spheres, all placed
 /// by `shape.origin`) to `points`, and its triangle count to `triangles`.
-/// @throws Error InvalidArgument (a size not positive and finite, a mesh without vertices or
-///         with a triangle index out of range), naming `what`.
+/// @throws Error NonFiniteValue (a non-finite size or origin), InvalidArgument (a negative
+///         size — zero sizes are allowed, as for ccd::Body —, a mesh without vertices or with
+///         a triangle index out of range), naming `what`.
 void addCollisionShape(Link& link, CollisionShape shape, const std::string& what = "collision shape");
 
 /// A tree of links and joints with forward kinematics. Immutable once built.

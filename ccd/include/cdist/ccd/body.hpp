@@ -94,6 +94,9 @@ class Body {
   double boundingRadius() const;
 
   /// The FCL geometry (BVHModel<OBBRSS> or the primitive), for fcl::distance / fcl::collide.
+  /// A point-set body's model holds each point as a triangle of three equal corners, which
+  /// FCL's own distance and collision do not measure correctly (they report contact where
+  /// the points are apart): use CcdChecker::separation for such bodies.
   const std::shared_ptr<fcl::CollisionGeometry<double>>& fclGeometry() const;
 
   struct Impl;

@@ -88,7 +88,8 @@ MotionBound motionBound(const Body& body, const Motion& motion);
 /// conservative: the returned Δ always satisfies the inequality as evaluated in floating point,
 /// and it is within a relative 1e-10 of the largest such Δ (or max_delta itself). For λ the
 /// search runs on a polynomial upper bound of the chord for turns of up to 1 radian per step,
-/// so that the small steps near contact cost no trigonometry. Returns 0 when budget ≤ 0.
+/// so that the small steps near contact cost no trigonometry. Returns 0 when budget ≤ 0 or
+/// a constant of a or b is NaN.
 double maxStep(const MotionBound& a, const MotionBound& b, BoundKind kind, double budget, double max_delta);
 
 }  // namespace cdist::ccd
