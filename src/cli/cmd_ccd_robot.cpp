@@ -41,8 +41,11 @@ struct CcdRobotOptions {
 
 // "a,b,c" → numbers, each read as the CSV reader reads a field (parseNumber: docs/cli.md), so
 // that a number means the same on the command line as in a file; every one must be finite.
+// "" is the empty joint vector: a robot without actuated joints (checkSegment then compares
+// the length with the robot's).
 std::vector<double> parseJointVector(const std::string& text, const std::string& option) {
-  if (trimField(text).empty() || text.back() == ',')
+  if (trimField(text).empty()) return {};
+  if (text.back() == ',')
     throw Error(ErrorCode::InvalidArgument, option + ": expected comma-separated joint values, got " + quoted(text));
   return parseNumberList(text, ErrorCode::InvalidArgument, [&](std::size_t index, const std::string& field) {
     return option + ": value " + std::to_string(index) + " " + field;

@@ -44,7 +44,11 @@ int main(int argc, char** argv) {
         option->multi_option_policy(CLI::MultiOptionPolicy::Throw);
         continue;
       }
-      option->check(not_empty);
+      // Except a joint vector: "" is the empty one (a robot without actuated joints), and for
+      // any other robot its length check names the mistake.
+      const bool joint_vector = sub.app->get_name() == "ccd-robot" && (option->get_name() == "--from" ||
+                                                                       option->get_name() == "--to");
+      if (!joint_vector) option->check(not_empty);
       const std::string type = option->get_type_name();
       if (type == "FLOAT") option->transform(decimal_number);
       else if (type == "INT" || type == "UINT") option->transform(decimal_integer);

@@ -193,6 +193,26 @@ TEST_F(CcdRobotCli, SrdfDisabledPairsAreSkipped) {
   EXPECT_EQ(nlohmann::json::parse(r.out)["self_pairs"], 2);
 }
 
+// A robot without actuated joints (a fixture) has the empty joint vector: "" (refused as
+// an empty value before). Elsewhere an empty vector is a length error naming the joints.
+TEST_F(CcdRobotCli, ARobotWithoutJointsTakesEmptyVectors) {
+  writeFile(dir / "fixture.urdf",
+            "<robot name='f'><link name='base'><collision><origin xyz='0.55 0.55 0.4'/><geometry><box size='0.1 0.1 0.1'/>"
+            "</geometry></collision></link></robot>");
+  CliRun r = run({"ccd-robot", "--urdf", "fixture.urdf", "--env", "env.json", "--from", "", "--to", ""});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "free");  // 0.05 above the post
+  writeFile(dir / "touching.urdf",
+            "<robot name='f'><link name='base'><collision><origin xyz='0.55 0.55 0.2'/><geometry><box size='0.1 0.1 0.1'/>"
+            "</geometry></collision></link></robot>");
+  r = run({"ccd-robot", "--urdf", "touching.urdf", "--env", "env.json", "--from", "", "--to", ""});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "initial_contact");
+  r = run({"ccd-robot", "--urdf", "arm.urdf", "--env", "env.json", "--from", "", "--to", "1,0"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("a joint vector has 0 values but the robot takes 2 (shoulder, elbow)"), std::string::npos) << r.err;
+}
+
 TEST_F(CcdRobotCli, BadInputExitsTwoWithOneMessageAndNoOutput) {
   writeFile(dir / "ball.urdf", std::string(kArmUrdf).replace(std::string(kArmUrdf).find("revolute"), 8, "ball"));
   writeFile(dir / "empty.json", R"({"tolerance": 1e-4})");
