@@ -140,6 +140,7 @@ TEST_F(RobotCli, BadInputExitsTwoWithoutOutput) {
       {{"disp-robot", "--urdf", "all.urdf", "--joints", "short.csv", "--method", "fast"}, "'fast'"},
       {{"disp-robot", "--urdf", "all.urdf", "--joints", "short.csv", "--cull-order", "random"}, "'random'"},
       {{"joints", "--urdf", "all.urdf", "--package", "nodir"}, "NAME=DIR"},
+      {{"joints", "--urdf", "all.urdf", "--package", "p=a", "--package", "p=b"}, "package 'p' is given twice"},
       {{"joints"}, "--urdf"},
   };
   for (const auto& [args, message] : cases) {
