@@ -13,6 +13,7 @@
 #include <iostream>
 #include <memory>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -232,11 +233,20 @@ int runDemo(const DemoOptions& options) {
   std::vector<DemoSection> sections = demoSections();
   std::stable_sort(sections.begin(), sections.end(),
                    [](const DemoSection& a, const DemoSection& b) { return a.order < b.order; });
-  const DemoContext ctx{name, mesh, model, options.min_seconds, options.pairs, std::cout};
   int number = 1;
   for (const DemoSection& section : sections) {
     std::cout << "\n" << number++ << ". " << section.title << "\n\n";
-    section.run(ctx);
+    // A section that cannot run on this model (the CCD scene built around a model 1e150 in
+    // size is beyond what bodies may hold) says so and the demo goes on, instead of a bare
+    // error after half the output. Only input errors (cdist::Error) are taken so.
+    std::ostringstream text;
+    const DemoContext ctx{name, mesh, model, options.min_seconds, options.pairs, text};
+    try {
+      section.run(ctx);
+      std::cout << text.str();
+    } catch (const Error& e) {
+      std::cout << text.str() << "   (not shown for " << name << ": " << e.what() << ")\n";
+    }
     std::cout.flush();
   }
   if (!std::cout) throw Error(ErrorCode::UnreadableFile, "cannot write to stdout");

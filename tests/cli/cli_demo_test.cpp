@@ -72,6 +72,18 @@ TEST_F(DemoCli, RunsOnAModelFarFromItsOrigin) {
   expectAgreement(r.out, false);
 }
 
+// A model 1e150 in size: DISP works, but the CCD section's wall (4 × the model's size) is
+// beyond what a body may hold. The demo used to stop there with an error that named no file;
+// the section now says why it is not shown, and the demo completes.
+TEST_F(DemoCli, ASectionThatCannotRunOnTheModelSaysWhy) {
+  writeFile(dir / "huge.obj", "v 1e150 0 0\nv 0 1 0\nv 0 0 1\nv 1 1 1\n");
+  const CliRun r = run({"demo", "--mesh", "huge.obj", "--min-time", "0", "--pairs", "10"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_NE(r.out.find("(not shown for huge.obj: box side x is beyond 1e150"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("2. "), std::string::npos) << r.out;  // the DISP sections ran
+}
+
 TEST_F(DemoCli, BadOptionsExitTwo) {
   for (const auto& args : std::vector<std::vector<std::string>>{{"demo", "--mesh", "nosuch.obj"},
                                                                  {"demo", "--pairs", "0"},
