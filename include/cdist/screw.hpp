@@ -28,7 +28,10 @@ struct Screw {
 /// @throws Error (NonFiniteValue) if the motion holds a NaN or infinite number.
 Screw decomposeScrew(const Pose& motion);
 
-/// Rebuilds the rigid motion of a screw (any angle, several turns allowed).
+/// Rebuilds the rigid motion of a screw (any angle, several turns allowed; the direction
+/// need not be unit).
+/// @throws Error (NonFiniteValue) if the screw holds a NaN or infinite number,
+///         (InvalidArgument) if its direction is zero.
 Pose screwToPose(const Screw& screw);
 
 }  // namespace cdist

@@ -1,4 +1,5 @@
 // Screw (Chasles) decomposition, paper §3 Eq. 2.
+#include <cdist/error.hpp>
 #include <cdist/screw.hpp>
 
 #include <cmath>
@@ -36,8 +37,13 @@ Screw decomposeScrew(const Pose& motion) {
 }
 
 Pose screwToPose(const Screw& screw) {
+  if (!screw.axis_point.allFinite() || !screw.axis_direction.allFinite() || !std::isfinite(screw.angle) ||
+      !std::isfinite(screw.translation))
+    throw Error(ErrorCode::NonFiniteValue, "the screw holds a NaN or infinite number");
+  // A zero direction gave a pose with a zero rotation matrix.
+  if (screw.axis_direction.isZero(0.0)) throw Error(ErrorCode::InvalidArgument, "the screw's axis direction is zero");
   Pose pose = Pose::Identity();
-  const Vec3 w = screw.axis_direction.normalized();
+  const Vec3 w = unitVector(screw.axis_direction);
   pose.linear() = Eigen::AngleAxisd(screw.angle, w).toRotationMatrix();
   pose.translation() = (Mat3::Identity() - pose.linear()) * screw.axis_point + screw.translation * w;
   return pose;

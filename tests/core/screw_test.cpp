@@ -221,3 +221,20 @@ TEST(Screw, NonFiniteMotionsAreRefused) {
       }
     }
 }
+
+// screwToPose checks its screw as decomposeScrew checks its motion: a zero direction gave a
+// zero rotation matrix, a NaN angle a NaN pose.
+TEST(Screw, BadScrewsAreRefused) {
+  using namespace cdist;
+  Screw s;
+  s.axis_direction = Vec3::Zero();
+  EXPECT_THROW(screwToPose(s), Error);
+  s.axis_direction = Vec3(1e-320, 1e-320, 0);  // tiny but not zero: normalised
+  s.angle = 1.0;
+  EXPECT_NEAR(decomposeScrew(screwToPose(s)).angle, 1.0, 1e-15);
+  s.angle = std::nan("");
+  EXPECT_THROW(screwToPose(s), Error);
+  s.angle = 1.0;
+  s.axis_point = Vec3(0, INFINITY, 0);
+  EXPECT_THROW(screwToPose(s), Error);
+}
