@@ -65,10 +65,11 @@ class Statements {
   std::size_t line() const { return first_; }
 
  private:
-  // Whether `line` ends in '\' (before a CR), and if so drops the CR.
+  // Whether `line` ends in '\' (before a CR), and if so drops the CR. Not in a comment: a
+  // Windows path such as "# C:\dir\" would swallow the statement after it.
   static bool continues(std::string_view& line) {
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    return !line.empty() && line.back() == '\\';
+    return !line.empty() && line.back() == '\\' && line.find('#') == std::string_view::npos;
   }
   void requireText(std::string_view line) const {
     for (const char byte : line) {
@@ -124,14 +125,18 @@ class ObjParser {
     for (std::size_t k = 0; k < n; ++k)
       if (!parseNumber(words[k + 1], values[k]))
         fail(path_, statements_.line(), quoted(words[k + 1]) + " is not a number");
+    auto nonFinite = [&](const std::string& what) {
+      throw Error(ErrorCode::NonFiniteValue, path_ + ": line " + std::to_string(statements_.line()) + ": vertex " +
+                                                 std::to_string(mesh_.vertices.size()) + " " + what);
+    };
     Vec3 p(values[0], values[1], values[2]);
-    if (n == 4) p /= values[3];  // homogeneous weight, as assimp reads it
-    if (!p.allFinite())
-      throw Error(ErrorCode::NonFiniteValue,
-                  path_ + ": line " + std::to_string(statements_.line()) + ": vertex " +
-                      std::to_string(mesh_.vertices.size()) +
-                      (n == 4 && values[3] == 0 ? " has weight w = 0 (a point at infinity)"
-                                                : " has a NaN or infinite coordinate"));
+    if (!p.allFinite()) nonFinite("has a NaN or infinite coordinate");
+    if (n == 4) {  // homogeneous weight, as assimp reads it
+      if (!std::isfinite(values[3])) nonFinite("has a NaN or infinite weight w");
+      if (values[3] == 0) nonFinite("has weight w = 0 (a point at infinity)");
+      p /= values[3];
+      if (!p.allFinite()) nonFinite("is beyond the double range once divided by its weight w");
+    }
     if (mesh_.vertices.size() == std::numeric_limits<std::uint32_t>::max())
       fail(path_, statements_.line(), "more than 2^32 - 1 vertices");
     mesh_.vertices.push_back(p);
@@ -160,9 +165,10 @@ class ObjParser {
       const std::size_t second = rest.find('/');
       const std::string_view vt = rest.substr(0, second);
       const std::string_view vn = second == std::string_view::npos ? std::string_view() : rest.substr(second + 1);
+      // Index 0 is not an OBJ index (1-based, or negative from the end).
       long long ignored = 0;
-      const bool vt_ok = vt.empty() ? second != std::string_view::npos : parseInteger(vt, ignored);
-      const bool vn_ok = second == std::string_view::npos || parseInteger(vn, ignored);
+      const bool vt_ok = vt.empty() ? second != std::string_view::npos : parseInteger(vt, ignored) && ignored != 0;
+      const bool vn_ok = second == std::string_view::npos || (parseInteger(vn, ignored) && ignored != 0);
       if (!vt_ok || !vn_ok)
         fail(path_, statements_.line(), quoted(word) + " is not a corner (v, v/vt, v//vn or v/vt/vn)");
     }
@@ -213,6 +219,17 @@ Mesh readObj(const std::string& path, const std::string& text) {
   std::string_view body(text);
   // A UTF-8 byte-order mark (Windows editors write one) is not part of the first statement.
   if (body.substr(0, 3) == "\xEF\xBB\xBF") body.remove_prefix(3);
+  // A CR not followed by LF ends a line too (classic Mac OS files, or one such line among
+  // others): taken as a blank, it let a comment or a `g` statement swallow the vertex after it.
+  bool lone_cr = false;
+  for (std::size_t i = body.find('\r'); i != std::string_view::npos && !lone_cr; i = body.find('\r', i + 1))
+    lone_cr = i + 1 == body.size() || body[i + 1] != '\n';
+  if (lone_cr) {
+    std::string unix_lines(body);
+    for (std::size_t i = 0; i < unix_lines.size(); ++i)
+      if (unix_lines[i] == '\r' && (i + 1 == unix_lines.size() || unix_lines[i + 1] != '\n')) unix_lines[i] = '\n';
+    return ObjParser(path, unix_lines).run();
+  }
   return ObjParser(path, body).run();
 }
 

@@ -17,14 +17,17 @@ namespace cdist::detail {
 ///  - `f`, `l` and `p` statements: corners `v`, `v/vt`, `v//vn` or `v/vt/vn`, 1-based or
 ///    negative (relative to the vertices read so far); a face needs 3 corners and is fanned
 ///    into triangles, a line 2 and a point 1 (they add vertices, no triangle);
-///  - `#` comments, `\` line continuations, and the statements that carry no geometry
-///    (`vt`, `vn`, `vp`, `o`, `g`, `s`, `mtllib`, `usemtl`, free-form curves and surfaces, ...),
-///    whose values are not checked.
-/// When the file has an `f`, `l` or `p` statement, only the vertices they use are kept (in
-/// file order, as assimp does); a file of vertices alone is a point set.
+///  - `#` comments; a `\` at the end of a line (not in a comment) continues the statement on
+///    the next line, the two joined by a blank (errors in it name its first line); LF, CRLF
+///    and CR line ends;
+///  - the statements that carry no geometry (`vt`, `vn`, `vp`, `o`, `g`, `s`, `mtllib`,
+///    `usemtl`, free-form curves and surfaces, ...), whose values are not checked.
+/// When the file has an `f`, `l` or `p` statement, only the vertices they use are kept (as
+/// assimp keeps only those), in file order; a file of vertices alone is a point set.
 /// @throws Error UnreadableFile, naming `path` and the line: a word that is not a number, a
-///   non-finite coordinate, a corner index of 0 or beyond the vertices read so far, a
-///   statement OBJ does not define, a binary byte.
+///   corner index of 0 or beyond the vertices read so far, a statement OBJ does not define
+///   (the superseded `bsp`, `bzp`, `cdc`, `cdp`, `res` included), a binary byte;
+///   NonFiniteValue: a NaN or infinite coordinate or weight, or w = 0.
 Mesh readObj(const std::string& path, const std::string& text);
 
 }  // namespace cdist::detail

@@ -4,6 +4,8 @@
 #include <charconv>
 #include <cstdint>
 #include <cstdlib>
+#include <locale.h>
+#include <stdlib.h>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -49,7 +51,10 @@ inline bool parseNumber(std::string_view word, double& value) {
   const auto result = std::from_chars(first, last, value);
   if (result.ptr != last) return false;
   if (result.ec == std::errc::result_out_of_range) {
-    value = std::strtod(std::string(word).c_str(), nullptr);
+    // ±inf or ±0, as strtod rounds; in the C locale (plain strtod follows the program's
+    // locale: under de_DE it stopped at the '.' and read "1.5e999" as 1).
+    static const locale_t c_locale = newlocale(LC_ALL_MASK, "C", locale_t{});
+    value = strtod_l(std::string(word).c_str(), nullptr, c_locale);
     return true;
   }
   return result.ec == std::errc();

@@ -14,8 +14,10 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <clocale>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -578,6 +580,45 @@ TEST_F(MeshIoTest, MalformedObj) {
   }
   expectError(write("w0.obj", tri + "v 1 1 1 0\n"), ErrorCode::NonFiniteValue, "line 4: vertex 3 has weight w = 0");
   expectError(write("big.obj", tri + "v 1e999 0 0\n"), ErrorCode::NonFiniteValue, "line 4: vertex 3 has a NaN");
+}
+
+TEST_F(MeshIoTest, ObjLineEndsCommentsAndWeights) {
+  // A lone CR ends a line (it was a blank: the comment and the `g` swallowed the vertex).
+  for (const char* text : {"v 0 0 0\rv 1 0 0\r# c\rv 0 1 0\rf 1 2 3\r", "v 0 0 0\r\nv 1 0 0\ng grp\rv 0 1 0\nf 1 2 3\n"}) {
+    const Mesh mesh = loadMesh(write("cr.obj", text));
+    ASSERT_EQ(mesh.vertices.size(), 3u) << text;
+    EXPECT_EQ(mesh.vertices[2], Vec3(0, 1, 0));
+  }
+  // A '\' in a comment does not continue the line ("# C:\dir\" swallowed the next vertex).
+  EXPECT_EQ(loadMesh(write("bs.obj", "v 0 0 0 # C:\\dir\\\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")).vertices.size(), 3u);
+  expectError(write("winf.obj", "v 1 2 3 inf\n"), ErrorCode::NonFiniteValue, "line 1: vertex 0 has a NaN or infinite weight");
+  expectError(write("wbig.obj", "v 1 2 3 1e999\n"), ErrorCode::NonFiniteValue, "weight");
+  expectError(write("wtiny.obj", "v 1e300 2 3 1e-300\n"), ErrorCode::NonFiniteValue, "once divided by its weight");
+  expectError(write("vt0.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/0 2 3\n"), ErrorCode::UnreadableFile, "'1/0' is not a corner");
+  expectError(write("vn0.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1//0 2 3\n"), ErrorCode::UnreadableFile, "'1//0' is not a corner");
+}
+
+// Numbers beyond the double range are read in the C locale whatever the program's: under a
+// comma-decimal locale (a Qt program calls setlocale(LC_ALL, "")) "1.5e999" was read as 1.
+TEST_F(MeshIoTest, OutOfRangeNumbersIgnoreTheProgramsLocale) {
+  const std::string locales = (dir_ / "locales").string();
+  fs::create_directories(locales);
+  const std::string make = "localedef -i de_DE -f UTF-8 " + locales + "/de_DE.UTF-8 > /dev/null 2>&1";
+  if (std::system(make.c_str()) != 0) GTEST_SKIP() << "cannot build a de_DE locale here (localedef, locales sources)";
+  const char* old_path = std::getenv("LOCPATH");
+  const std::string saved_path = old_path ? old_path : "";
+  ::setenv("LOCPATH", locales.c_str(), 1);
+  const std::string saved_numeric = std::setlocale(LC_NUMERIC, nullptr);
+  const bool switched = std::setlocale(LC_NUMERIC, "de_DE.UTF-8") != nullptr;
+  if (switched) {
+    expectError(write("big.obj", "v 1.5e999 0 0\n"), ErrorCode::NonFiniteValue, "vertex 0");
+    EXPECT_EQ(loadMesh(write("tiny.obj", "v 7.25e-400 0 0\n")).vertices[0].x(), 0.0);
+    expectError(write("big.off", "OFF\n1 0 0\n1.5e999 0 0\n"), ErrorCode::NonFiniteValue, "vertex 0");
+  }
+  std::setlocale(LC_NUMERIC, saved_numeric.c_str());
+  if (old_path) ::setenv("LOCPATH", saved_path.c_str(), 1);
+  else ::unsetenv("LOCPATH");
+  if (!switched) GTEST_SKIP() << "setlocale(LC_NUMERIC, de_DE.UTF-8) failed";
 }
 
 TEST_F(MeshIoTest, UppercaseExtensionUsesThePlyReader) {
