@@ -60,6 +60,15 @@ int main(int argc, char** argv) {
   }
   try {
     app.parse(argc, argv);
+  } catch (const CLI::RequiredError& e) {
+    // CLI11 checks required options before unknown ones, so `--mseh m.obj` said "--mesh is
+    // required": the unknown argument, most often a typo of the missing one, says more.
+    std::vector<std::string> unknown = app.remaining();
+    for (const auto& sub : subcommands)
+      for (const std::string& arg : sub.app->remaining()) unknown.push_back(arg);
+    if (unknown.empty()) app.exit(e);
+    else app.exit(CLI::ExtrasError(unknown));
+    return cdist::cli::kExitBadInput;
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : cdist::cli::kExitBadInput;

@@ -217,6 +217,10 @@ TEST_F(DispCli, MissingRequiredOption) {
 TEST_F(DispCli, UnknownOptionOrSubcommand) {
   expectFailure({"disp", "--mesh", "model.obj", "--poses", "pairs.csv", "--bogus"}, {"--bogus"});
   expectFailure({"nosuchcommand"}, {"cdist: error: ", "nosuchcommand"});
+  // A typo of a required option is named as unknown, not as "--mesh is required" (CLI11
+  // checks required options first).
+  expectFailure({"disp", "--mseh", "model.obj", "--poses", "pairs.csv"}, {"not expected", "--mseh"});
+  expectFailure({"disp", "--mesh", "model.obj", "stray"}, {"not expected", "stray"});
 }
 
 TEST_F(DispCli, BadMethod) {
