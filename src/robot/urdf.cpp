@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -127,9 +128,29 @@ class CaptureLog : public console_bridge::OutputHandler {
   std::string messages;
 };
 
+// ":LINE" of the joint or link that urdfdom's message names ("... for joint [j]", "... for
+// Link [b]"; its messages carry no line numbers), or "" when it names none the scan knows.
+std::string lineNamedIn(const std::string& message, const Scan& scan) {
+  for (const char* kind : {"joint [", "Joint [", "link [", "Link ["}) {
+    const std::size_t at = message.find(kind);
+    if (at == std::string::npos) continue;
+    const std::size_t begin = at + std::strlen(kind), end = message.find(']', begin);
+    if (end == std::string::npos) continue;
+    const std::string name = message.substr(begin, end - begin);
+    if (kind[0] == 'j' || kind[0] == 'J') {
+      for (const ScannedJoint& j : scan.joints)
+        if (j.name == name) return ":" + std::to_string(j.line);
+    } else if (const auto link = scan.link_line.find(name); link != scan.link_line.end()) {
+      return ":" + std::to_string(link->second);
+    }
+  }
+  return "";
+}
+
 // urdfdom's model of the file; `messages` receives what it logged (it logs, and drops, a
 // <collision> whose geometry or origin it cannot read, and still returns a model).
-urdf::ModelInterfaceSharedPtr parseWithUrdfdom(const std::string& xml, const std::string& where, std::string& messages) {
+urdf::ModelInterfaceSharedPtr parseWithUrdfdom(const std::string& xml, const std::string& where, const Scan& scan,
+                                               std::string& messages) {
   static std::mutex mutex;  // console_bridge's handler is global
   std::lock_guard<std::mutex> lock(mutex);
   CaptureLog capture;
@@ -143,8 +164,8 @@ urdf::ModelInterfaceSharedPtr parseWithUrdfdom(const std::string& xml, const std
   console_bridge::restorePreviousOutputHandler();
   messages = capture.messages;
   if (!model)
-    fail(ErrorCode::UnreadableFile,
-         where + ": urdfdom rejects the file: " + (capture.messages.empty() ? "no reason given" : capture.messages));
+    fail(ErrorCode::UnreadableFile, where + lineNamedIn(capture.messages, scan) + ": urdfdom rejects the file: " +
+                                        (capture.messages.empty() ? "no reason given" : capture.messages));
   return model;
 }
 
@@ -285,7 +306,7 @@ RobotModel loadUrdfString(const std::string& xml, const std::string& path, const
   RobotModel(links, joints, path);  // throws on a structural error
 
   std::string urdfdom_messages;
-  const urdf::ModelInterfaceSharedPtr model = parseWithUrdfdom(xml, path, urdfdom_messages);
+  const urdf::ModelInterfaceSharedPtr model = parseWithUrdfdom(xml, path, scan, urdfdom_messages);
   for (std::size_t j = 0; j < joints.size(); ++j) {
     const urdf::JointConstSharedPtr u = model->getJoint(joints[j].name);
     const std::string at = path + ":" + std::to_string(scan.joints[j].line) + ": joint '" + joints[j].name + "'";

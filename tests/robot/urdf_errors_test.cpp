@@ -39,6 +39,15 @@ std::string joint(const std::string& name, const std::string& type, const std::s
 
 }  // namespace
 
+// urdfdom's own messages carry no line number: the line of the joint or link it names is
+// added ("... for joint [j2]").
+TEST(UrdfErrors, UrdfdomRejectionsNameTheLineOfTheirElement) {
+  expectError(kHead + joint("j1", "fixed", "a", "b") +
+                  joint("j2", "revolute", "b", "c", "<limit lower=\"x\" upper=\"1\" effort=\"1\" velocity=\"1\"/>") +
+                  "</robot>",
+              ErrorCode::UnreadableFile, {"bad.urdf:6: urdfdom rejects the file", "joint [j2]"});
+}
+
 TEST(UrdfErrors, UnknownJointTypeNamesLine) {
   expectError(kHead + joint("j1", "fixed", "a", "b") + joint("j2", "ball", "b", "c") + "</robot>",
               ErrorCode::InvalidModel, {"bad.urdf:6", "'j2'", "unknown type 'ball'"});
