@@ -51,6 +51,37 @@ std::size_t sizeOf(Scalar s) {
 
 bool isInteger(Scalar s) { return s != Scalar::F32 && s != Scalar::F64; }
 
+// Whether an ASCII value can be of its declared type: an integer type takes only whole
+// numbers in its range (a 'uchar' of 300 or 1.5 is a corrupt file, not a value); float and
+// double take any number (extra digits, or doubles declared float, are common and harmless).
+bool fitsType(double v, Scalar type) {
+  if (!isInteger(type)) return true;
+  if (v != std::floor(v)) return false;
+  switch (type) {
+    case Scalar::I8: return v >= -128 && v <= 127;
+    case Scalar::U8: return v >= 0 && v <= 255;
+    case Scalar::I16: return v >= -32768 && v <= 32767;
+    case Scalar::U16: return v >= 0 && v <= 65535;
+    case Scalar::I32: return v >= -2147483648.0 && v <= 2147483647.0;
+    case Scalar::U32: return v >= 0 && v <= 4294967295.0;
+    default: return true;
+  }
+}
+
+const char* scalarName(Scalar s) {
+  switch (s) {
+    case Scalar::I8: return "char";
+    case Scalar::U8: return "uchar";
+    case Scalar::I16: return "short";
+    case Scalar::U16: return "ushort";
+    case Scalar::I32: return "int";
+    case Scalar::U32: return "uint";
+    case Scalar::F32: return "float";
+    case Scalar::F64: return "double";
+  }
+  return "?";
+}
+
 // The fewest bytes one binary instance of `element` takes (a list at least its length).
 std::uint64_t minimumSize(const Element& element) {
   std::uint64_t size = 0;
@@ -144,26 +175,30 @@ void readAscii(const std::string& path, const std::string& data, std::size_t pos
       values.clear();
       for (std::size_t p = 0; p < element.properties.size(); ++p) {
         const Property& prop = element.properties[p];
-        auto take = [&](const char* what) {
+        auto take = [&](const char* what, Scalar type) {
           if (w >= words.size())
             fail(path, where() + ": too few values (missing " + what + " " + quoted(prop.name) + ")");
           double v = 0;
           if (!parseNumber(words[w], v)) fail(path, where() + ": " + quoted(words[w]) + " is not a number");
+          if (!fitsType(v, type))
+            fail(path, where() + ": " + quoted(words[w]) + " is not a value of type " + scalarName(type) + " (" + what +
+                           " " + quoted(prop.name) + ")");
           ++w;
           return v;
         };
         if (!prop.list) {
-          values.push_back(take("property"));
+          values.push_back(take("property", prop.type));
           continue;
         }
         std::uint32_t n = 0;
-        if (!asIndex(take("the length of list"), n)) fail(path, where() + ": bad list length for " + quoted(prop.name));
+        if (!asIndex(take("the length of list", prop.count_type), n))
+          fail(path, where() + ": bad list length for " + quoted(prop.name));
         values.push_back(0);  // a list takes a slot too, so property p stays values[p]
         const bool indices =
             static_cast<int>(e) == sink.layout.face_element && static_cast<int>(p) == sink.layout.indices;
         if (indices) sink.polygon.clear();
         for (std::uint32_t k = 0; k < n; ++k) {
-          const double v = take("an entry of list");
+          const double v = take("an entry of list", prop.type);
           if (!indices) continue;
           std::uint32_t index = 0;
           if (!asIndex(v, index))

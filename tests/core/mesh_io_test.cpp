@@ -283,6 +283,14 @@ TEST_F(MeshIoTest, MalformedPly) {
   expectError(write("negative_index.ply", head + "3 0 -1 2\n"), ErrorCode::UnreadableFile, "index");
   expectError(write("trailing.ply", head + "3 0 1 2\n4 5 6\n"), ErrorCode::UnreadableFile, "after the last element");
   expectError(write("word.ply", head + "3 0 one 2\n"), ErrorCode::UnreadableFile, "'one' is not a number");
+  // ASCII values must be of their declared type (a uchar of 300 or 1.5 was taken as it was).
+  expectError(write("uchar_count.ply", head + "300 0 1 2\n"), ErrorCode::UnreadableFile,
+              "line 13 ('face' 0): '300' is not a value of type uchar (the length of list 'vertex_indices')");
+  expectError(write("half_index.ply", head + "3 0 1.5 2\n"), ErrorCode::UnreadableFile, "'1.5' is not a value of type int");
+  expectError(write("big_colour.ply",
+                    "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
+                    "property uchar red\nend_header\n0 0 0 256\n"),
+              ErrorCode::UnreadableFile, "'256' is not a value of type uchar (property 'red')");
   expectError(write("no_z.ply",
                     "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
                     "end_header\n0 0\n"),
