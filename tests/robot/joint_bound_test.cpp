@@ -303,4 +303,11 @@ TEST(JointBound, FloatingQuaternionThroughZeroStaysConservative) {
   const int k = robot.model().linkIndex("float_link");
   EXPECT_NEAR(bound.chord(k, 1.0), 2 * bound.terms(k).back().eta, 1e-12);  // the most a rotation can move it
   EXPECT_TRUE(std::isfinite(bound.trajectory(k, 1.0)));
+  // Prepared at the zero itself: the rotation there is undefined, and prepare threw "the
+  // point is not finite". The identity stands in; the η it takes do not depend on it.
+  JointSegmentBound at_zero(robot);
+  ASSERT_NO_THROW(at_zero.prepare(q0.data(), q1.data(), 0.5));
+  EXPECT_NEAR(at_zero.terms(k).back().eta, bound.terms(k).back().eta, 1e-12);
+  const int tool = robot.model().linkIndex("tool");
+  EXPECT_TRUE(std::isfinite(at_zero.chord(tool, 0.5)));
 }
