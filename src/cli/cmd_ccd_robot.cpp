@@ -127,8 +127,11 @@ const RegisterCommand kRegister{Command{[](CLI::App& top) {
       "Exit status: 0 on success, 2 on bad usage or bad input.");
   app->add_option("--urdf", options->urdf, "the robot: a URDF file")->required();
   app->add_option("--env", options->env, "SCENE.json or a mesh file: the static obstacles")->required();
-  app->add_option("--from", options->from, "Q0: the start joint vector, comma-separated")->required();
-  app->add_option("--to", options->to, "Q1: the end joint vector, comma-separated")->required();
+  // "" is the empty joint vector (a robot without actuated joints); for any other robot its
+  // length check names the mistake.
+  const CLI::Option* from =
+      app->add_option("--from", options->from, "Q0: the start joint vector, comma-separated")->required();
+  const CLI::Option* to = app->add_option("--to", options->to, "Q1: the end joint vector, comma-separated")->required();
   app->add_option("--package", options->packages,
                   "NAME=DIR: where package://NAME/ mesh paths point (repeatable; then $CDIST_PACKAGE_PATH, then the "
                   "folder above the URDF's folder)");
@@ -149,7 +152,7 @@ const RegisterCommand kRegister{Command{[](CLI::App& top) {
   app->add_flag("--ignore-limits", options->ignore_limits, "accept joint vectors outside the URDF limits");
   app->add_option("--output", options->output,
                   "write the JSON to this file instead of stdout (atomically: the complete file or none)");
-  return Subcommand{app, [options] { return runCcdRobot(*options); }};
+  return Subcommand{app, [options] { return runCcdRobot(*options); }, {from, to}};
 }}};
 
 }  // namespace

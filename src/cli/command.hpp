@@ -13,6 +13,9 @@ namespace cdist::cli {
 struct Subcommand {
   CLI::App* app = nullptr;
   std::function<int()> run;
+  /// Options for which "" is a value. Every other option refuses an empty value (main.cpp),
+  /// so that an unset shell variable does not silently change what a command does.
+  std::vector<const CLI::Option*> empty_allowed = {};
 };
 
 /// A subcommand's set-up: adds it (with its options) to the top-level app.

@@ -1,6 +1,7 @@
 // The cdist command-line tool: dispatches to the subcommands registered in cmd_*.cpp.
 #include <cdist/error.hpp>
 
+#include <algorithm>
 #include <csignal>
 #include <iostream>
 #include <string>
@@ -44,11 +45,9 @@ int main(int argc, char** argv) {
         option->multi_option_policy(CLI::MultiOptionPolicy::Throw);
         continue;
       }
-      // Except a joint vector: "" is the empty one (a robot without actuated joints), and for
-      // any other robot its length check names the mistake.
-      const bool joint_vector = sub.app->get_name() == "ccd-robot" && (option->get_name() == "--from" ||
-                                                                       option->get_name() == "--to");
-      if (!joint_vector) option->check(not_empty);
+      // Except where the subcommand takes "" as a value.
+      if (std::find(sub.empty_allowed.begin(), sub.empty_allowed.end(), option) == sub.empty_allowed.end())
+        option->check(not_empty);
       const std::string type = option->get_type_name();
       if (type == "FLOAT") option->transform(decimal_number);
       else if (type == "INT" || type == "UINT") option->transform(decimal_integer);
