@@ -68,19 +68,6 @@ bool fitsType(double v, Scalar type) {
   }
 }
 
-const char* scalarName(Scalar s) {
-  switch (s) {
-    case Scalar::I8: return "char";
-    case Scalar::U8: return "uchar";
-    case Scalar::I16: return "short";
-    case Scalar::U16: return "ushort";
-    case Scalar::I32: return "int";
-    case Scalar::U32: return "uint";
-    case Scalar::F32: return "float";
-    case Scalar::F64: return "double";
-  }
-  return "?";
-}
 
 // The fewest bytes one binary instance of `element` takes (a list at least its length).
 std::uint64_t minimumSize(const Element& element) {
@@ -89,15 +76,23 @@ std::uint64_t minimumSize(const Element& element) {
   return size;
 }
 
+// The PLY type names; the first of each type is the one messages use.
+constexpr std::pair<const char*, Scalar> kScalarNames[] = {
+    {"char", Scalar::I8},   {"int8", Scalar::I8},     {"uchar", Scalar::U8},   {"uint8", Scalar::U8},
+    {"short", Scalar::I16}, {"int16", Scalar::I16},   {"ushort", Scalar::U16}, {"uint16", Scalar::U16},
+    {"int", Scalar::I32},   {"int32", Scalar::I32},   {"uint", Scalar::U32},   {"uint32", Scalar::U32},
+    {"float", Scalar::F32}, {"float32", Scalar::F32}, {"double", Scalar::F64}, {"float64", Scalar::F64}};
+
 bool parseScalar(const std::string& word, Scalar& out) {
-  static const std::pair<const char*, Scalar> names[] = {
-      {"char", Scalar::I8},   {"int8", Scalar::I8},     {"uchar", Scalar::U8},   {"uint8", Scalar::U8},
-      {"short", Scalar::I16}, {"int16", Scalar::I16},   {"ushort", Scalar::U16}, {"uint16", Scalar::U16},
-      {"int", Scalar::I32},   {"int32", Scalar::I32},   {"uint", Scalar::U32},   {"uint32", Scalar::U32},
-      {"float", Scalar::F32}, {"float32", Scalar::F32}, {"double", Scalar::F64}, {"float64", Scalar::F64}};
-  for (const auto& [name, scalar] : names)
+  for (const auto& [name, scalar] : kScalarNames)
     if (word == name) return out = scalar, true;
   return false;
+}
+
+const char* scalarName(Scalar s) {
+  for (const auto& [name, scalar] : kScalarNames)
+    if (scalar == s) return name;
+  return "?";
 }
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) {
