@@ -114,7 +114,10 @@ bool solidHull(const std::vector<Vec3>& centred_all, const std::vector<std::uint
     for (int c = 0; c < 3; ++c) coords[3 * i + c] = centred[i][c];
   qhT qh_storage;
   qhT* qh = &qh_storage;
-  FILE* errors = std::fopen("/dev/null", "w");
+  // Qhull's messages are not wanted (a failure is handled below). Without a file descriptor
+  // left for /dev/null they go to stderr: fclose(nullptr) crashed such a process.
+  FILE* discard = std::fopen("/dev/null", "w");
+  FILE* errors = discard ? discard : stderr;
   qh_zero(qh, errors);
   char flags[] = "qhull Qt";
   const int exitcode =
@@ -159,7 +162,7 @@ bool solidHull(const std::vector<Vec3>& centred_all, const std::vector<std::uint
   qh_freeqhull(qh, !qh_ALL);
   int curlong = 0, totlong = 0;
   qh_memfreeshort(qh, &curlong, &totlong);
-  std::fclose(errors);
+  if (discard) std::fclose(discard);
   return ok;
 }
 

@@ -23,6 +23,10 @@
 #include <utility>
 #include <vector>
 
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include "support/mesh_paths.hpp"
 
 namespace cdist {
@@ -441,6 +445,25 @@ TEST(Hull, RealModelsMatchTheReadme) {
     expectTheorem1(mesh.vertices, hull, 25, ++seed);
   }
   if (found == 0) GTEST_SKIP() << missingMeshMessage("dragon.ply");
+}
+
+TEST(Hull, WorksWithoutAFreeFileDescriptor) {
+  // The hull used to open /dev/null for Qhull's messages and close what it got: in a process
+  // that had used up its file descriptors that was fclose(nullptr), a crash.
+  rlimit saved{};
+  ASSERT_EQ(getrlimit(RLIMIT_NOFILE, &saved), 0);
+  rlimit low = saved;
+  low.rlim_cur = std::min<rlim_t>(saved.rlim_cur, 64);
+  ASSERT_EQ(setrlimit(RLIMIT_NOFILE, &low), 0);
+  std::vector<int> taken;
+  for (int fd; (fd = open("/dev/null", O_RDONLY)) >= 0;) taken.push_back(fd);
+  const std::vector<Vec3> points = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1), Vec3(0.1, 0.1, 0.1)};
+  const ConvexHull hull = computeConvexHull(points);
+  for (int fd : taken) close(fd);
+  setrlimit(RLIMIT_NOFILE, &saved);
+  EXPECT_FALSE(taken.empty());
+  EXPECT_EQ(hull.vertices.size(), 4u);
+  EXPECT_EQ(hull.facets.size(), 4u);
 }
 
 }  // namespace
