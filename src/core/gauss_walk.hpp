@@ -117,6 +117,8 @@ class GaussMapWalk {
 
  private:
   static constexpr int kCells = 8;  // cube-map cells per face edge of the start table
+  // Below this many hull vertices Auto scans: a band saves too few of them to pay.
+  static constexpr std::size_t kMinBandedVertices = 16;
 
   Candidate scan(const Vec3& a, const Vec3& w) const;
   static constexpr std::uint32_t kNone = 0xffffffffu;

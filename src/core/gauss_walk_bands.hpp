@@ -38,8 +38,15 @@ class SilhouetteBands {
   /// @param[in] max_entries give up (valid() false) if the bands would hold more in total
   SilhouetteBands(const ConvexHull& hull, int cells, std::size_t max_entries = SIZE_MAX);
 
+  /// The average band of a sample of 48 cells (4 × 4 per face) of the bands that
+  /// SilhouetteBands(hull, cells) would build, at about 6 % of the cost of building them
+  /// (with 16 cells); 0 for a hull without facets.
+  static double sampledAverage(const ConvexHull& hull, int cells);
+
   /// True if built (a hull with facets, every vertex on one).
   bool valid() const { return !offset_.empty(); }
+  /// Cells per cube-face edge (0 unless valid()).
+  int cells() const { return valid() ? cells_ : 0; }
   /// Average number of vertices per band.
   double averageBand() const;
   /// Total entries of all bands (memory: 4 bytes each).

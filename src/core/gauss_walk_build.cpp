@@ -178,6 +178,22 @@ GaussMapWalk::GaussMapWalk(const ConvexHull& hull, WalkStrategy strategy)
     fan_offset_.clear(), fan_head_.clear(), fan_next_.clear(), fan_nx_.clear(), fan_ny_.clear(), fan_nz_.clear();
     return;
   }
+  if (strategy == WalkStrategy::Scan) {
+    scan_all_ = true;
+    return;
+  }
+  // Bands: 16 × 16 cells per cube face, fewer for a huge hull (building costs 768 × h).
+  const double h = static_cast<double>(vertices_.size());
+  const int cells = std::max(4, std::min(16, static_cast<int>(std::sqrt(3e7 / (3 * h)))));
+  // Auto first estimates the bands from a sample of cells (≈ 6 % of the build): where they
+  // would average over half the hull (a box, the prism of a cylinder: every small or
+  // prism-like hull) the full build would be thrown away, and it was most of the time a
+  // small body took to build (a box 150 µs, a cylinder 1.5 ms). A scan needs no start table.
+  if (strategy == WalkStrategy::Auto &&
+      (vertices_.size() < kMinBandedVertices || SilhouetteBands::sampledAverage(hull, cells) > 0.5 * h)) {
+    scan_all_ = true;
+    return;
+  }
   // Start table: the support vertex of each cube-map cell's centre direction, each climb
   // starting where the previous one ended (exact on a convex polytope, and only a hint).
   start_.assign(6 * kCells * kCells, 0);
@@ -194,13 +210,6 @@ GaussMapWalk::GaussMapWalk(const ConvexHull& hull, WalkStrategy strategy)
         start_[cellOf(u.normalized())] = v;
       }
   if (strategy == WalkStrategy::Walk) return;
-  if (strategy == WalkStrategy::Scan) {
-    scan_all_ = true;
-    return;
-  }
-  // Bands: 16 × 16 cells per cube face, fewer for a huge hull (building costs 768 × h).
-  const double h = static_cast<double>(vertices_.size());
-  const int cells = std::max(4, std::min(16, static_cast<int>(std::sqrt(3e7 / (3 * h)))));
   // Auto gives up on bands averaging over half the hull (which also bounds their memory).
   const std::size_t budget = strategy == WalkStrategy::Bands
                                  ? SIZE_MAX

@@ -101,8 +101,11 @@ void checkAllLines(const std::vector<Vec3>& points, const std::string& name, int
     ASSERT_TRUE(walks[1].usesBands());
     ASSERT_EQ(walks[0].strategy(), WalkStrategy::Walk);
     ASSERT_EQ(walks[1].strategy(), WalkStrategy::Bands);
-    // Auto: the bands unless they average more than half the hull, else a scan.
-    const bool small = walks[1].bands().averageBand() <= 0.5 * double(hull.vertices.size());
+    // Auto: the bands unless they (or a sample of their cells) average more than half the
+    // hull, or the hull is tiny; else a scan.
+    const double h = double(hull.vertices.size());
+    const bool small = walks[1].bands().averageBand() <= 0.5 * h &&
+                       detail::SilhouetteBands::sampledAverage(hull, walks[1].bands().cells()) <= 0.5 * h && h >= 16;
     ASSERT_EQ(walks[2].strategy(), small ? WalkStrategy::Bands : WalkStrategy::Scan);
   } else {
     for (const auto& walk : walks) {
