@@ -17,6 +17,10 @@ void requireFinite(const Vec3& v, const char* what) {
   if (!v.allFinite()) throw Error(ErrorCode::NonFiniteValue, std::string("motion ") + what + " is not finite");
 }
 
+void requireFiniteTime(double tau, const char* what) {
+  if (!std::isfinite(tau)) throw Error(ErrorCode::NonFiniteValue, std::string(what) + ": the time is not finite");
+}
+
 void requireFinite(const Pose& q, const char* what) { requireFinitePose(q, (std::string("motion ") + what).c_str()); }
 
 // |w| for any finite w: the plain norm, fast, where its squares stay in range (it overflows
@@ -125,6 +129,7 @@ Motion Motion::linearAngular(const Pose& start, const Vec3& center, const Vec3& 
 }
 
 Pose Motion::worldMotionAt(double tau) const {
+  requireFiniteTime(tau, "Motion::worldMotionAt");
   Pose w = Pose::Identity();
   w.linear() = rotationOf(tau * angular_velocity_);
   w.translation() = center_ + tau * velocity_ - w.linear() * center_;
@@ -132,6 +137,7 @@ Pose Motion::worldMotionAt(double tau) const {
 }
 
 Pose Motion::poseAt(double tau) const {
+  requireFiniteTime(tau, "Motion::poseAt");
   // Without rotation: the start moved by τ v (a static body stays exactly where it is).
   if (angular_velocity_.isZero(0.0)) {
     Pose q = start_;
@@ -152,6 +158,8 @@ Pose Motion::poseAt(double tau) const {
 Motion Motion::restricted(double t0, double t1) const {
   // Rotations about one axis commute, so from τ = t0 the motion is again a rotation by
   // (τ − t0) ω about the centre c + t0 v, which moves on with velocity v.
+  requireFiniteTime(t0, "Motion::restricted: t0");
+  requireFiniteTime(t1, "Motion::restricted: t1");
   const double span = t1 - t0;
   Motion m;
   m.kind_ = kind_;
@@ -159,6 +167,13 @@ Motion Motion::restricted(double t0, double t1) const {
   m.center_ = center_ + t0 * velocity_;
   m.velocity_ = span * velocity_;
   m.angular_velocity_ = span * angular_velocity_;
+  // Far outside [0, 1] the products overflow; a CCD query would then have failed on a NaN
+  // distance margin with a misleading message about its tolerance.
+  // (Lengths as linearAngular checks them: finite components can have a length that overflows.)
+  if (!(std::isfinite(span) && m.start_.matrix().allFinite() && m.center_.allFinite() &&
+        std::isfinite(m.velocity_.stableNorm()) && std::isfinite(rotationAngle(m.angular_velocity_))))
+    throw Error(ErrorCode::NonFiniteValue, "Motion::restricted(" + std::to_string(t0) + ", " + std::to_string(t1) +
+                                               "): the restricted motion is beyond floating-point range");
   return m;
 }
 

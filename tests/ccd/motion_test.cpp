@@ -137,6 +137,34 @@ TEST(Motion, SpeedsWhoseLengthOverflowsAreRefused) {
   EXPECT_TRUE(fast.poseAt(0.5).matrix().allFinite());
 }
 
+// Non-finite times, and restrictions far outside [0, 1] whose products overflow: a CCD query
+// on such a restriction failed with "tolerance too small ... the distance margin is nan".
+TEST(Motion, NonFiniteTimesAndOverflowingRestrictionsAreRefused) {
+  Pose q = Pose::Identity();
+  q.translation() = Vec3(-3, 0, 0);
+  const Motion m = Motion::linearAngular(q, Vec3(-3, 0, 0), Vec3(6, 0, 0), Vec3(0, 0, 1));
+  const double nan = std::nan(""), inf = INFINITY;
+  for (double t : {nan, inf, -inf}) {
+    EXPECT_THROW(m.poseAt(t), Error);
+    EXPECT_THROW(m.worldMotionAt(t), Error);
+    EXPECT_THROW(m.restricted(t, 1.0), Error);
+    EXPECT_THROW(m.restricted(0.0, t), Error);
+  }
+  try {
+    m.restricted(0.0, 1e308);  // the velocity 6e308 overflows
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::NonFiniteValue);
+    EXPECT_NE(std::string(e.what()).find("beyond floating-point range"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(m.restricted(-1e308, 1e308), Error);  // the span overflows
+  EXPECT_THROW(Motion::linearAngular(q, Vec3::Zero(), Vec3(1, 1, 1), Vec3::Zero()).restricted(0.0, 1.5e308), Error);
+  // Far but in range: the reparametrisation still holds.
+  const Motion far = m.restricted(-1e6, 1e6);
+  EXPECT_TRUE(far.poseAt(0.5).matrix().allFinite());
+  EXPECT_NEAR((far.poseAt(0.5).translation() - m.poseAt(0.0).translation()).norm(), 0.0, 1e-6);
+}
+
 // A screw axis of any finite non-zero length is normalised: (1e-323, 1e-323, 0) was taken
 // as (1, 1, 0) (the norm of subnormals rounds) and turned the body by 1.414 rad, not 1.
 TEST(Motion, ScrewAxesOfExtremeLengthAreNormalised) {

@@ -68,14 +68,19 @@ class Motion {
   static Motion linearAngular(const Pose& start, const Vec3& center, const Vec3& velocity,
                               const Vec3& angular_velocity);
 
-  /// The body's pose (body to world) at time τ (any real τ; [0, 1] is the motion's interval).
+  /// The body's pose (body to world) at time τ (any finite τ; [0, 1] is the motion's
+  /// interval). Far outside [0, 1] the pose can overflow to non-finite values.
+  /// @throws Error NonFiniteValue for a NaN or infinite τ.
   Pose poseAt(double tau) const;
 
   /// The relative world motion from τ = 0 to τ: poseAt(τ) = worldMotionAt(τ) * start().
+  /// @throws Error NonFiniteValue for a NaN or infinite τ.
   Pose worldMotionAt(double tau) const;
 
   /// The same motion over [t0, t1], reparametrised to [0, 1]: restricted(t0, t1).poseAt(s) ==
   /// poseAt(t0 + s (t1 − t0)). t1 < t0 is allowed (the motion run backwards).
+  /// @throws Error NonFiniteValue if t0 or t1 is not finite, or the restricted motion (its
+  /// start pose, centre, velocity or rotation) is beyond floating-point range.
   Motion restricted(double t0, double t1) const;
 
   /// How it was built.
