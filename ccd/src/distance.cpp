@@ -88,6 +88,33 @@ double pointToBody(const Body::Impl& body, const Pose& q, const Vec3& point) {
   return 1e300;
 }
 
+Vec3 closestPrimitivePoint(const Body::Impl& body, const Pose& q, const Vec3& point) {
+  const Vec3 x = q.inverse() * point;
+  Vec3 y = x;
+  switch (body.kind) {
+    case ShapeKind::Mesh: return point;
+    case ShapeKind::Box: y = x.cwiseMax(-body.half_extents).cwiseMin(body.half_extents); break;
+    case ShapeKind::Sphere: {
+      const double r = x.norm();
+      if (r > body.radius) y = x * (body.radius / r);
+      break;
+    }
+    case ShapeKind::Capsule: {
+      const Vec3 axis(0, 0, std::clamp(x.z(), -body.half_length, body.half_length));
+      const double r = (x - axis).norm();
+      if (r > body.radius) y = axis + (x - axis) * (body.radius / r);
+      break;
+    }
+    case ShapeKind::Cylinder: {  // a disc times a segment: clamp each
+      const double r = std::hypot(x.x(), x.y());
+      if (r > body.radius) y.x() *= body.radius / r, y.y() *= body.radius / r;
+      y.z() = std::clamp(x.z(), -body.half_length, body.half_length);
+      break;
+    }
+  }
+  return q * y;
+}
+
 PairDistance::PairDistance(const Body& a, const Body& b) : a_(&a.impl()), b_(&b.impl()) {
   const ShapeKind ka = a_->kind, kb = b_->kind;
   const bool mesh_a = ka == ShapeKind::Mesh, mesh_b = kb == ShapeKind::Mesh;
@@ -303,13 +330,33 @@ Separation PairDistance::shapesFcl(const Pose& qa, const Pose& qb) const {
     collision.clear();
     fcl::collide(a_->geometry.get(), identity, b_->geometry.get(), rel, collision_request, collision);
   }
-  s.lower = 0.0;
-  if (collision.isCollision()) {
-    s.upper = 0.0;
-    s.point_a = s.point_b = qa * collision.getContact(0).pos;
-  } else {
-    s = hullsSeparation(qa, qb);
+  if (!collision.isCollision()) return hullsSeparation(qa, qb);
+  // FCL calls shapes within its GJK tolerance "colliding" (a capsule or a cylinder 9e-8 above
+  // a box 200 wide, and a contact at δ = 6e-8 was reported that far out). Its verdict stands
+  // unless a certified bound proves the shapes apart: the cores' hulls, or the support gap
+  // along FCL's contact normal (for a near touch, the direction between the shapes).
+  const fcl::Contact<double>& contact = collision.getContact(0);  // A's frame
+  double proven = 0;
+  const Vec3 n = contact.normal;
+  if (n.allFinite() && n.squaredNorm() > 0) {
+    const Vec3 u = n.normalized();
+    for (const Vec3& d : {u, Vec3(-u)})
+      proven = std::max(proven, -detail::primitiveSupport(*b_, rel, -d) - detail::primitiveSupport(*a_, identity, d));
   }
+  const Separation hulls = hullsSeparation(qa, qb);
+  proven = std::max(proven, hulls.lower);
+  if (proven > 0) {
+    s = hulls;
+    s.lower = proven;
+    // FCL's point, projected onto both bodies, is often a closer pair than the hulls' (a
+    // cylinder's are its prism's).
+    const Vec3 pa = closestPrimitivePoint(*a_, identity, contact.pos), pb = closestPrimitivePoint(*b_, rel, contact.pos);
+    if ((pb - pa).norm() < s.upper) s.upper = (pb - pa).norm(), s.point_a = qa * pa, s.point_b = qa * pb;
+    s.upper = std::max(s.upper, proven);
+    return s;
+  }
+  s.lower = s.upper = 0.0;
+  s.point_a = s.point_b = qa * contact.pos;
   return s;
 }
 

@@ -21,6 +21,10 @@ enum class DistancePath {
 /// primitive (0 inside). Cheap: one BVH descent for a mesh, closed forms otherwise.
 double pointToBody(const Body::Impl& body, const Pose& q, const Vec3& point);
 
+/// The point of a solid primitive (box, sphere, capsule, cylinder) placed at q closest to a
+/// world point (the point itself inside); a mesh body gives the point back unchanged.
+Vec3 closestPrimitivePoint(const Body::Impl& body, const Pose& q, const Vec3& point);
+
 /// What a loop carries from one exact distance of a pair to the next: the closest triangles
 /// found (indices into the meshes' triangle BVHs; −1: none yet, or the body is a primitive).
 /// The next call starts from their distance at the new poses — a real distance of two surface

@@ -714,5 +714,51 @@ TEST(Distance, PrimitiveSizesBeyond1e150AreRefused) {
   EXPECT_NO_THROW(Body::sphere(1e150));
 }
 
+// FCL's collision test calls shapes within its GJK tolerance "colliding": a capsule or a
+// cylinder 9e-8 above a box 200 wide was at distance 0 (upper = lower = 0), and the loop
+// reported contact at δ = 6e-8 (found by an audit, 2026-12-25). Contact now needs a point of
+// both bodies, or the certified hull bounds.
+TEST(Distance, FclsTouchingVerdictIsNotADistanceOfZero) {
+  const double r = 0.1;
+  for (const Body& shape : {Body::capsule(r, 1.0), Body::cylinder(r, 1.0)}) {
+    SCOPED_TRACE(toString(shape.kind()));
+    const CcdChecker checker(shape, Body::box(Vec3(200, 200, 1)));
+    const Pose box = makePose(Vec3(0, 0, -0.5), 1, 0, 0, 0);
+    for (double gap : {5e-8, 9e-8, 3e-7}) {
+      // Lying along x, its lowest points `gap` above the box's top face (z = 0).
+      const Pose lying = makePose(Vec3(0.1, 0.2, r + gap), std::cos(M_PI / 4), 0, std::sin(M_PI / 4), 0);
+      const Separation s = checker.separation(lying, box);
+      EXPECT_GE(s.upper, gap * (1 - 1e-6)) << gap;
+      EXPECT_LE(s.lower, gap) << gap;
+      CcdOptions options;
+      options.tolerance = 6e-8;
+      for (const Motion& motion : {Motion::stationary(lying),
+                                   Motion::linearAngular(lying, lying.translation(), Vec3(1, 0, 0), Vec3::Zero())}) {
+        const CcdResult result = checker.query(motion, Motion::stationary(box), options);
+        // Free, or (the cylinder, whose hull is its circumscribed prism) unresolved.
+        if (gap > options.tolerance)
+          EXPECT_TRUE(result.status == CcdStatus::Free || result.status == CcdStatus::Unresolved)
+              << gap << ": " << toString(result.status);
+        else EXPECT_EQ(result.status, CcdStatus::InitialContact) << gap;
+      }
+    }
+  }
+}
+
+TEST(PointToBody, ClosestPrimitivePointIsAtThatDistanceAndOnTheBody) {
+  std::mt19937_64 rng(41);
+  for (const Body& body : {Body::box(Vec3(1, 0.3, 2)), Body::box(Vec3(0, 1, 0)), Body::sphere(0.5), Body::sphere(0),
+                           Body::capsule(0.2, 1.0), Body::capsule(0.2, 0), Body::cylinder(0.4, 0.9), Body::cylinder(0.4, 0)}) {
+    SCOPED_TRACE(toString(body.kind()));
+    for (int i = 0; i < 300; ++i) {
+      const Pose q = randomPose(rng, 1.0);
+      const Vec3 x = q * (testing::randomVec(rng) * (i % 3 == 0 ? 0.3 : 1.5));
+      const Vec3 c = detail::closestPrimitivePoint(body.impl(), q, x);
+      EXPECT_NEAR((c - x).norm(), detail::pointToBody(body.impl(), q, x), 1e-12);
+      EXPECT_LE(detail::pointToBody(body.impl(), q, c), 1e-12);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace cdist::ccd
