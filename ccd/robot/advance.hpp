@@ -88,7 +88,10 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
   // the pair's distance — always for two solids, and for a closed convex mesh once the hulls
   // were apart at one turn (the reasoning of the rigid loop, ccd.cpp) —, so GJK's slab and
   // iterate decide alone and the exact distance is not needed.
-  const bool hull_exact = (impl_a.convex || impl_a.convex_surface) && (impl_b.convex || impl_b.convex_surface);
+  // (Closed convex meshes: within their surface_deviation of their hulls, see ccd.cpp.)
+  const double surface_deviation = impl_a.surface_deviation + impl_b.surface_deviation;
+  const bool hull_exact = (impl_a.convex || impl_a.convex_surface) && (impl_b.convex || impl_b.convex_surface) &&
+                          surface_deviation <= 0.25 * delta;
   const bool solid = impl_a.convex && impl_b.convex;
   bool hulls_apart = false;
   // The cover level: see the rigid loop (ccd.cpp).
@@ -144,7 +147,7 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
       detail::inflatedPoints(hull, impl_a.inflation, impl_b.inflation, h.a, h.b);
       return h;
     };
-    if (hull_is_distance && hull.upper - inflation <= delta) {
+    if (hull_is_distance && hull.upper - inflation + surface_deviation <= delta) {
       ++count.slab_checks;
       out.status = t == 0.0 ? CcdStatus::InitialContact : CcdStatus::Contact;
       out.time = t;

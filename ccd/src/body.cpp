@@ -105,7 +105,7 @@ Body Body::mesh(const Mesh& mesh, double scale) {
     for (int k = 0; k < 3; ++k) used[t[k]] = true;
   for (std::size_t i = 0; i < used.size(); ++i)
     if (!used[i]) impl->loose_vertices.push_back(impl->mesh.vertices[i]);
-  impl->convex_surface = detail::coversHullBoundary(impl->mesh, impl->model->hull());
+  impl->convex_surface = detail::coversHullBoundary(impl->mesh, impl->model->hull(), &impl->surface_deviation);
   // Parts of at least 16 triangles: smaller ones would be culled by their balls anyway.
   if (const int parts = detail::coverPartsFor(impl->mesh.triangles.size()); !impl->convex_surface && parts > 1)
     impl->cover = detail::ConvexCover(impl->mesh, parts, 16);

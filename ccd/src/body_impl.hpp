@@ -29,6 +29,9 @@ struct Body::Impl {
   // convex hull): once the hulls of the two bodies are apart, the mesh's (surface) distance
   // to any body outside conv(P) equals conv(P)'s. See detail::coversHullBoundary.
   bool convex_surface = false;
+  // For a convex_surface: how far inside its hull's boundary the mesh can be (detail::
+  // coversHullBoundary): the mesh's distance to a body outside is at most the hull's + this.
+  double surface_deviation = 0.0;
   double inflation = 0.0;             // r: body ⊂ P ⊕ ball(r)
   Vec3 bounding_center = Vec3::Zero();
   double bounding_radius = 0.0;

@@ -136,7 +136,13 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
   // once the hulls were apart at one turn: the loop only goes on while the bodies stay apart,
   // and two hulls cannot start to overlap without their boundaries — points of the bodies —
   // touching first (at τ = 0 a body may lie inside a closed mesh's hull without touching it).
-  const bool hull_exact = (ia.convex || ia.convex_surface) && (ib.convex || ib.convex_surface);
+  // A closed convex mesh lies within its surface_deviation inside its hull's boundary: its
+  // distance exceeds the hulls' by up to that, which the contact test adds; where that is not
+  // small against δ the pair is measured as general meshes (a dent of 1e-9 of the size gave
+  // contacts at 3.6 δ).
+  const double surface_deviation = ia.surface_deviation + ib.surface_deviation;
+  const bool hull_exact = (ia.convex || ia.convex_surface) && (ib.convex || ib.convex_surface) &&
+                          surface_deviation <= 0.25 * delta;
   const bool solid = ia.convex && ib.convex;
   bool hulls_apart = false;
   // The swept-set certificate (swept_core.hpp) for rotating bodies: each moving body must
@@ -275,7 +281,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
       const Vec3 middle = 0.5 * (pa + pb);
       setWitness(r, middle, middle, wa, wb, cores_apart ? hd : Vec3::Zero());
     };
-    if (hull_is_distance && hull.upper - inflation <= delta) {
+    if (hull_is_distance && hull.upper - inflation + surface_deviation <= delta) {
       // GJK's iterate is a pair of real points of the bodies within δ: contact.
       r.status = t == 0.0 ? CcdStatus::InitialContact : CcdStatus::Contact;
       r.collides = true;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -46,16 +47,18 @@ std::vector<std::uint32_t> weldExactDuplicates(const std::vector<Vec3>& vertices
 
 }  // namespace
 
-bool coversHullBoundary(const Mesh& mesh, const ConvexHull& hull) {
+bool coversHullBoundary(const Mesh& mesh, const ConvexHull& hull, double* deviation) {
+  if (deviation) *deviation = 0.0;
   if (hull.dimension != 3 || mesh.triangles.empty() || hull.facets.size() != hull.facet_normals.size()) return false;
   const std::size_t nv = mesh.vertices.size();
   double size = 0;  // of the hull, for the tolerances
   for (const Vec3& p : hull.vertices) size = std::max(size, (p - hull.vertices[0]).norm());
   if (!(size > 0)) return false;
   const double plane_tol = kRelativeTolerance * size;
-  auto inPlane = [&](std::size_t f, const Vec3& x) {
-    return std::abs(hull.facet_normals[f].dot(x - hull.vertices[hull.facets[f][0]])) <= plane_tol;
+  auto offPlane = [&](std::size_t f, const Vec3& x) {
+    return std::abs(hull.facet_normals[f].dot(x - hull.vertices[hull.facets[f][0]]));
   };
+  auto inPlane = [&](std::size_t f, const Vec3& x) { return offPlane(f, x) <= plane_tol; };
 
   // 1. Copies of a point are one vertex.
   const std::vector<std::uint32_t> weld = weldExactDuplicates(mesh.vertices);
@@ -97,7 +100,7 @@ bool coversHullBoundary(const Mesh& mesh, const ConvexHull& hull) {
     if (edges.find((e << 32) | (e >> 32)) == edges.end()) return false;  // (j, i) of (i, j)
   }
   // 4. Each triangle in a facet plane, facing outwards; 5. total area.
-  double mesh_area = 0;
+  double mesh_area = 0, largest_off_plane = 0;
   int side = 0;  // +1: every triangle faces outwards, −1: every one inwards (either is a cover)
   for (const auto& t : mesh.triangles) {
     const Vec3& a = mesh.vertices[t[0]];
@@ -108,6 +111,7 @@ bool coversHullBoundary(const Mesh& mesh, const ConvexHull& hull) {
     bool found = false;
     for (std::uint32_t f : facets_at[weld[t[0]]]) {
       if (inPlane(f, a) && inPlane(f, b) && inPlane(f, c)) {
+        largest_off_plane = std::max({largest_off_plane, offPlane(f, a), offPlane(f, b), offPlane(f, c)});
         const double facing = hull.facet_normals[f].dot(n);
         if (facing == 0) found = true;  // a zero-area triangle covers nothing and no orientation
         else if (side == 0 || (facing > 0) == (side > 0)) side = facing > 0 ? 1 : -1, found = true;
@@ -119,7 +123,11 @@ bool coversHullBoundary(const Mesh& mesh, const ConvexHull& hull) {
   double hull_area = 0;
   for (const auto& f : hull.facets)
     hull_area += 0.5 * (hull.vertices[f[1]] - hull.vertices[f[0]]).cross(hull.vertices[f[2]] - hull.vertices[f[0]]).norm();
-  return std::abs(mesh_area - hull_area) <= kRelativeTolerance * hull_area;
+  if (!(std::abs(mesh_area - hull_area) <= kRelativeTolerance * hull_area)) return false;
+  // A triangle is within its vertices' largest distance of its facet's plane (the distance is
+  // linear along it); plus the rounding of these products.
+  if (deviation) *deviation = largest_off_plane + 4 * std::numeric_limits<double>::epsilon() * size;
+  return true;
 }
 
 }  // namespace cdist::ccd::detail

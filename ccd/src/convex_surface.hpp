@@ -25,6 +25,12 @@ namespace cdist::ccd::detail {
 /// Meshes that fail (T-junctions, nearly equal but unequal copies, flat hulls, or more
 /// than 2^25 facet tests for off-hull vertices) are measured as general meshes: always
 /// correct, only slower.
-bool coversHullBoundary(const Mesh& mesh, const ConvexHull& hull);
+/// Within the tolerance a mesh can lie inside its hull's boundary (a face's centre vertex
+/// pushed in by 1e-9 of the size): `deviation`, if given, receives how far (the largest
+/// distance of a triangle's vertex from its facet's plane, ≥ rounding), so that a mesh point
+/// lies within it of every point of the boundary: dist(mesh, X) ≤ dist(hull, X) + deviation
+/// for a body X outside the hull. The loops use the hull distance for contact only where the
+/// deviation is small against the tolerance (ccd.cpp).
+bool coversHullBoundary(const Mesh& mesh, const ConvexHull& hull, double* deviation = nullptr);
 
 }  // namespace cdist::ccd::detail

@@ -569,6 +569,45 @@ TEST(ConvexLoop, ABoxInsideAClosedConvexMeshTouchesItOnlyWhenLeaving) {
   }
 }
 
+// A cube whose faces are fans about their centres, one centre pushed in by 1.7e-6 (within the
+// 1e-9 × size that recognises a closed convex mesh): the loop decided contact on the hull
+// alone and reported it 2.2e-6 from the mesh at δ = 6e-7 (an audit, 2026-12-25). The mesh's
+// deviation from its hull now counts: contact within δ of the mesh itself.
+TEST(ConvexLoop, ANearlyConvexMeshIsInContactOnlyWithinTheTolerance) {
+  const double side = 1000, h = 0.5 * side, tolerance = 6e-7;
+  for (double dent : {0.0, 1e-8, 1.7e-6}) {
+    SCOPED_TRACE(dent);
+    Mesh cube;
+    for (int i = 0; i < 8; ++i) cube.vertices.push_back(Vec3(i & 1 ? h : -h, i & 2 ? h : -h, i & 4 ? h : -h));
+    const int quads[6][4] = {{1, 3, 7, 5}, {0, 4, 6, 2}, {2, 6, 7, 3}, {0, 1, 5, 4}, {4, 5, 7, 6}, {0, 2, 3, 1}};
+    for (int f = 0; f < 6; ++f) {
+      Vec3 centre = Vec3::Zero();
+      for (int k = 0; k < 4; ++k) centre += 0.25 * cube.vertices[quads[f][k]];
+      if (f == 0) centre.x() -= dent;  // the +x face
+      cube.vertices.push_back(centre);
+      const auto c = static_cast<std::uint32_t>(cube.vertices.size() - 1);
+      for (int k = 0; k < 4; ++k)
+        cube.triangles.push_back({std::uint32_t(quads[f][k]), std::uint32_t(quads[f][(k + 1) % 4]), c});
+    }
+    const Body mesh = Body::mesh(cube);
+    EXPECT_TRUE(mesh.isClosedConvexMesh());
+    // A small box flies at the +x face's centre.
+    const Body box = Body::box(Vec3(1, 1, 1));
+    const CcdChecker checker(mesh, box);
+    const Pose start = makePose(Vec3(h + 500.5, 0, 0), 1, 0, 0, 0);
+    CcdOptions options;
+    options.tolerance = tolerance;
+    const CcdResult r = checker.query(Motion::stationary(Pose::Identity()),
+                                      Motion::linearAngular(start, start.translation(), Vec3(-1000, 0, 0), Vec3::Zero()),
+                                      options);
+    ASSERT_EQ(r.status, CcdStatus::Contact);
+    // The face's centre is dent − x behind the box's face, x = h + 0.5 − 1000 toc offset.
+    const double distance = (start.translation().x() - 1000 * r.toc - 0.5) - (h - dent);
+    EXPECT_LE(distance, tolerance) << "toc " << r.toc;
+    EXPECT_GE(distance, 0.0) << "toc " << r.toc;
+  }
+}
+
 TEST(ConvexLoop, PureTranslationHeadOnTakesTwoTurns) {
   // The slab bound of a pure translation is exact: one step to δ/2, then the contact.
   const CcdChecker checker(Body::mesh(boxMesh(Vec3(1, 1, 1))), Body::box(Vec3(1, 1, 1)));
