@@ -38,6 +38,17 @@ Mat3 rotationOf(const Vec3& w) {
   return Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
 }
 
+// Every pose of a motion on [0, 1] has a translation within |c| + |t0 − c| + |v| of the origin
+// (c the centre, t0 the start's translation, v the displacement): finite inputs can still sum
+// beyond double range (an axis point at 1e308 and a start at −1e308), and the poses would then
+// hold infinities that a CCD query reads as a NaN distance margin.
+void requireInRange(const Motion& m, const std::string& what) {
+  const double reach = m.center().stableNorm() + (m.start().translation() - m.center()).stableNorm() +
+                       m.velocity().stableNorm();
+  if (!std::isfinite(reach) || !std::isfinite(m.angle()) || !m.start().matrix().allFinite())
+    throw Error(ErrorCode::NonFiniteValue, what + ": the motion's poses are beyond floating-point range");
+}
+
 }  // namespace
 
 const char* toString(MotionKind kind) noexcept {
@@ -74,6 +85,7 @@ Motion Motion::screw(const Pose& start, const Vec3& axis_point, const Vec3& axis
   m.center_ = axis_point;
   m.velocity_ = translation * u;
   m.angular_velocity_ = angle * u;
+  requireInRange(m, "Motion::screw");
   return m;
 }
 
@@ -89,6 +101,7 @@ Motion Motion::screwTo(const Pose& start, const Pose& end) {
     // No rotation beyond rounding noise of R1 R0ᵀ: the straight-line translation (which is
     // within 1e-12 of the end orientation).
     m.velocity_ = end.translation() - start.translation();
+    requireInRange(m, "Motion::screwTo");
     return m;
   }
   if (s.angle < kSmallAngle) {
@@ -97,6 +110,7 @@ Motion Motion::screwTo(const Pose& start, const Pose& end) {
     // position. Same end pose; differs from the screw by O(θ |t|) in between.
     m.angular_velocity_ = s.angle * s.axis_direction;
     m.velocity_ = end.translation() - start.translation();
+    requireInRange(m, "Motion::screwTo");
     return m;
   }
   // Centre on the axis, at the foot of the body origin: the axis is a fixed line, v ∥ ω.
@@ -104,6 +118,7 @@ Motion Motion::screwTo(const Pose& start, const Pose& end) {
   m.center_ = s.axis_point + u * u.dot(start.translation() - s.axis_point);
   m.velocity_ = s.translation * u;
   m.angular_velocity_ = s.angle * u;
+  requireInRange(m, "Motion::screwTo");
   return m;
 }
 
@@ -125,6 +140,7 @@ Motion Motion::linearAngular(const Pose& start, const Vec3& center, const Vec3& 
   m.center_ = center;
   m.velocity_ = velocity;
   m.angular_velocity_ = angular_velocity;
+  requireInRange(m, "Motion::linearAngular");
   return m;
 }
 
@@ -169,11 +185,9 @@ Motion Motion::restricted(double t0, double t1) const {
   m.angular_velocity_ = span * angular_velocity_;
   // Far outside [0, 1] the products overflow; a CCD query would then have failed on a NaN
   // distance margin with a misleading message about its tolerance.
-  // (Lengths as linearAngular checks them: finite components can have a length that overflows.)
-  if (!(std::isfinite(span) && m.start_.matrix().allFinite() && m.center_.allFinite() &&
-        std::isfinite(m.velocity_.stableNorm()) && std::isfinite(rotationAngle(m.angular_velocity_))))
-    throw Error(ErrorCode::NonFiniteValue, "Motion::restricted(" + std::to_string(t0) + ", " + std::to_string(t1) +
-                                               "): the restricted motion is beyond floating-point range");
+  if (!std::isfinite(span))
+    throw Error(ErrorCode::NonFiniteValue, "Motion::restricted: t1 − t0 is beyond floating-point range");
+  requireInRange(m, "Motion::restricted(" + std::to_string(t0) + ", " + std::to_string(t1) + ")");
   return m;
 }
 

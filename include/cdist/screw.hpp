@@ -25,6 +25,10 @@ struct Screw {
 /// Numerically stable near θ = 0 (the axis point is then far away, exactly as the geometry
 /// says) and at θ = π (the direction is taken from the rotation matrix, not the quaternion's
 /// vanishing scalar part).
+/// At the ends of the double range the result can overflow although the motion is finite:
+/// the axis point when ‖t⊥‖ cot(θ/2) / 2 exceeds ~1.8e308 (a translation of 1e307 with a
+/// rotation of 1e-9), the translation when ‖t‖ does (components beyond ~1e308); check
+/// `allFinite()` before using them there.
 /// @throws Error (NonFiniteValue) if the motion holds a NaN or infinite number.
 Screw decomposeScrew(const Pose& motion);
 

@@ -156,6 +156,7 @@ TEST(Motion, NonFiniteTimesAndOverflowingRestrictionsAreRefused) {
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ErrorCode::NonFiniteValue);
     EXPECT_NE(std::string(e.what()).find("beyond floating-point range"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("Motion::restricted"), std::string::npos) << e.what();
   }
   EXPECT_THROW(m.restricted(-1e308, 1e308), Error);  // the span overflows
   EXPECT_THROW(Motion::linearAngular(q, Vec3::Zero(), Vec3(1, 1, 1), Vec3::Zero()).restricted(0.0, 1.5e308), Error);
@@ -163,6 +164,21 @@ TEST(Motion, NonFiniteTimesAndOverflowingRestrictionsAreRefused) {
   const Motion far = m.restricted(-1e6, 1e6);
   EXPECT_TRUE(far.poseAt(0.5).matrix().allFinite());
   EXPECT_NEAR((far.poseAt(0.5).translation() - m.poseAt(0.0).translation()).norm(), 0.0, 1e-6);
+}
+
+// Finite inputs whose poses are not: screwTo between poses 1.5e308 apart gave an end pose
+// of NaN, and a screw about an axis 1e308 out of a body at −1e308 poses of infinities.
+TEST(Motion, MotionsWhosePosesOverflowAreRefused) {
+  const Pose far = makePose(Vec3(1.5e308, 1.5e308, 1.5e308), std::cos(0.25), 0, 0, std::sin(0.25));
+  EXPECT_THROW(Motion::screwTo(Pose::Identity(), far), Error);
+  const Pose minus = makePose(Vec3(-1e308, 0, 0), 1, 0, 0, 0);
+  EXPECT_THROW(Motion::screw(minus, Vec3(1e308, 0, 0), Vec3::UnitZ(), 1.0, 0.0), Error);
+  EXPECT_THROW(Motion::linearAngular(minus, Vec3(1e308, 0, 0), Vec3::Zero(), Vec3::UnitZ()), Error);
+  // Large but in range: built, with finite poses.
+  const Pose big = makePose(Vec3(1e300, 1e300, 1e300), std::cos(0.25), 0, 0, std::sin(0.25));
+  const Motion m = Motion::screwTo(Pose::Identity(), big);
+  EXPECT_TRUE(m.poseAt(1.0).matrix().allFinite());
+  EXPECT_TRUE(Motion::screw(minus, Vec3(1e307, 0, 0), Vec3::UnitZ(), 1.0, 1e307).poseAt(0.5).matrix().allFinite());
 }
 
 // A screw axis of any finite non-zero length is normalised: (1e-323, 1e-323, 0) was taken
