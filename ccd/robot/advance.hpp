@@ -192,11 +192,12 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
         if (!(value_rounding < 0.25 * delta))
           throw Error(ErrorCode::InvalidArgument,
                       "robot CCD tolerance " + formatNumber(delta) +
-                          " is too small for these joint values: the rounding of the joint angles (about 4 ulps of " +
-                          "each value) can move link '" + ccd.model().links()[unit.link].name + "' by " +
-                          formatNumber(value_rounding) +
+                          " is too small for these joint values: the rounding of the joint values (about 4 ulps of " +
+                          "each) and of forward kinematics (of each frame's distance from the base) can move link '" +
+                          ccd.model().links()[unit.link].name + "' by " + formatNumber(value_rounding) +
                           ", and the tolerance (RobotCcdOptions::tolerance, --tolerance) must exceed 4 × that = " +
-                          formatNumber(4 * value_rounding) + " (or unwind continuous joints: the same pose at q mod 2π)");
+                          formatNumber(4 * value_rounding) +
+                          " (or unwind continuous joints: the same pose at q mod 2π; or keep frames near the base)");
         throw detail::toleranceTooSmall("robot CCD", "RobotCcdOptions", delta, margin);
       }
       // The containment test (a mesh inside a solid box) is needed at τ = 0 only: later the

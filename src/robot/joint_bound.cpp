@@ -15,12 +15,13 @@ constexpr double kPi = 3.14159265358979323846;
 // 2 sin(min(x, π)/2) for x ≥ 0: the chord of a unit circle turned by x.
 double chordOfAngle(double x) { return 2 * std::sin(0.5 * std::min(x, kPi)); }
 
-// How far the angle that forward kinematics turns by at q(t) can be from the exact one, for a
-// joint value of magnitude up to `value`: q0 + t (q1 − q0) rounds its difference, product and
-// sum, a mimic its product and offset, and the rotation's sine and cosine are of the rounded
-// angle — about 4 ulps of the value. Around 1e11 rad that is 1e-4 rad: a point 100 from the
-// axis lands 1e-2 from where the exact motion puts it, beyond any clearance the bound keeps.
-double angleRounding(double value) { return 4 * std::numeric_limits<double>::epsilon() * value; }
+// How far the joint value (angle or travel) that forward kinematics uses at q(t) can be from
+// the exact one, for a value of magnitude up to `value`: q0 + t (q1 − q0) rounds its
+// difference, product and sum, a mimic its product and offset, and a rotation's sine and
+// cosine are of the rounded angle — about 4 ulps of the value. Around 1e11 rad that is 1e-4
+// rad: a point 100 from the axis lands 1e-2 from where the exact motion puts it, beyond any
+// clearance the bound keeps.
+double valueRounding(double value) { return 4 * std::numeric_limits<double>::epsilon() * value; }
 
 // The angle α between the 4-vectors a and b (π if b is zero), stably.
 double angleBetween(const double a[4], const double b[4]) {
@@ -42,12 +43,16 @@ JointSegmentBound::JointSegmentBound(const RobotDisp& robot) : robot_(robot) {
   const RobotModel& m = robot.model();
   const std::size_t n = m.links().size();
   path_.resize(n);
+  chain_.resize(n);
   terms_.resize(n);
   for (std::size_t k = 1; k < n; ++k) {
     const int j = m.links()[k].parent_joint;
     path_[k] = path_[m.joints()[j].parent_link];
     if (m.joints()[j].type != JointType::Fixed) path_[k].push_back(j);
+    chain_[k] = chain_[m.joints()[j].parent_link];
+    chain_[k].push_back(j);
   }
+  placement_rounding_.assign(n, 0.0);
   for (std::size_t k = 0; k < n; ++k)
     if (robot.hasGeometry(int(k))) terms_[k].resize(path_[k].size());
   prepared_from_.assign(n, 0);
@@ -81,6 +86,11 @@ void JointSegmentBound::prepareTerms(int k, const double* q0, const double* q1, 
   const RobotModel& m = robot_.model();
   if (terms_[k].empty()) return;
   prepared_from_[k] = first;
+  // Forward kinematics composes each frame's position at its distance from the base: the
+  // rounding there stays in every frame after it, however near the base the link ends up.
+  double frames = 0;
+  for (int j : chain_[k]) frames += poses_[m.joints()[j].child_link].translation().norm();
+  placement_rounding_[k] = 2 * valueRounding(frames);
   {
     const RigidModel& link = robot_.linkModel(int(k));
     const Pose to_link = poses_[k].inverse(Eigen::Isometry);
@@ -109,7 +119,7 @@ void JointSegmentBound::prepareTerms(int k, const double* q0, const double* q1, 
           term.eta = link.maxDistanceToLine(origin, axis);
           if (rate != 0) {
             const double offset = joint.mimic_of >= 0 ? joint.mimic_offset : 0.0;
-            term.value_rounding = angleRounding(std::abs(scale) * std::max(std::abs(q0[source]), std::abs(q1[source])) +
+            term.value_rounding = valueRounding(std::abs(scale) * std::max(std::abs(q0[source]), std::abs(q1[source])) +
                                                 std::abs(offset)) *
                                   term.eta;
           }
@@ -121,6 +131,13 @@ void JointSegmentBound::prepareTerms(int k, const double* q0, const double* q1, 
                                                               q0[m.joints()[joint.mimic_of].value_index])
                                   : q1[joint.value_index] - q0[joint.value_index];
           term.translation_rate = std::abs(rate);
+          // The value q0 + t (q1 − q0) (and a mimic's multiplier and offset) rounds like an angle.
+          const int source = joint.mimic_of >= 0 ? m.joints()[joint.mimic_of].value_index : joint.value_index;
+          const double scale = joint.mimic_of >= 0 ? joint.mimic_multiplier : 1.0;
+          const double offset = joint.mimic_of >= 0 ? joint.mimic_offset : 0.0;
+          if (rate != 0)
+            term.value_rounding = valueRounding(std::abs(scale) * std::max(std::abs(q0[source]), std::abs(q1[source])) +
+                                                std::abs(offset));
           break;
         }
         case JointType::Planar:
@@ -129,7 +146,10 @@ void JointSegmentBound::prepareTerms(int k, const double* q0, const double* q1, 
           term.rotation_rate = std::abs(d[2] - q0[joint.value_index + 2]);
           term.eta = link.maxDistanceToLine(origin, axis);
           if (term.rotation_rate != 0)
-            term.value_rounding = angleRounding(std::max(std::abs(d[2]), std::abs(q0[joint.value_index + 2]))) * term.eta;
+            term.value_rounding = valueRounding(std::max(std::abs(d[2]), std::abs(q0[joint.value_index + 2]))) * term.eta;
+          if (term.translation_rate != 0)
+            for (int c = 0; c < 2; ++c)
+              term.value_rounding += valueRounding(std::max(std::abs(d[c]), std::abs(q0[joint.value_index + c])));
           break;
         case JointType::Floating: {
           const double* a = q0 + joint.value_index;
@@ -139,6 +159,8 @@ void JointSegmentBound::prepareTerms(int k, const double* q0, const double* q1, 
           term.floating = true;
           for (int c = 0; c < 4; ++c) term.quat[c] = qt_[joint.value_index + 3 + c], term.dquat[c] = b[3 + c] - a[3 + c];
           term.eta = link.maxDistanceToPoint(origin);
+          if (term.translation_rate != 0)
+            for (int c = 0; c < 3; ++c) term.value_rounding += valueRounding(std::max(std::abs(a[c]), std::abs(b[c])));
           break;
         }
         case JointType::Fixed: break;
@@ -166,6 +188,7 @@ double JointSegmentBound::pairValueRounding(int link_a, int link_b) const {
     if (!prepared(k, first)) return std::numeric_limits<double>::infinity();
     const std::vector<Term>& terms = terms_[static_cast<std::size_t>(k)];
     for (std::size_t i = static_cast<std::size_t>(first); i < terms.size(); ++i) sum += terms[i].value_rounding;
+    sum += placement_rounding_[static_cast<std::size_t>(k)];
   }
   return sum;
 }

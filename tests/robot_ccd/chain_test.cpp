@@ -407,12 +407,45 @@ TEST(RobotCcdChain, AJointWoundToAHugeAngleCountsItsRounding) {
     const std::vector<BoxObstacle> placed = {{Vec3::Constant(0.02), cube_pose}};
     const RobotCcd ccd(model, ccdObstacles(placed));
     if (wound == 1e11) {
-      expectError([&] { ccd.query(q0, q1, options); }, ErrorCode::InvalidArgument, "rounding of the joint angles");
+      expectError([&] { ccd.query(q0, q1, options); }, ErrorCode::InvalidArgument, "rounding of the joint values");
       continue;
     }
     const TruthScene truth(model, truthObstacles(placed));
     Tally tally;
     expectAgrees(ccd.query(q0, q1, options), truth, q0, q1, delta, {}, tally, "wound to " + std::to_string(wound));
+  }
+}
+
+// A prismatic joint at 1e14 whose travel a fixed joint's −1e14 cancels: the plate moves by τ
+// exactly, but forward kinematics composes its position at 1e14, where one ulp is 0.016, and
+// the computed plate jumped over a wall as thin as itself between two poses; the edge was
+// reported free (an audit, 2026-12-25). Each frame's distance from the base now counts in the
+// rounding margin: there the tolerance is refused with its cause; at 1e4 (ulp 2e-12) the
+// answer is the contact.
+TEST(RobotCcdChain, FarFramesCountTheirRoundingEvenWhenTheLinkEndsNearTheBase) {
+  for (const double far : {1e4, 1e14}) {
+    const std::string urdf = R"(<robot name="slider"><link name="base"/><link name="carriage"/>
+      <link name="plate"><collision><geometry><box size="1e-6 1 1"/></geometry></collision></link>
+      <joint name="slide" type="prismatic"><parent link="base"/><child link="carriage"/><axis xyz="1 0 0"/>
+        <limit lower="-1e15" upper="1e15" effort="1" velocity="1"/></joint>
+      <joint name="back" type="fixed"><parent link="carriage"/><child link="plate"/><origin xyz=")" +
+                             std::to_string(-far) + R"( 0 0"/></joint></robot>)";
+    const robot::RobotModel model = robot::loadUrdfString(urdf, "slider.urdf");
+    const std::vector<BoxObstacle> wall = {{Vec3(1e-6, 1, 1), makePose(Vec3(0.5078125, 0, 0), 1, 0, 0, 0)}};
+    const RobotCcd ccd(model, ccdObstacles(wall));
+    for (const robot::BoundForm form : {robot::BoundForm::Chord, robot::BoundForm::Trajectory}) {
+      RobotCcdOptions options;
+      options.bound = form;
+      const std::vector<double> q0 = {far}, q1 = {far + 1};
+      if (far == 1e14) {
+        expectError([&] { ccd.query(q0, q1, options); }, ErrorCode::InvalidArgument, "rounding of the joint values");
+        continue;
+      }
+      const auto r = ccd.query(q0, q1, options);
+      EXPECT_EQ(r.status, CcdStatus::Contact);
+      EXPECT_NEAR(r.toc, 0.5078125 - 1e-6, 1e-4);
+      EXPECT_LE(r.toc, 0.5078125 - 1e-6 + 1e-9);
+    }
   }
 }
 

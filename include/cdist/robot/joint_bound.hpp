@@ -93,13 +93,18 @@ class JointSegmentBound {
   /// The largest Δ ∈ [0, max_delta] with pairBound(link_a, link_b, Δ) ≤ budget: the step of
   /// two links that must stay apart (solved as above; link_b = −1: one link).
   double largestStep(int link_a, int link_b, double budget, BoundForm form, double max_delta) const;
-  /// How far the rounding of the joint values at q(t) (of the last prepare) can place the
-  /// points of links a and b relative to each other, away from where the exact values would:
-  /// about 4 ulps of each moving rotational joint's value times its η, over the joints the two
-  /// links do not share (link_b = −1: link a alone). Negligible for angles of a few turns; a
-  /// continuous joint wound to 1e11 rad turns its link by 1e-4 rad of rounding. A loop adds it
-  /// to its distance margin. (A prismatic or floating joint's rounding is a few ulps of the
-  /// link's position, which a placement margin relative to the scene's extent covers.)
+  /// How far the rounding of the joint values at q(t) (of the last prepare) and of forward
+  /// kinematics can place the points of links a and b relative to each other, away from where
+  /// exact arithmetic would (link_b = −1: link a alone):
+  ///  - about 4 ulps of each moving rotational joint's value times its η, over the joints the
+  ///    two links do not share: a continuous joint wound to 1e11 rad turns its link by 1e-4
+  ///    rad of rounding;
+  ///  - about 4 ulps of each translational joint value (prismatic, planar, floating);
+  ///  - 8 ulps of the distance from the base of every frame on each link's chain (forward
+  ///    kinematics rounds each composed position at that magnitude): a prismatic joint at
+  ///    1e14 whose travel a fixed joint's −1e14 cancels moves its link in steps of 0.016.
+  /// Negligible for a robot of ordinary size and joint values. A loop adds it to its distance
+  /// margin, and refuses a tolerance that it does not leave room for.
   double pairValueRounding(int link_a, int link_b) const;
 
   /// η_jk of the last prepare(): for link k, one entry per moving joint on its path from the
@@ -123,6 +128,8 @@ class JointSegmentBound {
 
   const RobotDisp& robot_;
   std::vector<std::vector<int>> path_;     // per link: moving joints root → link
+  std::vector<std::vector<int>> chain_;    // per link: every joint root → link (fixed ones too)
+  std::vector<double> placement_rounding_;  // per link: its frames' rounding (pairValueRounding)
   std::vector<std::vector<Term>> terms_;   // per link
   std::vector<Pose> poses_;
   std::vector<double> qt_;
