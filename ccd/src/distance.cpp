@@ -289,6 +289,27 @@ Separation PairDistance::meshCylinder(const Pose& qa, const Pose& qb, DistanceHi
   return s;
 }
 
+double PairDistance::supportGap(const Pose& rel, const Vec3& n) const {
+  // For convex A and B and any unit n: dist(A, B) ≥ min over B of n·x − max over A of n·x.
+  return -detail::primitiveSupport(*b_, rel, -n) - detail::primitiveSupport(*a_, Pose::Identity(), n);
+}
+
+double PairDistance::shapeAxesGap(const Pose& rel) const {
+  // A's frame: A at the identity, B at rel. Boxes: their three face normals; capsules and
+  // cylinders: their axis (z); each direction both ways.
+  double best = 0;
+  auto tryAxes = [&](const Body::Impl& body, const Mat3& to_a) {
+    const int axes = body.kind == ShapeKind::Box ? 3 : body.kind == ShapeKind::Sphere ? 0 : 1;
+    for (int k = 0; k < axes; ++k) {
+      const Vec3 u = to_a.col(body.kind == ShapeKind::Box ? k : 2);
+      best = std::max({best, supportGap(rel, u), supportGap(rel, -u)});
+    }
+  };
+  tryAxes(*a_, Mat3::Identity());
+  tryAxes(*b_, rel.linear());
+  return best;
+}
+
 Separation PairDistance::shapesFcl(const Pose& qa, const Pose& qb) const {
   // In A's frame: GJK then sees the pair's own coordinates wherever the scene is, and its
   // stopping tolerance is relative to the pair's size (gjkTolerance).
@@ -309,11 +330,11 @@ Separation PairDistance::shapesFcl(const Pose& qa, const Pose& qb) const {
     // unit n, dist(A, B) ≥ min over B of n·x − max over A of n·x.
     const Vec3 d = pb - pa;
     const double len = d.norm();
-    double gap = 0;
-    if (len > 0) {
-      const Vec3 n = d / len;
-      gap = -detail::primitiveSupport(*b_, rel, -n) - detail::primitiveSupport(*a_, identity, n);
-    }
+    double gap = len > 0 ? supportGap(rel, d / len) : 0.0;
+    // Near touching, GJK's direction is only as good as its tolerance against the distance
+    // (a cylinder 1.5e-7 above a box 200 wide: no gap along it); a box's face normals and a
+    // round body's axis, the directions of flat contacts, may certify more.
+    if (gap < 0.5 * s.upper) gap = std::max(gap, shapeAxesGap(rel));
     s.lower = std::max(0.0, std::min(gap, s.upper));
     s.point_a = qa * pa, s.point_b = qa * pb;
     return s;
@@ -336,13 +357,9 @@ Separation PairDistance::shapesFcl(const Pose& qa, const Pose& qb) const {
   // unless a certified bound proves the shapes apart: the cores' hulls, or the support gap
   // along FCL's contact normal (for a near touch, the direction between the shapes).
   const fcl::Contact<double>& contact = collision.getContact(0);  // A's frame
-  double proven = 0;
+  double proven = shapeAxesGap(rel);
   const Vec3 n = contact.normal;
-  if (n.allFinite() && n.squaredNorm() > 0) {
-    const Vec3 u = n.normalized();
-    for (const Vec3& d : {u, Vec3(-u)})
-      proven = std::max(proven, -detail::primitiveSupport(*b_, rel, -d) - detail::primitiveSupport(*a_, identity, d));
-  }
+  if (n.allFinite() && n.squaredNorm() > 0) proven = std::max({proven, supportGap(rel, n.normalized()), supportGap(rel, -n.normalized())});
   const Separation hulls = hullsSeparation(qa, qb);
   proven = std::max(proven, hulls.lower);
   if (proven > 0) {

@@ -66,6 +66,11 @@ class PairDistance {
   Separation meshRound(const Pose& qa, const Pose& qb, DistanceHint* hint) const;
   Separation meshCylinder(const Pose& qa, const Pose& qb, DistanceHint* hint) const;
   Separation shapesFcl(const Pose& qa, const Pose& qb) const;
+  // Two primitives in A's frame (B at rel): the support gap along the unit n, a lower bound
+  // of their distance; and the best such gap along the boxes' face normals and the round
+  // bodies' axes.
+  double supportGap(const Pose& rel, const Vec3& n) const;
+  double shapeAxesGap(const Pose& rel) const;
   // Two primitives by their cores' hulls (a cylinder's: its prism): what shapesFcl falls back
   // to where FCL's GJK and collision tests disagree.
   Separation hullsSeparation(const Pose& qa, const Pose& qb) const;

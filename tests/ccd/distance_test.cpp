@@ -730,15 +730,15 @@ TEST(Distance, FclsTouchingVerdictIsNotADistanceOfZero) {
       const Separation s = checker.separation(lying, box);
       EXPECT_GE(s.upper, gap * (1 - 1e-6)) << gap;
       EXPECT_LE(s.lower, gap) << gap;
+      EXPECT_GE(s.lower, gap - 2 * checker.distanceMargin(lying, box)) << gap;  // tight
       CcdOptions options;
       options.tolerance = 6e-8;
       for (const Motion& motion : {Motion::stationary(lying),
                                    Motion::linearAngular(lying, lying.translation(), Vec3(1, 0, 0), Vec3::Zero())}) {
         const CcdResult result = checker.query(motion, Motion::stationary(box), options);
-        // Free, or (the cylinder, whose hull is its circumscribed prism) unresolved.
-        if (gap > options.tolerance)
-          EXPECT_TRUE(result.status == CcdStatus::Free || result.status == CcdStatus::Unresolved)
-              << gap << ": " << toString(result.status);
+        // (Free also for the cylinder, whose hull, its circumscribed prism, reaches into the
+        // box: the box's face normal certifies the gap.)
+        if (gap > options.tolerance) EXPECT_EQ(result.status, CcdStatus::Free) << gap << ": " << toString(result.status);
         else EXPECT_EQ(result.status, CcdStatus::InitialContact) << gap;
       }
     }
