@@ -27,6 +27,11 @@ target_include_directories(ccd_mesh_shape_bench PRIVATE ${PROJECT_SOURCE_DIR}/te
 target_compile_definitions(ccd_mesh_shape_bench PRIVATE CDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(ccd_mesh_shape_bench PRIVATE cdist::ccd cdist_warnings)
 
+add_executable(ccd_body_build_bench body_build_bench.cpp)
+target_include_directories(ccd_body_build_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/bench/common)
+target_compile_definitions(ccd_body_build_bench PRIVATE CDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(ccd_body_build_bench PRIVATE cdist::ccd cdist_warnings)
+
 # Bullet (Debian libbullet-dev) is an optional, benchmark-only dependency.
 find_package(Bullet QUIET)
 if(BULLET_FOUND)
