@@ -39,11 +39,12 @@ Mat3 rotationOf(const Vec3& w) {
 }
 
 // Every pose of a motion on [0, 1] has a translation within |c| + |t0 − c| + |v| of the origin
-// (c the centre, t0 the start's translation, v the displacement): finite inputs can still sum
-// beyond double range (an axis point at 1e308 and a start at −1e308), and the poses would then
-// hold infinities that a CCD query reads as a NaN distance margin.
+// (c the centre, t0 the start's translation, v the displacement), and its world motion
+// c + τv − R c one within 2|c| + |v|: finite inputs can still sum beyond double range (an axis
+// point at 1e308 and a start at −1e308), and the poses would then hold infinities that a CCD
+// query reads as a NaN distance margin.
 void requireInRange(const Motion& m, const std::string& what) {
-  const double reach = m.center().stableNorm() + (m.start().translation() - m.center()).stableNorm() +
+  const double reach = 2 * m.center().stableNorm() + (m.start().translation() - m.center()).stableNorm() +
                        m.velocity().stableNorm();
   if (!std::isfinite(reach) || !std::isfinite(m.angle()) || !m.start().matrix().allFinite())
     throw Error(ErrorCode::NonFiniteValue, what + ": the motion's poses are beyond floating-point range");

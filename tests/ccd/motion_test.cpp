@@ -174,11 +174,18 @@ TEST(Motion, MotionsWhosePosesOverflowAreRefused) {
   const Pose minus = makePose(Vec3(-1e308, 0, 0), 1, 0, 0, 0);
   EXPECT_THROW(Motion::screw(minus, Vec3(1e308, 0, 0), Vec3::UnitZ(), 1.0, 0.0), Error);
   EXPECT_THROW(Motion::linearAngular(minus, Vec3(1e308, 0, 0), Vec3::Zero(), Vec3::UnitZ()), Error);
+  // The world motion c + τv − R c reaches 2|c|: a start and centre at 1e308 turning by π.
+  const Pose at_max = makePose(Vec3(1e308, 0, 0), 1, 0, 0, 0);
+  EXPECT_THROW(Motion::linearAngular(at_max, Vec3(1e308, 0, 0), Vec3::Zero(), Vec3(0, 0, M_PI)), Error);
   // Large but in range: built, with finite poses.
   const Pose big = makePose(Vec3(1e300, 1e300, 1e300), std::cos(0.25), 0, 0, std::sin(0.25));
   const Motion m = Motion::screwTo(Pose::Identity(), big);
   EXPECT_TRUE(m.poseAt(1.0).matrix().allFinite());
-  EXPECT_TRUE(Motion::screw(minus, Vec3(1e307, 0, 0), Vec3::UnitZ(), 1.0, 1e307).poseAt(0.5).matrix().allFinite());
+  const Motion in_range = Motion::screw(minus, Vec3(1e307, 0, 0), Vec3::UnitZ(), 1.0, 1e307);
+  for (double t : {0.0, 0.5, 1.0}) {
+    EXPECT_TRUE(in_range.poseAt(t).matrix().allFinite()) << t;
+    EXPECT_TRUE(in_range.worldMotionAt(t).matrix().allFinite()) << t;
+  }
 }
 
 // A screw axis of any finite non-zero length is normalised: (1e-323, 1e-323, 0) was taken

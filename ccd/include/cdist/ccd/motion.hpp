@@ -39,6 +39,12 @@ class Motion {
   /// A body that stays at the identity pose.
   Motion() = default;
 
+  /// Range: every constructor (and restricted()) refuses a motion whose poses or world
+  /// motions could leave the double range, i.e. where 2|c| + |t0 − c| + |v| overflows (c the
+  /// centre, t0 the start's translation, v the displacement over [0, 1]). Such a motion, e.g.
+  /// about an axis through a point 1e308 away, is refused even where its poses would stay
+  /// finite: a CCD query could not honour any tolerance there.
+  ///
   /// A body that stays at `start`.
   static Motion stationary(const Pose& start);
 
@@ -50,7 +56,8 @@ class Motion {
   /// @param[in] axis_direction  the axis direction (world; normalised here)
   /// @param[in] angle           θ in radians, any real number (negative: the other sense)
   /// @param[in] translation     d, signed, along axis_direction
-  /// @throws Error NonFiniteValue (a NaN/infinite number) or InvalidArgument (zero axis).
+  /// @throws Error NonFiniteValue (a NaN/infinite number, or a motion beyond the double range:
+  ///         see "Range" below) or InvalidArgument (zero axis).
   static Motion screw(const Pose& start, const Vec3& axis_point, const Vec3& axis_direction, double angle,
                       double translation);
 
@@ -59,12 +66,12 @@ class Motion {
   /// straight-line translation; for an angle below 1e-6 rad (the axis ~|t|/θ away, out of
   /// reach of floating point) it rotates about the body origin while that moves straight to
   /// its end: the same end pose, within O(θ|t|) of the screw in between.
-  /// @throws Error NonFiniteValue.
+  /// @throws Error NonFiniteValue (also beyond the double range: see "Range" below).
   static Motion screwTo(const Pose& start, const Pose& end);
 
   /// The linear + angular motion of FORMATS.md: the world point `center` moves to
   /// center + τ·velocity and the body rotates about that moving point by τ·angular_velocity.
-  /// @throws Error NonFiniteValue.
+  /// @throws Error NonFiniteValue (also beyond the double range: see "Range" below).
   static Motion linearAngular(const Pose& start, const Vec3& center, const Vec3& velocity,
                               const Vec3& angular_velocity);
 
