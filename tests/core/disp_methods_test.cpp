@@ -389,6 +389,62 @@ TEST(DispMethods, NearTiesAroundTheAxisEqualBruteForce) {
     EXPECT_NEAR(model.disp(q0, q1, m).disp, disp_ref, 1e-12) << toString(m);
 }
 
+// Where every vertex is near the screw axis, the squared distances to it (|r|² − (r·w)²) are
+// rounded by more than they differ: a needle 5 long and 3e-8 thick turning about its own
+// length by π/2 came out 48 % low by `axis` and 24 % low by `walk` (an audit, 2026-12-25);
+// and an axis far away (a rotation of 1e-9 with a translation) left them ~1e-7 off. Those
+// queries now go to the displacement scan.
+TEST(DispMethods, VerticesNearTheAxisOrAFarAxisEqualBruteForce) {
+  const std::vector<Vec3> needle = {
+      Vec3(2.7035431956173648,1.7721621407065498e-09,1.1164576367210163e-08),
+      Vec3(0.69102017865892029,1.2881024091691309e-08,-1.2716448438459581e-08),
+      Vec3(2.2695100171539564,1.2707097402798134e-08,-2.5327920838675496e-08),
+      Vec3(-2.2804518832916525,-1.8788504721909675e-08,7.0267763253170907e-09),
+      Vec3(0.88931767090536806,3.1005506798411434e-11,6.9106861671567688e-09),
+      Vec3(1.6237309868575056,3.0353946297240707e-08,8.820856821937987e-09),
+      Vec3(-1.4692661728246377,-1.8847670967258294e-08,-3.4295188760792358e-09),
+      Vec3(1.6697790658293543,1.2535215860777465e-08,2.3412453881617994e-08),
+      Vec3(2.0662233938088206,6.2727816662732103e-10,2.9504254998276386e-08),
+      Vec3(-2.2585995727049983,-2.1179034091187267e-08,-2.0114204562901088e-08),
+      Vec3(1.5674090747105724,5.989423875591639e-09,1.5703732390110357e-09),
+      Vec3(1.7918457340142202,-2.3083409961717344e-08,3.0500471402747857e-08),
+      Vec3(-1.2012238980476149,-9.3761328036857332e-09,1.4766911188471404e-09),
+      Vec3(2.7898885575735486,-2.6728781312647858e-09,-7.7249922581249405e-10),
+      Vec3(-0.43684320406871574,3.0304336346689119e-09,4.4121938993573268e-09),
+      Vec3(2.3314955350671558,9.9865084225621974e-09,1.3154088400434169e-08),
+      Vec3(-0.86297577495724576,-1.2567213370272994e-08,4.8887988850382892e-09),
+      Vec3(0.77563976860458228,1.2111854668395923e-08,-1.017600436428152e-08),
+      Vec3(-1.9614268508863657,2.0834697287808845e-08,-1.7409118820515348e-08),
+      Vec3(-0.55434323711412703,-4.7056226266447032e-09,1.1550046178483739e-08)};
+  const RigidModel model(needle);
+  Pose q0 = Pose::Identity(), q1 = Pose::Identity();
+  q0.linear() = Eigen::AngleAxisd(M_PI / 4, Vec3::UnitX()).toRotationMatrix();
+  q1.linear() = Eigen::AngleAxisd(3 * M_PI / 4, Vec3::UnitX()).toRotationMatrix();
+  const double ref = dispBruteForce(needle, q0, q1).disp;
+  for (auto m : {DispMethod::Auto, DispMethod::Hull, DispMethod::Axis, DispMethod::Walk, DispMethod::Ssv})
+    EXPECT_NEAR(model.disp(q0, q1, m).disp, ref, 1e-12 * ref) << toString(m);
+  // Boxes and prisms under a rotation of 1e-9 about a random axis plus a translation.
+  std::mt19937_64 rng(77);
+  std::normal_distribution<double> N;
+  std::vector<Vec3> prism;
+  for (int k = 0; k < 32; ++k) prism.emplace_back(std::cos(k * M_PI / 16), std::sin(k * M_PI / 16), k % 2 ? 0.5 : -0.5);
+  std::vector<Vec3> box;
+  for (int k = 0; k < 8; ++k) box.emplace_back(k & 1 ? 0.5 : -0.5, k & 2 ? 1.0 : -1.0, k & 4 ? 1.5 : -1.5);
+  for (const auto& points : {box, prism}) {
+    const RigidModel shape(points);
+    for (int i = 0; i < 200; ++i) {
+      const Pose a = randomPose(rng, 1.0);
+      const Vec3 axis = Vec3(N(rng), N(rng), N(rng)).normalized();
+      Pose step = makePose(Vec3(N(rng), N(rng), N(rng)), std::cos(0.5e-9), std::sin(0.5e-9) * axis.x(),
+                           std::sin(0.5e-9) * axis.y(), std::sin(0.5e-9) * axis.z());
+      const Pose b = a * step;
+      const double expected = dispBruteForce(points, a, b).disp;
+      for (auto m : {DispMethod::Axis, DispMethod::Walk, DispMethod::Ssv})
+        EXPECT_NEAR(shape.disp(a, b, m).disp, expected, 1e-12 * expected) << toString(m) << " " << i;
+    }
+  }
+}
+
 // Tree shapes at the capacity boundaries: with every point a hull vertex (points on an
 // ellipsoid), counts around 8 (a leaf), 64 (a node of leaves) and 512 (two levels).
 TEST(DispMethods, TreeSizesAtCapacityBoundariesEqualBruteForce) {
