@@ -9,6 +9,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -47,9 +49,20 @@ std::shared_ptr<BvhModel> buildBvh(const std::vector<Vec3>& vertices,
   std::vector<fcl::Triangle> tris;
   tris.reserve(triangles.size());
   for (const auto& t : triangles) tris.emplace_back(t[0], t[1], t[2]);
-  bvh->beginModel(static_cast<int>(tris.size()), static_cast<int>(points.size()));
-  bvh->addSubModel(points, tris);
-  bvh->endModel();
+  if (tris.size() > std::size_t(std::numeric_limits<int>::max()) || points.size() > std::size_t(std::numeric_limits<int>::max()))
+    throw Error(ErrorCode::InvalidArgument, "body mesh: more than 2^31 - 1 triangles or vertices (FCL counts them in int)");
+  // FCL reports a failure (out of memory for the tree, most often) by its return codes only,
+  // and a half-built tree answered queries: a mesh of 1e7 triangles under a memory limit
+  // crashed `cdist ccd`, or came out free.
+  auto check = [](int code, const char* step) {
+    if (code == fcl::BVH_OK) return;
+    if (code == fcl::BVH_ERR_MODEL_OUT_OF_MEMORY) throw std::bad_alloc();
+    throw Error(ErrorCode::InvalidModel, std::string("body mesh: FCL could not build its bounding-volume tree (") + step +
+                                             " returned " + std::to_string(code) + ")");
+  };
+  check(bvh->beginModel(static_cast<int>(tris.size()), static_cast<int>(points.size())), "beginModel");
+  check(bvh->addSubModel(points, tris), "addSubModel");
+  check(bvh->endModel(), "endModel");
   bvh->computeLocalAABB();
   return bvh;
 }

@@ -13,11 +13,16 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <new>
 #include <cstdio>
 #include <limits>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <sys/resource.h>
 
 #include "body_impl.hpp"
 #include "closest_points.hpp"
@@ -758,6 +763,44 @@ TEST(PointToBody, ClosestPrimitivePointIsAtThatDistanceAndOnTheBody) {
       EXPECT_LE(detail::pointToBody(body.impl(), q, c), 1e-12);
     }
   }
+}
+
+// FCL's tree builder reports running out of memory by a return code; the half-built tree then
+// answered queries (a mesh of 1e7 triangles under a memory limit crashed `cdist ccd` or came
+// out free: an audit, 2026-12-25). Body::mesh now throws std::bad_alloc (or a typed error).
+TEST(Body, RunningOutOfMemoryIsAnErrorNotAHalfBuiltTree) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "an address-space limit does not work under a sanitizer";
+#else
+  Mesh mesh;
+  mesh.vertices = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};
+  mesh.triangles.assign(2000000, {0u, 1u, 2u});
+  long size_kb = 0;
+  {
+    std::FILE* status = std::fopen("/proc/self/status", "r");
+    ASSERT_NE(status, nullptr);
+    char line[256];
+    while (std::fgets(line, sizeof line, status))
+      if (std::strncmp(line, "VmSize:", 7) == 0) size_kb = std::atol(line + 7);
+    std::fclose(status);
+  }
+  ASSERT_GT(size_kb, 0);
+  rlimit saved{};
+  ASSERT_EQ(getrlimit(RLIMIT_AS, &saved), 0);
+  rlimit low = saved;
+  low.rlim_cur = static_cast<rlim_t>(size_kb + 200000) * 1024;  // 200 MB more: not enough for the tree
+  ASSERT_EQ(setrlimit(RLIMIT_AS, &low), 0);
+  bool refused = false;
+  try {
+    const Body body = Body::mesh(mesh);
+  } catch (const std::bad_alloc&) {
+    refused = true;
+  } catch (const Error&) {
+    refused = true;
+  }
+  setrlimit(RLIMIT_AS, &saved);
+  EXPECT_TRUE(refused);
+#endif
 }
 
 }  // namespace
