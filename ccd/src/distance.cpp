@@ -372,8 +372,31 @@ Separation PairDistance::shapesFcl(const Pose& qa, const Pose& qb) const {
     s.upper = std::max(s.upper, proven);
     return s;
   }
-  s.lower = s.upper = 0.0;
-  s.point_a = s.point_b = qa * contact.pos;
+  // Nothing proves them apart. A pair of their points, from FCL's point by alternating
+  // projections (each step a point of A and one of B), shows how close they are: touching
+  // shapes meet, and shapes within FCL's tolerance of touching end near their closest pair —
+  // then that pair, not 0, is the upper bound (the loop claims contact only within δ of it,
+  // else the turn is unresolved). Where the projections stall far from both (a deep overlap
+  // of flat shapes converges slowly) FCL's overlap is no near-touch verdict, and stands.
+  Vec3 on_b = closestPrimitivePoint(*b_, rel, contact.pos), on_a = closestPrimitivePoint(*a_, identity, on_b);
+  double gap = (on_b - on_a).norm();
+  for (int i = 0; i < 64 && gap > 0; ++i) {
+    const Vec3 next_b = closestPrimitivePoint(*b_, rel, on_a), next_a = closestPrimitivePoint(*a_, identity, next_b);
+    const double next = (next_b - next_a).norm();
+    if (!(next < gap)) break;
+    on_a = next_a, on_b = next_b, gap = next;
+  }
+  // (FCL's collision request has a GJK tolerance of 1e-6, absolute: its near-touch verdicts
+  // come within about that; ten times it, and relatively for huge pairs.)
+  const double touching = 1e-5 + 1e-8 * localExtent(qa, qb);
+  s.lower = 0.0;
+  if (gap <= touching) {
+    s.upper = gap;
+    s.point_a = qa * on_a, s.point_b = qa * on_b;
+  } else {
+    s.upper = 0.0;
+    s.point_a = s.point_b = qa * contact.pos;
+  }
   return s;
 }
 
