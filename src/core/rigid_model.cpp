@@ -111,9 +111,10 @@ Candidate RigidModel::Impl::run(const Pose& q0, const Pose& q1, DispMethod metho
                                              : tree.farthestFromLine(a, w);
   // A squared distance to the axis is |r|² − (r·w)² (or ‖r − w(w·r)‖²), r = p − a, rounded by
   // about ε|r|², |r| ≤ size + |a|. Where the farthest vertex is closer to the axis than 5 % of
-  // that — a needle turning about its own length, or an axis far away (a tiny rotation) —
-  // that rounding is more than 1e-13 of the distances compared, and the wrong vertex could
-  // win (a needle's DISP came out 48 % low by `axis`): the displacement scan decides instead.
+  // that — a needle turning about its own length — that rounding is more than 1e-13 of the
+  // distances compared, and the wrong vertex could win (a needle's DISP came out 48 % low by
+  // `axis`): the displacement scan decides instead. (A far axis, ρ ≈ |a|, needs no such care:
+  // a vertex chosen within ε|a|² of ρ² loses only (2 sin(θ/2))² ε|a|² ≈ ε|t⊥|² of DISP².)
   const double reach = size + a.norm();
   if (c.value < 0.0025 * reach * reach) return hull_points.maxDisplacementSq(M, screw.tb);
   // The value in the displacement-vector form, exactly as Hull computes it, not Eq. 3's

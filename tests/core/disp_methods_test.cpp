@@ -391,9 +391,9 @@ TEST(DispMethods, NearTiesAroundTheAxisEqualBruteForce) {
 
 // Where every vertex is near the screw axis, the squared distances to it (|r|² − (r·w)²) are
 // rounded by more than they differ: a needle 5 long and 3e-8 thick turning about its own
-// length by π/2 came out 48 % low by `axis` and 24 % low by `walk` (an audit, 2026-12-25);
-// and an axis far away (a rotation of 1e-9 with a translation) left them ~1e-7 off. Those
-// queries now go to the displacement scan.
+// length by π/2 came out 48 % low by `axis` and 24 % low by `walk` (an audit, 2026-12-25).
+// Those queries now go to the displacement scan. Far axes (a rotation of 1e-9 with a
+// translation) are checked too: there a wrong vertex costs only ε of DISP.
 TEST(DispMethods, VerticesNearTheAxisOrAFarAxisEqualBruteForce) {
   const std::vector<Vec3> needle = {
       Vec3(2.7035431956173648,1.7721621407065498e-09,1.1164576367210163e-08),
