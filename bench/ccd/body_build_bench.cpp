@@ -96,13 +96,14 @@ Row measure(const std::string& name, std::size_t triangles, int max_held, const 
 int main(int argc, char** argv) {
   const char* usage =
       "usage: ccd_body_build_bench [HELD] [--csv FILE]\n"
-      "  time per Body build (median, p90) and memory per body (operator new bytes held by up to HELD bodies, default 200)\n";
+      "  time per Body build (median, p90) and memory per body\n"
+      "  (operator new bytes held by up to HELD bodies, default 200)\n";
   int held = 200;
   std::string csv_path;
   if (const int code = bench::parseSizeAndCsv(argc, argv, usage, 3, held, csv_path); code >= 0) return code;
   bench::CsvFile csv;
-  if (!bench::openCsv(csv, csv_path, "ccd_body_build_bench", "body,triangles,hull_vertices,builds,median_us,p90_us,kb_per_body\n"))
-    return 1;
+  const char* header = "body,triangles,hull_vertices,builds,median_us,p90_us,kb_per_body\n";
+  if (!bench::openCsv(csv, csv_path, "ccd_body_build_bench", header)) return 1;
   std::vector<Row> rows;
   rows.push_back(measure("box", 0, held, [] { return Body::box(Vec3(1, 2, 3)); }));
   rows.push_back(measure("sphere", 0, held, [] { return Body::sphere(1); }));

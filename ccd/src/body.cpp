@@ -49,8 +49,10 @@ std::shared_ptr<BvhModel> buildBvh(const std::vector<Vec3>& vertices,
   std::vector<fcl::Triangle> tris;
   tris.reserve(triangles.size());
   for (const auto& t : triangles) tris.emplace_back(t[0], t[1], t[2]);
-  if (tris.size() > std::size_t(std::numeric_limits<int>::max()) || points.size() > std::size_t(std::numeric_limits<int>::max()))
-    throw Error(ErrorCode::InvalidArgument, "body mesh: more than 2^31 - 1 triangles or vertices (FCL counts them in int)");
+  constexpr auto kMaxCount = static_cast<std::size_t>(std::numeric_limits<int>::max());
+  if (tris.size() > kMaxCount || points.size() > kMaxCount)
+    throw Error(ErrorCode::InvalidArgument,
+                "body mesh: more than 2^31 - 1 triangles or vertices (FCL counts them in int)");
   // FCL reports a failure (out of memory for the tree, most often) by its return codes only,
   // and a half-built tree answered queries: a mesh of 1e7 triangles under a memory limit
   // crashed `cdist ccd`, or came out free.

@@ -355,11 +355,12 @@ Separation PairDistance::shapesFcl(const Pose& qa, const Pose& qb) const {
   // FCL calls shapes within its GJK tolerance "colliding" (a capsule or a cylinder 9e-8 above
   // a box 200 wide, and a contact at δ = 6e-8 was reported that far out). Its verdict stands
   // unless a certified bound proves the shapes apart: the cores' hulls, or the support gap
-  // along FCL's contact normal (for a near touch, the direction between the shapes).
+  // along the boxes' face normals, the round bodies' axes or FCL's contact normal (for a near
+  // touch, the direction between the shapes).
   const fcl::Contact<double>& contact = collision.getContact(0);  // A's frame
   double proven = shapeAxesGap(rel);
-  const Vec3 n = contact.normal;
-  if (n.allFinite() && n.squaredNorm() > 0) proven = std::max({proven, supportGap(rel, n.normalized()), supportGap(rel, -n.normalized())});
+  if (const Vec3 n = contact.normal; n.allFinite() && n.squaredNorm() > 0)
+    proven = std::max({proven, supportGap(rel, n.normalized()), supportGap(rel, -n.normalized())});
   const Separation hulls = hullsSeparation(qa, qb);
   proven = std::max(proven, hulls.lower);
   if (proven > 0) {
@@ -367,7 +368,8 @@ Separation PairDistance::shapesFcl(const Pose& qa, const Pose& qb) const {
     s.lower = proven;
     // FCL's point, projected onto both bodies, is often a closer pair than the hulls' (a
     // cylinder's are its prism's).
-    const Vec3 pa = closestPrimitivePoint(*a_, identity, contact.pos), pb = closestPrimitivePoint(*b_, rel, contact.pos);
+    const Vec3 pa = closestPrimitivePoint(*a_, identity, contact.pos);
+    const Vec3 pb = closestPrimitivePoint(*b_, rel, contact.pos);
     if ((pb - pa).norm() < s.upper) s.upper = (pb - pa).norm(), s.point_a = qa * pa, s.point_b = qa * pb;
     s.upper = std::max(s.upper, proven);
     return s;
@@ -378,10 +380,12 @@ Separation PairDistance::shapesFcl(const Pose& qa, const Pose& qb) const {
   // then that pair, not 0, is the upper bound (the loop claims contact only within δ of it,
   // else the turn is unresolved). Where the projections stall far from both (a deep overlap
   // of flat shapes converges slowly) FCL's overlap is no near-touch verdict, and stands.
-  Vec3 on_b = closestPrimitivePoint(*b_, rel, contact.pos), on_a = closestPrimitivePoint(*a_, identity, on_b);
+  Vec3 on_b = closestPrimitivePoint(*b_, rel, contact.pos);
+  Vec3 on_a = closestPrimitivePoint(*a_, identity, on_b);
   double gap = (on_b - on_a).norm();
   for (int i = 0; i < 64 && gap > 0; ++i) {
-    const Vec3 next_b = closestPrimitivePoint(*b_, rel, on_a), next_a = closestPrimitivePoint(*a_, identity, next_b);
+    const Vec3 next_b = closestPrimitivePoint(*b_, rel, on_a);
+    const Vec3 next_a = closestPrimitivePoint(*a_, identity, next_b);
     const double next = (next_b - next_a).norm();
     if (!(next < gap)) break;
     on_a = next_a, on_b = next_b, gap = next;
