@@ -109,35 +109,28 @@ void JointSegmentBound::prepareTerms(int k, const double* q0, const double* q1, 
       const Pose frame = to_link * poses_[joint.child_link];
       const Vec3 origin = frame.translation(), axis = frame.linear() * joint.axis;
       const double* d = nullptr;
+      // A one-value joint (revolute, continuous, prismatic; a mimic of one): its rate over the
+      // segment, and how far rounding moves its value q0 + t (q1 − q0) (and a mimic's
+      // multiplier and offset) — about 4 ulps, for an angle and a travel alike.
+      const int source = joint.mimic_of >= 0 ? m.joints()[joint.mimic_of].value_index : joint.value_index;
+      const double scale = joint.mimic_of >= 0 ? joint.mimic_multiplier : 1.0;
+      const double offset = joint.mimic_of >= 0 ? joint.mimic_offset : 0.0;
+      auto oneValueRounding = [&] {
+        return valueRounding(std::abs(scale) * std::max(std::abs(q0[source]), std::abs(q1[source])) + std::abs(offset));
+      };
       switch (joint.type) {
         case JointType::Revolute:
         case JointType::Continuous: {
-          const int source = joint.mimic_of >= 0 ? m.joints()[joint.mimic_of].value_index : joint.value_index;
-          const double scale = joint.mimic_of >= 0 ? joint.mimic_multiplier : 1.0;
           const double rate = scale * (q1[source] - q0[source]);
           term.rotation_rate = std::abs(rate);
           term.eta = link.maxDistanceToLine(origin, axis);
-          if (rate != 0) {
-            const double offset = joint.mimic_of >= 0 ? joint.mimic_offset : 0.0;
-            term.value_rounding = valueRounding(std::abs(scale) * std::max(std::abs(q0[source]), std::abs(q1[source])) +
-                                                std::abs(offset)) *
-                                  term.eta;
-          }
+          if (rate != 0) term.value_rounding = oneValueRounding() * term.eta;
           break;
         }
         case JointType::Prismatic: {
-          const double rate = joint.mimic_of >= 0
-                                  ? joint.mimic_multiplier * (q1[m.joints()[joint.mimic_of].value_index] -
-                                                              q0[m.joints()[joint.mimic_of].value_index])
-                                  : q1[joint.value_index] - q0[joint.value_index];
+          const double rate = scale * (q1[source] - q0[source]);
           term.translation_rate = std::abs(rate);
-          // The value q0 + t (q1 − q0) (and a mimic's multiplier and offset) rounds like an angle.
-          const int source = joint.mimic_of >= 0 ? m.joints()[joint.mimic_of].value_index : joint.value_index;
-          const double scale = joint.mimic_of >= 0 ? joint.mimic_multiplier : 1.0;
-          const double offset = joint.mimic_of >= 0 ? joint.mimic_offset : 0.0;
-          if (rate != 0)
-            term.value_rounding = valueRounding(std::abs(scale) * std::max(std::abs(q0[source]), std::abs(q1[source])) +
-                                                std::abs(offset));
+          if (rate != 0) term.value_rounding = oneValueRounding();
           break;
         }
         case JointType::Planar:
