@@ -43,6 +43,28 @@ struct Counters {
   int iterations = 0, distance_calls = 0, ball_checks = 0, slab_checks = 0, cover_checks = 0;
 };
 
+/// A unit's bounding balls at one turn: the gap between them, less the pair's rounding margin
+/// (of its placement and of the joint values that placed it: `value_rounding`, from
+/// JointSegmentBound::pairValueRounding), and their centres (base frame).
+struct BallGap {
+  double gap;
+  Vec3 centre_a, centre_b;
+  double margin;  ///< the rounding margin subtracted
+};
+
+inline BallGap ballGap(const RobotCcd::Impl::Unit& unit, const Pose& qa, const Pose& qb, double value_rounding) {
+  const Body& a = unit.checker.a();
+  const Body& b = unit.checker.b();
+  const double margin = unit.checker.distanceMargin(qa, qb) + value_rounding;
+  const Vec3 ca = qa * a.boundingCenter(), cb = qb * b.boundingCenter();
+  const double radii = a.boundingRadius() + b.boundingRadius();
+  return {(cb - ca).norm() - radii - margin, ca, cb, margin};
+}
+
+/// Balls whose gap exceeds how far the pair can move over all the rest (`need`, a
+/// pairBound) by δ/2 keep the pair apart up to the loop's end.
+inline bool ballsSettle(const BallGap& balls, double need, double delta) { return balls.gap - 0.5 * delta > need; }
+
 /// Runs the conservative-advancement loop of one unit (one element of a link against one
 /// obstacle or one element of another link) from t = 0 up to `end` (≤ 1, the earliest event
 /// found so far: a pair safe until then can stop there). Each turn takes the cheapest lower
@@ -62,7 +84,6 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
   const Body& body_a = checker.a();
   const Body& body_b = checker.b();
   const Pose& origin_a = ccd.linkShapes(unit.link)[unit.element].origin;
-  const double radii = body_a.boundingRadius() + body_b.boundingRadius();
   LoopEnd out;
   out.contact.link = unit.link;
   out.contact.other = unit.other;
@@ -112,16 +133,16 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
     // The pair's rounding of its placement (the exact distance's lower bound has it already),
     // and of the joint values that placed it.
     const double value_rounding = bound.pairValueRounding(unit.link, unit.other);
-    const double margin = checker.distanceMargin(qa, qb) + value_rounding;
-    const Vec3 ca = qa * body_a.boundingCenter(), cb = qb * body_b.boundingCenter();
-    const double ball = (cb - ca).norm() - radii - margin;
+    const BallGap balls = ballGap(unit, qa, qb, value_rounding);
+    const double margin = balls.margin, ball = balls.gap;
+    const Vec3 &ca = balls.centre_a, &cb = balls.centre_b;
     // How far the link (pair) can move over all the rest: balls further apart settle the pair.
     // (Of a link pair, without the joints both share: they do not change the pair's distance.)
     const double need = bound.pairBound(unit.link, unit.other, remaining, options.bound);
     Witness w{ball, ca, cb, ca, cb, out.contact.link, out.contact.other, out.contact.obstacle};
     if (turn == 0) gjk_start = ca - cb;
     double lower = ball;
-    if (ball - 0.5 * delta > need) {
+    if (ballsSettle(balls, need, delta)) {
       ++count.ball_checks;
       if (ball < closest.distance) closest = w;
       return out;  // safe up to `end`

@@ -17,9 +17,29 @@ namespace cdist::ccd {
 
 namespace {
 
+using detail::robot_loop::BallGap;
+using detail::robot_loop::ballGap;
+using detail::robot_loop::ballsSettle;
 using detail::robot_loop::Counters;
 using detail::robot_loop::LoopEnd;
 using detail::robot_loop::Witness;
+
+/// A link at τ = 0 of the segment: its pose, the rounding of the joint values that place it,
+/// and how far it can move over the whole segment (JointSegmentBound::bound).
+struct LinkAtStart {
+  int link = -1;
+  Pose pose = Pose::Identity();
+  double value_rounding = 0, need = 0;
+
+  void prepare(robot::JointSegmentBound& bound, const double* q0, const double* q1, int link_in,
+               robot::BoundForm form) {
+    link = link_in;
+    bound.prepareLinks(q0, q1, 0.0, link);
+    pose = bound.linkPose(link);
+    value_rounding = bound.pairValueRounding(link, -1);
+    need = bound.pairBound(link, -1, 1.0, form);
+  }
+};
 
 void setWitness(RobotCcdResult& r, const Witness& w) {
   r.point_a = w.a;
@@ -51,8 +71,28 @@ RobotCcdResult RobotCcd::query(const double* q0, const double* q1, Workspace& ws
   Witness closest;
   LoopEnd earliest;  // Free with time 1: nothing found yet
   if (ws.warm.size() != impl_->units.size()) ws.warm.assign(impl_->units.size(), CcdWarmStart{});
+  LinkAtStart start_of;  // the link of the obstacle units being run, at τ = 0
   for (std::size_t u = 0; u < impl_->units.size(); ++u) {
     const Impl::Unit& unit = impl_->units[u];
+    // An obstacle unit's first turn, without its loop: the units of one link come one after
+    // the other (one per element and obstacle), and each loop would prepare the link's
+    // bound at τ = 0 again (forward kinematics and a DISP query per joint), which among
+    // many obstacles costs more than all the rest. The whole segment's bound (≥ the
+    // loop's, whose end may be earlier) settles the pairs whose balls are far enough
+    // apart, as the loop's first turn would; the loop runs the others from the start.
+    if (unit.other < 0) {
+      if (unit.link != start_of.link) start_of.prepare(ws.bound, q0, q1, unit.link, options.bound);
+      const Pose qa = start_of.pose * linkShapes(unit.link)[unit.element].origin;
+      const BallGap balls = ballGap(unit, qa, environment()[unit.target].pose, start_of.value_rounding);
+      if (ballsSettle(balls, start_of.need, options.tolerance)) {
+        ++count.iterations;
+        ++count.ball_checks;
+        if (balls.gap < closest.distance)
+          closest = Witness{balls.gap, balls.centre_a, balls.centre_b, balls.centre_a, balls.centre_b,
+                            unit.link, -1, unit.target};
+        continue;
+      }
+    }
     CcdWarmStart& warm = ws.warm[u];
     detail::DistanceHint closest_triangles{warm.triangle_a, warm.triangle_b};  // of the unit's last exact distance
     const auto exact = [&](const Pose& qa, const Pose& qb, bool check_containment) {

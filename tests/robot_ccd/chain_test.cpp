@@ -61,6 +61,42 @@ TEST(RobotCcdChain, RandomEdgesAgreeWithGroundTruthBothBounds) {
   EXPECT_LT(calls_chord, calls_trajectory);
 }
 
+// Many obstacles at every distance, and links of two elements each (the second offset from
+// the link frame): the query settles most obstacle pairs on their balls at τ = 0, once per
+// link rather than in a loop per pair, and that must use each element's own placement.
+TEST(RobotCcdChain, ManyObstaclesAndTwoElementLinksAgreeWithGroundTruth) {
+  robot::RobotModel base = planarChain({0.5, 0.4, 0.3});
+  std::vector<robot::Link> links = base.links();
+  for (std::size_t k = 1; k < links.size(); ++k)  // a knob above each link's far end
+    robot::addCollisionShape(links[k], {robot::ShapeType::Box, at(0.9 * links[k].shapes[0].size.x(), 0, 0.08),
+                                        Vec3(0.04, 0.04, 0.1), {}});
+  const robot::RobotModel model(links, base.joints(), "two-element chain");
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(-1.4, 1.4), h(0.0, 0.25);
+  std::vector<BoxObstacle> boxes;
+  while (boxes.size() < 40) {
+    const Vec3 p(u(rng), u(rng), h(rng));
+    if (std::hypot(p.x(), p.y()) > 0.15) boxes.push_back({Vec3(0.05, 0.05, 0.05), at(p.x(), p.y(), p.z())});
+  }
+  const RobotCcd ccd(model, ccdObstacles(boxes));
+  const TruthScene truth(model, truthObstacles(boxes));
+  Tally tally;
+  std::normal_distribution<double> N(0.0, 0.3);
+  int settled_at_once = 0;
+  for (int i = 0; i < 16; ++i) {
+    const auto q0 = randomWithinLimits(model, rng);
+    auto q1 = randomWithinLimits(model, rng);
+    if (i % 2) {
+      for (std::size_t c = 0; c < q1.size(); ++c) q1[c] = std::clamp(q0[c] + N(rng), -kPi, kPi);
+    }
+    const auto [chord, trajectory] = expectBothFormsAgree(ccd, truth, q0, q1, tally, "edge " + std::to_string(i));
+    settled_at_once += chord.ball_checks;
+  }
+  EXPECT_GE(tally.contact, 5);  // 11 and 5 when written
+  EXPECT_GE(tally.free, 3);
+  EXPECT_GT(settled_at_once, 16 * 4 * 40);  // most of the 16 × 7 × 40 pairs
+}
+
 // Every joint type (planar base, floating joint, revolute, prismatic, continuous, mimic,
 // fixed) and primitives (box, sphere, cylinder), with self-collision: random edges against the
 // ground truth, whose speed bound covers planar and floating joints too (robot_truth.cpp).
