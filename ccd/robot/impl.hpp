@@ -47,9 +47,16 @@ struct RobotCcd::Impl {
         : link(link_in), element(element_in), other(other_in), target(target_in), checker(std::move(checker_in)),
           distance(checker.a(), checker.b()) {}
   };
-  /// Environment units first (links from the tip towards the base: the tip moves most), then
-  /// the self-collision pairs.
+  /// Environment units first (links from the tip towards the base: the tip moves most; per
+  /// link, element by element, each against every obstacle in turn), then the
+  /// self-collision pairs.
   std::vector<Unit> units;
+  /// An obstacle's bounding ball in the base frame, and its reach (PairDistance::marginBound).
+  struct ObstacleBall {
+    Vec3 centre;
+    double radius = 0, reach = 0;
+  };
+  std::vector<ObstacleBall> obstacle_balls;  ///< one per environment() obstacle
 };
 
 }  // namespace cdist::ccd

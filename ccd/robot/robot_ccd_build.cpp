@@ -57,6 +57,12 @@ RobotCcd::RobotCcd(robot::RobotModel model, std::vector<Obstacle> environment, c
   }
 
   auto impl = std::make_shared<Impl>();
+  for (const Obstacle& obstacle : environment_) {
+    const Body& body = obstacle.body;
+    impl->obstacle_balls.push_back({obstacle.pose * body.boundingCenter(), body.boundingRadius(),
+                                    obstacle.pose.translation().norm() + body.boundingCenter().norm() +
+                                        body.boundingRadius()});
+  }
   for (int k = n - 1; k >= 0; --k)
     for (std::size_t e = 0; e < shapes_[k].size(); ++e)
       for (std::size_t o = 0; o < environment_.size(); ++o)

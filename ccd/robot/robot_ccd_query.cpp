@@ -41,6 +41,38 @@ struct LinkAtStart {
   }
 };
 
+/// One element of a LinkAtStart's link, placed, against the obstacles' balls
+/// (Impl::ObstacleBall) — a test of a few operations that rules out most far obstacles
+/// before their pair's own ball test (ballGap), which also computes the pair's margin.
+struct ElementAtStart {
+  int link = -1, element = -1;
+  Pose pose = Pose::Identity();  ///< the element's frame → base frame
+  Vec3 centre = Vec3::Zero();    ///< of its bounding ball, base frame
+  double radius = 0, reach = 0;  ///< the ball's radius; the reach of PairDistance::marginBound
+
+  void place(const LinkAtStart& at, const LinkShape& shape, int element_in) {
+    link = at.link, element = element_in;
+    pose = at.pose * shape.origin;
+    centre = pose * shape.body.boundingCenter();
+    radius = shape.body.boundingRadius();
+    reach = pose.translation().norm() + shape.body.boundingCenter().norm() + radius;
+  }
+
+  /// True if the pair's ball test (ballGap, ballsSettle with `at.need`) would settle it and
+  /// its gap is not below `closest` (so it would not be the witness either): the gap is at
+  /// least the centres' distance less the radii, marginBound and the value rounding. The
+  /// 1e-12 covers the rounding of both computations; NaN poses answer false (the pair's own
+  /// test then refuses them).
+  bool ruledOut(const RobotCcd::Impl::ObstacleBall& ball, const LinkAtStart& at, double delta,
+                double closest) const {
+    const double d = (ball.centre - centre).norm();
+    const double gap = d - radius - ball.radius - detail::PairDistance::marginBound(reach, ball.reach) -
+                       at.value_rounding;
+    const double slack = 1e-12 * (d + radius + ball.radius + at.need + delta);
+    return gap - 0.5 * delta - slack > at.need && gap - slack >= closest;
+  }
+};
+
 void setWitness(RobotCcdResult& r, const Witness& w) {
   r.point_a = w.a;
   r.point_b = w.b;
@@ -71,7 +103,8 @@ RobotCcdResult RobotCcd::query(const double* q0, const double* q1, Workspace& ws
   Witness closest;
   LoopEnd earliest;  // Free with time 1: nothing found yet
   if (ws.warm.size() != impl_->units.size()) ws.warm.assign(impl_->units.size(), CcdWarmStart{});
-  LinkAtStart start_of;  // the link of the obstacle units being run, at τ = 0
+  LinkAtStart start_of;        // the link of the obstacle units being run, at τ = 0
+  ElementAtStart element_of;   // and their element
   for (std::size_t u = 0; u < impl_->units.size(); ++u) {
     const Impl::Unit& unit = impl_->units[u];
     // An obstacle unit's first turn, without its loop: the units of one link come one after
@@ -80,10 +113,17 @@ RobotCcdResult RobotCcd::query(const double* q0, const double* q1, Workspace& ws
     // many obstacles costs more than all the rest. The whole segment's bound (≥ the
     // loop's, whose end may be earlier) settles the pairs whose balls are far enough
     // apart, as the loop's first turn would; the loop runs the others from the start.
+    // Most far obstacles are ruled out before that on their balls alone (ElementAtStart).
     if (unit.other < 0) {
       if (unit.link != start_of.link) start_of.prepare(ws.bound, q0, q1, unit.link, options.bound);
-      const Pose qa = start_of.pose * linkShapes(unit.link)[unit.element].origin;
-      const BallGap balls = ballGap(unit, qa, environment()[unit.target].pose, start_of.value_rounding);
+      if (unit.link != element_of.link || unit.element != element_of.element)
+        element_of.place(start_of, linkShapes(unit.link)[unit.element], unit.element);
+      if (element_of.ruledOut(impl_->obstacle_balls[unit.target], start_of, options.tolerance, closest.distance)) {
+        ++count.iterations;
+        ++count.ball_checks;
+        continue;
+      }
+      const BallGap balls = ballGap(unit, element_of.pose, environment()[unit.target].pose, start_of.value_rounding);
       if (ballsSettle(balls, start_of.need, options.tolerance)) {
         ++count.iterations;
         ++count.ball_checks;

@@ -138,6 +138,12 @@ double PairDistance::margin(const Pose& qa, const Pose& qb) const {
   return kRoundingMargin * local + kPlacementMargin * world;
 }
 
+double PairDistance::marginBound(double reach_a, double reach_b) {
+  // margin(): localExtent ≤ |ta| + |tb| + the rest by the triangle inequality, and the world
+  // part is the same sum; 1e-6 more covers the rounding of both sums.
+  return (1 + 1e-6) * (kRoundingMargin + kPlacementMargin) * (reach_a + reach_b);
+}
+
 double PairDistance::motionMargin(const Motion& a, const Motion& b) const {
   // Motion::poseAt adds c + τ v to the rotated t₀ − c: a few roundings of |c| and |v| beyond
   // margin()'s (a screw's axis point may be anywhere on its axis, far from the body); without

@@ -54,6 +54,11 @@ class PairDistance {
   /// The safety margin at these poses (see docs/ccd.md): rounding of the distance in the
   /// pair's own frame plus that of the world coordinates.
   double margin(const Pose& qa, const Pose& qb) const;
+  /// An upper bound on margin(qa, qb) of any pair whose bodies reach at most `reach_a` and
+  /// `reach_b` from the origin, where a body's reach is |its pose's translation| + |its
+  /// bounding centre (body coordinates)| + its bounding radius: what lets a caller rule out
+  /// many pairs at once (the robot query's obstacle pass) without their margins.
+  static double marginBound(double reach_a, double reach_b);
   /// What placing the bodies by these motions (Motion::poseAt) adds to margin() at every pose
   /// along them: rounding of the motions' centres and displacements.
   double motionMargin(const Motion& a, const Motion& b) const;
