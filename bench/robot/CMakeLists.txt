@@ -24,3 +24,12 @@ if(TARGET cdist::robot_ccd)
   target_compile_definitions(cdist_bench_self PRIVATE CDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(cdist_bench_self PRIVATE cdist::robot_ccd fcl cdist_warnings)
 endif()
+
+# cdist_bench_obstacles: edge queries of the UR5 among 10 … 10,000 boxes (how robot CCD scales
+# with the number of obstacles).
+if(TARGET cdist::robot_ccd)
+  add_executable(cdist_bench_obstacles obstacles_main.cpp)
+  target_include_directories(cdist_bench_obstacles PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/bench/common)
+  target_compile_definitions(cdist_bench_obstacles PRIVATE CDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(cdist_bench_obstacles PRIVATE cdist::robot_ccd cdist_warnings)
+endif()

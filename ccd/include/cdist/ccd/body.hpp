@@ -103,6 +103,10 @@ class Body {
   /// A point-set body's model holds each point as a triangle of three equal corners, which
   /// FCL's own distance and collision do not measure correctly (they report contact where
   /// the points are apart): use CcdChecker::separation for such bodies.
+  /// Every copy of the body shares this one geometry, and FCL's `CollisionObject` constructor
+  /// writes to it (computeLocalAABB rewrites the bounding box that the body already
+  /// computed): wrap it in `CollisionObject`s from one thread at a time, or before other
+  /// threads use the body. cdist's own queries only read it.
   const std::shared_ptr<fcl::CollisionGeometry<double>>& fclGeometry() const;
 
   struct Impl;
