@@ -106,14 +106,10 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
   Vec3 witness_a = Vec3::Zero(), witness_b = Vec3::Zero();  // last closest points, body coordinates
   Vec3 gjk_start = Vec3::Zero();  // a point of A − B for GJK's first turn
   // Both bodies convex (box, sphere, capsule, or a closed convex mesh): the hulls' distance is
-  // the pair's distance — always for two solids, and for a closed convex mesh once the hulls
-  // were apart at one turn (the reasoning of the rigid loop, ccd.cpp) —, so GJK's slab and
-  // iterate decide alone and the exact distance is not needed.
-  // (Closed convex meshes: within their surface_deviation of their hulls, see ccd.cpp.)
-  const double surface_deviation = impl_a.surface_deviation + impl_b.surface_deviation;
-  const bool hull_exact = (impl_a.convex || impl_a.convex_surface) && (impl_b.convex || impl_b.convex_surface) &&
-                          surface_deviation <= 0.25 * delta;
-  const bool solid = impl_a.convex && impl_b.convex;
+  // the pair's distance (body_impl.hpp: the hull rule), so GJK's slab and iterate decide alone
+  // and the exact distance is not needed.
+  const detail::HullRule hull_rule(impl_a, impl_b, delta);
+  const bool hull_exact = hull_rule.exact;
   bool hulls_apart = false;
   // The cover level: see the rigid loop (ccd.cpp).
   const bool has_cover = !hull_exact && (impl_a.cover.partCount() > 1 || impl_b.cover.partCount() > 1);
@@ -159,7 +155,7 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
     const double inflation = impl_a.inflation + impl_b.inflation;
     const double slab_lower = hull.lower - inflation - margin;
     if (slab_lower > 0) hulls_apart = true;
-    const bool hull_is_distance = hull_exact && (solid || hulls_apart);
+    const bool hull_is_distance = hull_rule.isDistance(hulls_apart);
     // GJK's closest points of the cores' hulls, moved out by the inflation radii: a pair of
     // points of the bodies at GJK's iterate distance.
     auto hullWitness = [&] {
@@ -168,7 +164,7 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
       detail::inflatedPoints(hull, impl_a.inflation, impl_b.inflation, h.a, h.b);
       return h;
     };
-    if (hull_is_distance && hull.upper - inflation + surface_deviation <= delta) {
+    if (hull_is_distance && hull_rule.contact(hull.upper, inflation, delta)) {
       ++count.slab_checks;
       out.status = t == 0.0 ? CcdStatus::InitialContact : CcdStatus::Contact;
       out.time = t;

@@ -47,4 +47,40 @@ struct Body::Impl {
   double half_length = 0.0;           // capsule, cylinder (along z)
 };
 
+namespace detail {
+
+/// When the cores' hulls decide a pair on their own, as both CCD loops (ccd.cpp and the
+/// robot's advance.hpp) use them. Both bodies are their hulls (convex primitives), or cover
+/// their hulls' boundaries (closed convex meshes): then the hulls' distance is the bodies'
+/// distance whenever the hulls are apart. For primitives it always is (solids). For a closed
+/// convex mesh (a surface) it is once the hulls were apart at one turn: the loop only goes on
+/// while the bodies stay apart, and two hulls cannot start to overlap without their
+/// boundaries — points of the bodies — touching first (at τ = 0 a body may lie inside a
+/// closed mesh's hull without touching it). A closed convex mesh lies within its
+/// surface_deviation inside its hull's boundary: its distance exceeds the hulls' by up to
+/// that, which the contact test adds; where that is not small against δ the pair is measured
+/// as general meshes (a dent of 1e-9 of the size gave contacts at 3.6 δ).
+struct HullRule {
+  bool exact = false;             ///< the hulls can stand for the bodies (see above)
+  bool solid = false;             ///< both bodies convex solids: from the first turn on
+  double surface_deviation = 0;   ///< both bodies' surface_deviation
+
+  HullRule(const Body::Impl& a, const Body::Impl& b, double delta)
+      : exact((a.convex || a.convex_surface) && (b.convex || b.convex_surface) &&
+              a.surface_deviation + b.surface_deviation <= 0.25 * delta),
+        solid(a.convex && b.convex),
+        surface_deviation(a.surface_deviation + b.surface_deviation) {}
+
+  /// Whether the hulls' distance is the bodies' at this turn (`hulls_apart`: the hulls were
+  /// apart at this turn or an earlier one).
+  bool isDistance(bool hulls_apart) const { return exact && (solid || hulls_apart); }
+  /// Whether GJK's iterate `upper` (of the cores' hulls) less the inflation radii is a pair of
+  /// real points of the bodies within δ: contact, where isDistance.
+  bool contact(double upper, double inflation, double delta) const {
+    return upper - inflation + surface_deviation <= delta;
+  }
+};
+
+}  // namespace detail
+
 }  // namespace cdist::ccd

@@ -130,20 +130,9 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
     detail::slabBounds(slab_a, slab_b, d, pa, pb);
     return pa(options.bound, remaining) + pb(options.bound, remaining) <= gap - 0.5 * delta;
   };
-  // Both bodies are their hulls (convex primitives), or cover their hulls' boundaries (closed
-  // convex meshes): then the hulls' distance is the bodies' distance whenever the hulls are
-  // apart. For primitives it always is (solids). For a closed convex mesh (a surface) it is
-  // once the hulls were apart at one turn: the loop only goes on while the bodies stay apart,
-  // and two hulls cannot start to overlap without their boundaries — points of the bodies —
-  // touching first (at τ = 0 a body may lie inside a closed mesh's hull without touching it).
-  // A closed convex mesh lies within its surface_deviation inside its hull's boundary: its
-  // distance exceeds the hulls' by up to that, which the contact test adds; where that is not
-  // small against δ the pair is measured as general meshes (a dent of 1e-9 of the size gave
-  // contacts at 3.6 δ).
-  const double surface_deviation = ia.surface_deviation + ib.surface_deviation;
-  const bool hull_exact = (ia.convex || ia.convex_surface) && (ib.convex || ib.convex_surface) &&
-                          surface_deviation <= 0.25 * delta;
-  const bool solid = ia.convex && ib.convex;
+  // The hulls' own decisions (body_impl.hpp: the hull rule).
+  const detail::HullRule hull_rule(ia, ib, delta);
+  const bool hull_exact = hull_rule.exact;
   bool hulls_apart = false;
   // The swept-set certificate (swept_core.hpp) for rotating bodies: each moving body must
   // rotate (its swept set is then inside a prism about its axis); a static one is its hull.
@@ -265,7 +254,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
     const double inflation = ia.inflation + ib.inflation;
     const double hull_lower = hull.lower - inflation - margin;
     if (hull_lower > 0) hulls_apart = true;
-    const bool hull_is_distance = hull_exact && (solid || hulls_apart);
+    const bool hull_is_distance = hull_rule.isDistance(hulls_apart);
     const Vec3 hd = hull.hull_b - hull.hull_a;
     const double hull_len = hd.norm();
     auto hullWitness = [&] {
@@ -281,7 +270,7 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
       const Vec3 middle = 0.5 * (pa + pb);
       setWitness(r, middle, middle, wa, wb, cores_apart ? hd : Vec3::Zero());
     };
-    if (hull_is_distance && hull.upper - inflation + surface_deviation <= delta) {
+    if (hull_is_distance && hull_rule.contact(hull.upper, inflation, delta)) {
       // GJK's iterate is a pair of real points of the bodies within δ: contact.
       r.status = t == 0.0 ? CcdStatus::InitialContact : CcdStatus::Contact;
       r.collides = true;
