@@ -26,7 +26,10 @@
 /// The lower bound s of a turn is the cheapest that serves, in this order (as in ccd.hpp):
 /// 1. the bounding balls, when they stay apart over the whole rest of the segment (B_k over
 ///    the rest ≤ their gap − δ/2): the pair is settled — links far from the environment cost
-///    no distance call at all;
+///    no distance call at all. At τ = 0 this runs once per link, not once per pair: the link is
+///    placed and bounded over the whole segment once, and each obstacle costs a test of its
+///    ball (most far ones without even their pair's rounding margin), so many obstacles are
+///    cheap (UR5, short edges among 10,000 boxes: 0.26 ms; docs/robot_benchmarks.md);
 /// 2. the separating slab of the convex hulls: GJK on the hull vertices (warm-started from the
 ///    pair's previous turn) chooses the direction, and the bound is the exact support values
 ///    along it minus the inflation radii and the rounding margin, so it holds however GJK
