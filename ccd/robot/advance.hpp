@@ -65,67 +65,95 @@ inline BallGap ballGap(const RobotCcd::Impl::Unit& unit, const Pose& qa, const P
 /// pairBound) by δ/2 keep the pair apart up to the loop's end.
 inline bool ballsSettle(const BallGap& balls, double need, double delta) { return balls.gap - 0.5 * delta > need; }
 
-/// Runs the conservative-advancement loop of one unit (one element of a link against one
-/// obstacle or one element of another link) from t = 0 up to `end` (≤ 1, the earliest event
-/// found so far: a pair safe until then can stop there). Each turn takes the cheapest lower
-/// bound on the distance that serves: the bounding balls when they settle the pair for all
-/// the rest, the hulls' separating slab when it exceeds δ and is at least kSlabShare of a
-/// real distance, otherwise `exact(qa, qb, check_containment)` — the pair's distance with a
-/// certified lower bound (the query passes unit.distance; the tests also pass a distance
-/// whose lower bound is loose, to reach the "cannot step" path).
-/// `warm` (optional, in/out): where the hull level's searches start, and where they ended
-/// (the unit's state from the workspace's previous query, CcdWarmStart).
+/// The state of one unit's conservative-advancement loop (one element of a link against one
+/// obstacle or one element of another link) across its turns, and one turn of it: the loop
+/// itself (advance, or the query's loop over a link element's obstacles) prepares the
+/// joint-space bound at the turn's time and steps. Each turn takes the cheapest lower bound
+/// on the distance that serves: the bounding balls when they settle the pair for all the
+/// rest, the hulls' separating slab when it exceeds δ and is at least kSlabShare of a real
+/// distance, the convex covers under the same rule, otherwise `exact(qa, qb,
+/// check_containment)` — the pair's distance with a certified lower bound (the query passes
+/// unit.distance; the tests also pass a distance whose lower bound is loose, to reach the
+/// "cannot step" path). `warm` (optional, in/out): where the hull level's searches start
+/// (the unit's state from the workspace's previous query, CcdWarmStart); save() writes back
+/// where they ended. Default-constructed: no pair yet (start() gives it one); the pointers
+/// must outlive the loop.
 template <class ExactDistance>
-LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const double* q0, const double* q1,
-                robot::JointSegmentBound& bound, const RobotCcdOptions& options, double end, Counters& count,
-                Witness& closest, const ExactDistance& exact_distance, CcdWarmStart* warm = nullptr) {
-  const double delta = options.tolerance;
-  const CcdChecker& checker = unit.checker;
-  const Body& body_a = checker.a();
-  const Body& body_b = checker.b();
-  const Pose& origin_a = ccd.linkShapes(unit.link)[unit.element].origin;
-  LoopEnd out;
-  out.contact.link = unit.link;
-  out.contact.other = unit.other;
-  out.contact.obstacle = unit.other >= 0 ? -1 : unit.target;
-  const Body::Impl& impl_a = body_a.impl();
-  const Body::Impl& impl_b = body_b.impl();
-  std::uint32_t hint_a = 0, hint_b = 0;  // support vertices of the previous turn
-  detail::GjkSimplex simplex;            // GJK's simplex of the previous turn
-  if (warm) detail::loadWarmStart(*warm, impl_a.hull_points, impl_b.hull_points, hint_a, hint_b, simplex);
-  // Whichever way the loop ends, the state it ended with goes back to `warm`.
-  struct SaveOnExit {
-    CcdWarmStart* warm;
-    const std::uint32_t &a, &b;
-    const detail::GjkSimplex& simplex;
-    ~SaveOnExit() {
-      if (warm) detail::saveWarmStart(a, b, simplex, *warm);
-    }
-  } save_on_exit{warm, hint_a, hint_b, simplex};
-  bool have_witness = false;
-  Vec3 witness_a = Vec3::Zero(), witness_b = Vec3::Zero();  // last closest points, body coordinates
-  Vec3 gjk_start = Vec3::Zero();  // a point of A − B for GJK's first turn
-  // Both bodies convex (box, sphere, capsule, or a closed convex mesh): the hulls' distance is
-  // the pair's distance (body_impl.hpp: the hull rule), so GJK's slab and iterate decide alone
-  // and the exact distance is not needed.
-  const detail::HullRule hull_rule(impl_a, impl_b, delta);
-  const bool hull_exact = hull_rule.exact;
-  bool hulls_apart = false;
-  // The cover level: see the rigid loop (ccd.cpp).
-  const bool has_cover = !hull_exact && (impl_a.cover.partCount() > 1 || impl_b.cover.partCount() > 1);
-  double t = 0.0;
-  for (int turn = 0;; ++turn) {
-    if (turn >= options.max_iterations) {
-      out.status = CcdStatus::Unresolved;
-      out.time = t;
+class PairLoop {
+ public:
+  /// What a turn found: the pair settled up to the loop's end (its balls), an event (contact,
+  /// initial contact, or unresolved: `end`), or a certified lower bound on its distance at
+  /// the turn's time, above δ/2, to step on.
+  struct Turn {
+    bool settled = false;
+    bool event = false;
+    LoopEnd end;
+    double lower = 0;
+  };
+
+  PairLoop() = default;
+  PairLoop(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const RobotCcdOptions& options,
+           const ExactDistance& exact_distance, CcdWarmStart* warm) {
+    start(ccd, unit, options, exact_distance, warm);
+  }
+
+  void start(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const RobotCcdOptions& options,
+             const ExactDistance& exact_distance, CcdWarmStart* warm) {
+    ccd_ = &ccd, unit_ = &unit, options_ = &options, exact_ = &exact_distance, warm_ = warm;
+    a_ = &unit.checker.a().impl(), b_ = &unit.checker.b().impl();
+    origin_a_ = &ccd.linkShapes(unit.link)[unit.element].origin;
+    hint_a_ = hint_b_ = 0;
+    simplex_ = detail::GjkSimplex{};
+    if (warm) detail::loadWarmStart(*warm, a_->hull_points, b_->hull_points, hint_a_, hint_b_, simplex_);
+    turns_ = 0;
+    have_witness_ = false;
+    witness_a_ = witness_b_ = gjk_start_ = Vec3::Zero();
+    rule_ = detail::HullRule(*a_, *b_, options.tolerance);
+    hulls_apart_ = false;
+    // The cover level: see the rigid loop (ccd.cpp).
+    has_cover_ = !rule_.exact && (a_->cover.partCount() > 1 || b_->cover.partCount() > 1);
+  }
+
+  /// Writes the hull level's search state back to `warm` (if any).
+  void save() const {
+    if (warm_) detail::saveWarmStart(hint_a_, hint_b_, simplex_, *warm_);
+  }
+
+  const RobotCcd::Impl::Unit& unit() const { return *unit_; }
+
+  /// Whether the pair has had its RobotCcdOptions::max_iterations turns.
+  bool outOfTurns() const { return turns_ >= options_->max_iterations; }
+
+  /// The pair unresolved at time t (out of turns).
+  LoopEnd unresolvedAt(double t) const {
+    LoopEnd out = noEvent();
+    out.status = CcdStatus::Unresolved;
+    out.time = t;
+    return out;
+  }
+
+  /// One turn at time t, with `bound` prepared at t for the unit's link (and other link),
+  /// of a loop that ends at `end`.
+  Turn turn(double t, double end, const robot::JointSegmentBound& bound, Counters& count, Witness& closest) {
+    const RobotCcd::Impl::Unit& unit = *unit_;
+    const Body::Impl& impl_a = *a_;
+    const Body::Impl& impl_b = *b_;
+    const double delta = options_->tolerance;
+    Turn out;
+    out.end = noEvent();
+    auto event = [&](CcdStatus status, const Witness& contact) {
+      out.event = true;
+      out.end.status = status;
+      out.end.time = t;
+      out.end.contact = contact;
       return out;
-    }
+    };
+    ++turns_;
     ++count.iterations;
-    bound.prepareLinks(q0, q1, t, unit.link, unit.other);
     const double remaining = end - t;
-    const Pose qa = bound.linkPose(unit.link) * origin_a;
-    const Pose qb = unit.other >= 0 ? Pose(bound.linkPose(unit.other) * ccd.linkShapes(unit.other)[unit.target].origin)
-                                    : ccd.environment()[unit.target].pose;
+    const Pose qa = bound.linkPose(unit.link) * *origin_a_;
+    const Pose qb = unit.other >= 0 ? Pose(bound.linkPose(unit.other) * ccd_->linkShapes(unit.other)[unit.target].origin)
+                                    : ccd_->environment()[unit.target].pose;
     // The pair's rounding of its placement (the exact distance's lower bound has it already),
     // and of the joint values that placed it.
     const double value_rounding = bound.pairValueRounding(unit.link, unit.other);
@@ -134,14 +162,15 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
     const Vec3 &ca = balls.centre_a, &cb = balls.centre_b;
     // How far the link (pair) can move over all the rest: balls further apart settle the pair.
     // (Of a link pair, without the joints both share: they do not change the pair's distance.)
-    const double need = bound.pairBound(unit.link, unit.other, remaining, options.bound);
-    Witness w{ball, ca, cb, ca, cb, out.contact.link, out.contact.other, out.contact.obstacle};
-    if (turn == 0) gjk_start = ca - cb;
+    const double need = bound.pairBound(unit.link, unit.other, remaining, options_->bound);
+    Witness w{ball, ca, cb, ca, cb, out.end.contact.link, out.end.contact.other, out.end.contact.obstacle};
+    if (turns_ == 1) gjk_start_ = ca - cb;
     double lower = ball;
     if (ballsSettle(balls, need, delta)) {
       ++count.ball_checks;
       if (ball < closest.distance) closest = w;
-      return out;  // safe up to `end`
+      out.settled = true;  // safe up to `end`
+      return out;
     }
     // The hulls' separating slab: GJK on the hull vertices (warm-started from the previous
     // turn's simplex) picks the direction, the bound itself is exact support values
@@ -150,12 +179,15 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
     // closest points moved with the bodies, or a support vertex's distance to the other body.
     bool exact = true;
     const detail::HullGap hull =
-        detail::hullGap(impl_a.hull_points, qa, impl_b.hull_points, qb, gjk_start, hint_a, hint_b, &simplex);
-    if ((hull.hull_a - hull.hull_b).squaredNorm() > 0) gjk_start = hull.hull_a - hull.hull_b;
+        detail::hullGap(impl_a.hull_points, qa, impl_b.hull_points, qb, gjk_start_, hint_a_, hint_b_, &simplex_);
+    if ((hull.hull_a - hull.hull_b).squaredNorm() > 0) gjk_start_ = hull.hull_a - hull.hull_b;
     const double inflation = impl_a.inflation + impl_b.inflation;
     const double slab_lower = hull.lower - inflation - margin;
-    if (slab_lower > 0) hulls_apart = true;
-    const bool hull_is_distance = hull_rule.isDistance(hulls_apart);
+    if (slab_lower > 0) hulls_apart_ = true;
+    // Both bodies convex (box, sphere, capsule, or a closed convex mesh): the hulls' distance
+    // is the pair's distance (body_impl.hpp: the hull rule), so GJK's slab and iterate decide
+    // alone and the exact distance is not needed.
+    const bool hull_is_distance = rule_.isDistance(hulls_apart_);
     // GJK's closest points of the cores' hulls, moved out by the inflation radii: a pair of
     // points of the bodies at GJK's iterate distance.
     auto hullWitness = [&] {
@@ -164,12 +196,9 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
       detail::inflatedPoints(hull, impl_a.inflation, impl_b.inflation, h.a, h.b);
       return h;
     };
-    if (hull_is_distance && hull_rule.contact(hull.upper, inflation, delta)) {
+    if (hull_is_distance && rule_.contact(hull.upper, inflation, delta)) {
       ++count.slab_checks;
-      out.status = t == 0.0 ? CcdStatus::InitialContact : CcdStatus::Contact;
-      out.time = t;
-      out.contact = hullWitness();
-      return out;
+      return event(t == 0.0 ? CcdStatus::InitialContact : CcdStatus::Contact, hullWitness());
     }
     if (slab_lower > delta && hull_is_distance) {
       exact = false;
@@ -177,7 +206,7 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
       ++count.slab_checks;
       if (hull.upper - inflation < closest.distance) closest = hullWitness();
     } else if (slab_lower > delta) {
-      double upper = have_witness ? (qb * witness_b - qa * witness_a).norm() : kInf;
+      double upper = have_witness_ ? (qb * witness_b_ - qa * witness_a_).norm() : kInf;
       // (A cylinder's support vertices are corners of its circumscribed prism, not its points.)
       if (!(slab_lower >= kSlabShare * upper) && impl_a.kind != ShapeKind::Cylinder)
         upper = std::min(upper, detail::pointToBody(impl_b, qb, hull.point_a) - impl_a.inflation);
@@ -193,8 +222,8 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
     }
     // The convex covers (convex_cover.hpp) of a non-convex mesh, under the slab's rule: a
     // real distance is the last closest points moved, or the closest vertex pair met.
-    if (exact && has_cover) {
-      const double upper = have_witness ? (qb * witness_b - qa * witness_a).norm() : kInf;
+    if (exact && has_cover_) {
+      const double upper = have_witness_ ? (qb * witness_b_ - qa * witness_a_).norm() : kInf;
       const detail::CoverTurn cover = detail::coverTurn(impl_a, qa, impl_b, qb, delta, upper, margin);
       ++count.cover_checks;
       if (cover.steps) {
@@ -211,7 +240,7 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
                       "robot CCD tolerance " + formatNumber(delta) +
                           " is too small for these joint values: the rounding of the joint values (about 4 ulps of " +
                           "each) and of forward kinematics (of each frame's distance from the base) can move link '" +
-                          ccd.model().links()[unit.link].name + "' by " + formatNumber(value_rounding) +
+                          ccd_->model().links()[unit.link].name + "' by " + formatNumber(value_rounding) +
                           ", and the tolerance (RobotCcdOptions::tolerance, --tolerance) must exceed 4 × that = " +
                           formatNumber(4 * value_rounding) +
                           " (or unwind continuous joints: the same pose at q mod 2π; or keep frames near the base)");
@@ -219,32 +248,78 @@ LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const dou
       }
       // The containment test (a mesh inside a solid box) is needed at τ = 0 only: later the
       // surfaces would have had to come within δ/2 first, which every step excludes.
-      const Separation s = exact_distance(qa, qb, t == 0.0);
+      const Separation s = (*exact_)(qa, qb, t == 0.0);
       ++count.distance_calls;
       w.distance = s.upper, w.a = s.point_a, w.b = s.point_b;
-      if (s.upper <= delta) {
-        out.status = t == 0.0 ? CcdStatus::InitialContact : CcdStatus::Contact;
-        out.time = t;
-        out.contact = w;
-        return out;
-      }
+      if (s.upper <= delta) return event(t == 0.0 ? CcdStatus::InitialContact : CcdStatus::Contact, w);
       if (s.upper < closest.distance) closest = w;
       // The exact path's own lower bound may be loose (GJK on primitives): keep the slab's too.
       lower = std::max({s.lower - value_rounding, ball, slab_lower});
-      witness_a = qa.inverse(Eigen::Isometry) * s.point_a;
-      witness_b = qb.inverse(Eigen::Isometry) * s.point_b;
-      have_witness = true;
+      witness_a_ = qa.inverse(Eigen::Isometry) * s.point_a;
+      witness_b_ = qb.inverse(Eigen::Isometry) * s.point_b;
+      have_witness_ = true;
     }
     // Every point of the step keeps the pair at least δ/2 apart. A computed distance above δ
     // with no certified lower bound above δ/2 allows no step at all: rather than spin, the
     // pair is unresolved here (a possible collision, never a false "free").
-    if (!(lower > 0.5 * delta)) {
-      out.status = CcdStatus::Unresolved;
-      out.time = t;
-      return out;
-    }
-    const double step = bound.largestStep(unit.link, unit.other, lower - 0.5 * delta, options.bound, remaining);
-    if (step >= remaining) return out;  // safe up to `end`
+    if (!(lower > 0.5 * delta)) return event(CcdStatus::Unresolved, noEvent().contact);
+    out.lower = lower;
+    return out;
+  }
+
+ private:
+  /// A LoopEnd naming the pair, with no event (Free).
+  LoopEnd noEvent() const {
+    LoopEnd out;
+    out.contact.link = unit_->link;
+    out.contact.other = unit_->other;
+    out.contact.obstacle = unit_->other >= 0 ? -1 : unit_->target;
+    return out;
+  }
+
+  const RobotCcd* ccd_ = nullptr;
+  const RobotCcd::Impl::Unit* unit_ = nullptr;
+  const RobotCcdOptions* options_ = nullptr;
+  const ExactDistance* exact_ = nullptr;
+  CcdWarmStart* warm_ = nullptr;
+  const Body::Impl* a_ = nullptr;
+  const Body::Impl* b_ = nullptr;
+  const Pose* origin_a_ = nullptr;      // the element's frame in its link's frame
+  std::uint32_t hint_a_ = 0, hint_b_ = 0;  // support vertices of the previous turn
+  detail::GjkSimplex simplex_;          // GJK's simplex of the previous turn
+  int turns_ = 0;
+  bool have_witness_ = false;
+  Vec3 witness_a_ = Vec3::Zero(), witness_b_ = Vec3::Zero();  // last closest points, body coordinates
+  Vec3 gjk_start_ = Vec3::Zero();  // a point of A − B for GJK's first turn
+  detail::HullRule rule_;
+  bool hulls_apart_ = false;
+  bool has_cover_ = false;
+};
+
+/// Runs the conservative-advancement loop of one unit from t = 0 up to `end` (≤ 1, the
+/// earliest event found so far: a pair safe until then can stop there), one PairLoop turn
+/// per step.
+template <class ExactDistance>
+LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const double* q0, const double* q1,
+                robot::JointSegmentBound& bound, const RobotCcdOptions& options, double end, Counters& count,
+                Witness& closest, const ExactDistance& exact_distance, CcdWarmStart* warm = nullptr) {
+  PairLoop<ExactDistance> pair(ccd, unit, options, exact_distance, warm);
+  // Whichever way the loop ends (an exception too), its search state goes back to `warm`.
+  struct SaveOnExit {
+    const PairLoop<ExactDistance>& pair;
+    ~SaveOnExit() { pair.save(); }
+  } save_on_exit{pair};
+  double t = 0.0;
+  for (;;) {
+    if (pair.outOfTurns()) return pair.unresolvedAt(t);
+    bound.prepareLinks(q0, q1, t, unit.link, unit.other);
+    const auto turn = pair.turn(t, end, bound, count, closest);
+    if (turn.settled) return LoopEnd{};
+    if (turn.event) return turn.end;
+    const double remaining = end - t;
+    const double step =
+        bound.largestStep(unit.link, unit.other, turn.lower - 0.5 * options.tolerance, options.bound, remaining);
+    if (step >= remaining) return LoopEnd{};  // safe up to `end`
     t += step;
   }
 }

@@ -65,6 +65,7 @@ struct HullRule {
   bool solid = false;             ///< both bodies convex solids: from the first turn on
   double surface_deviation = 0;   ///< both bodies' surface_deviation
 
+  HullRule() = default;
   HullRule(const Body::Impl& a, const Body::Impl& b, double delta)
       : exact((a.convex || a.convex_surface) && (b.convex || b.convex_surface) &&
               a.surface_deviation + b.surface_deviation <= 0.25 * delta),
