@@ -11,6 +11,7 @@
 #include <string>
 
 #include "advance.hpp"
+#include "element_loop.hpp"
 #include "impl.hpp"
 
 namespace cdist::ccd {
@@ -20,8 +21,11 @@ namespace {
 using detail::robot_loop::BallGap;
 using detail::robot_loop::ballGap;
 using detail::robot_loop::ballsSettle;
+using detail::robot_loop::advance;
 using detail::robot_loop::Counters;
+using detail::robot_loop::ElementLoop;
 using detail::robot_loop::LoopEnd;
+using detail::robot_loop::UnitDistance;
 using detail::robot_loop::Witness;
 
 /// A link at τ = 0 of the segment: its pose, the rounding of the joint values that place it,
@@ -105,48 +109,56 @@ RobotCcdResult RobotCcd::query(const double* q0, const double* q1, Workspace& ws
   if (ws.warm.size() != impl_->units.size()) ws.warm.assign(impl_->units.size(), CcdWarmStart{});
   LinkAtStart start_of;        // the link of the obstacle units being run, at τ = 0
   ElementAtStart element_of;   // and their element
-  for (std::size_t u = 0; u < impl_->units.size(); ++u) {
-    const Impl::Unit& unit = impl_->units[u];
-    // An obstacle unit's first turn, without its loop: the units of one link come one after
-    // the other (one per element and obstacle), and each loop would prepare the link's
-    // bound at τ = 0 again (forward kinematics and a DISP query per joint), which among
-    // many obstacles costs more than all the rest. The whole segment's bound (≥ the
-    // loop's, whose end may be earlier) settles the pairs whose balls are far enough
-    // apart, as the loop's first turn would; the loop runs the others from the start.
-    // Most far obstacles are ruled out before that on their balls alone (ElementAtStart).
-    if (unit.other < 0) {
-      if (unit.link != start_of.link) start_of.prepare(ws.bound, q0, q1, unit.link, options.bound);
-      if (unit.link != element_of.link || unit.element != element_of.element)
-        element_of.place(start_of, linkShapes(unit.link)[unit.element], unit.element);
-      if (element_of.ruledOut(impl_->obstacle_balls[unit.target], start_of, options.tolerance, closest.distance)) {
+  // A contact at the same time as an unresolved loop's last safe time is the better answer.
+  auto keepEarliest = [&](const LoopEnd& end) {
+    if (end.status == CcdStatus::Free) return;
+    if (earliest.status == CcdStatus::Free || end.time < earliest.time ||
+        (end.time == earliest.time && earliest.status == CcdStatus::Unresolved))
+      earliest = end;
+  };
+  thread_local ElementLoop element_loop;  // scratch: its memory is kept from query to query
+  const std::vector<Impl::Unit>& units = impl_->units;
+  for (std::size_t u = 0; u < units.size() && earliest.status != CcdStatus::InitialContact;) {
+    const Impl::Unit& unit = units[u];
+    if (unit.other >= 0) {  // a self-collision pair: its own loop
+      CcdWarmStart& warm = ws.warm[u];
+      const UnitDistance exact{&unit, detail::DistanceHint{warm.triangle_a, warm.triangle_b}};
+      keepEarliest(advance(*this, unit, q0, q1, ws.bound, options, earliest.time, count, closest, exact, &warm));
+      warm.triangle_a = exact.hint.triangle_a, warm.triangle_b = exact.hint.triangle_b;
+      ++u;
+      continue;
+    }
+    // The obstacle units of one link element come one after the other. Their first turn runs
+    // here, without a loop: each loop would prepare the link's bound at τ = 0 again (forward
+    // kinematics and a DISP query per joint), which among many obstacles costs more than all
+    // the rest. The whole segment's bound (≥ the loop's, whose end may be earlier) settles
+    // the pairs whose balls are far enough apart, as the loop's first turn would; most far
+    // obstacles are ruled out before that on their balls alone (ElementAtStart). The others
+    // run from the start in one loop that shares its turns (element_loop.hpp).
+    if (unit.link != start_of.link) start_of.prepare(ws.bound, q0, q1, unit.link, options.bound);
+    element_of.place(start_of, linkShapes(unit.link)[unit.element], unit.element);
+    element_loop.clear();
+    for (; u < units.size() && units[u].other < 0 && units[u].link == unit.link && units[u].element == unit.element;
+         ++u) {
+      const Impl::Unit& pair = units[u];
+      if (element_of.ruledOut(impl_->obstacle_balls[pair.target], start_of, options.tolerance, closest.distance)) {
         ++count.iterations;
         ++count.ball_checks;
         continue;
       }
-      const BallGap balls = ballGap(unit, element_of.pose, environment()[unit.target].pose, start_of.value_rounding);
+      const BallGap balls = ballGap(pair, element_of.pose, environment()[pair.target].pose, start_of.value_rounding);
       if (ballsSettle(balls, start_of.need, options.tolerance)) {
         ++count.iterations;
         ++count.ball_checks;
         if (balls.gap < closest.distance)
           closest = Witness{balls.gap, balls.centre_a, balls.centre_b, balls.centre_a, balls.centre_b,
-                            unit.link, -1, unit.target};
+                            pair.link, -1, pair.target};
         continue;
       }
+      element_loop.add(pair, ws.warm[u]);
     }
-    CcdWarmStart& warm = ws.warm[u];
-    detail::DistanceHint closest_triangles{warm.triangle_a, warm.triangle_b};  // of the unit's last exact distance
-    const auto exact = [&](const Pose& qa, const Pose& qb, bool check_containment) {
-      return unit.distance(qa, qb, check_containment, &closest_triangles);
-    };
-    const LoopEnd end = detail::robot_loop::advance(*this, unit, q0, q1, ws.bound, options, earliest.time, count,
-                                                    closest, exact, &warm);
-    warm.triangle_a = closest_triangles.triangle_a, warm.triangle_b = closest_triangles.triangle_b;
-    if (end.status == CcdStatus::Free) continue;
-    // A contact at the same time as an unresolved loop's last safe time is the better answer.
-    if (earliest.status == CcdStatus::Free || end.time < earliest.time ||
-        (end.time == earliest.time && earliest.status == CcdStatus::Unresolved))
-      earliest = end;
-    if (earliest.status == CcdStatus::InitialContact) break;  // nothing can come earlier
+    if (!element_loop.empty())
+      keepEarliest(element_loop.run(*this, q0, q1, ws.bound, options, earliest.time, count, closest));
   }
   r.status = earliest.status;
   r.collides = earliest.status != CcdStatus::Free;

@@ -262,6 +262,33 @@ TEST(RobotCcdChain, ThinPlateBetweenTwoSamplesOfADiscreteChecker) {
   }
 }
 
+// The obstacle pairs of one link element share their loop's turns (element_loop.hpp): a
+// pair near an obstacle the link leaves sets the pace with steps that grow as it gets away,
+// while a thin plate further on holds a certificate from an earlier turn. A step that
+// outran that certificate would jump the plate. Plates at several places along the sweep,
+// each run with the near box, against the truth.
+TEST(RobotCcdChain, SharedTurnsStayWithinEveryPairsCertificate) {
+  const robot::RobotModel model = planarChain({1.0}, kPi, 0.05);
+  const std::vector<double> q0 = {0.0}, q1 = {2.5};
+  int contacts = 0;
+  for (double plate_angle = 0.4; plate_angle < 2.45; plate_angle += 0.1) {
+    for (double plate_radius : {0.35, 0.7, 0.95}) {
+      Pose plate = at(plate_radius * std::cos(plate_angle), plate_radius * std::sin(plate_angle), 0.1);
+      plate.linear() = Eigen::AngleAxisd(plate_angle, Vec3::UnitZ()).toRotationMatrix();
+      const std::vector<BoxObstacle> boxes = {{Vec3(0.02, 0.02, 0.05), at(0.6, -0.06, 0.1)},  // left behind
+                                              {Vec3(0.1, 0.002, 0.1), plate}};
+      const RobotCcd ccd(model, ccdObstacles(boxes));
+      const TruthScene truth(model, truthObstacles(boxes));
+      Tally tally;
+      const std::string what = "plate at " + std::to_string(plate_angle) + " rad, r = " + std::to_string(plate_radius);
+      expectBothFormsAgree(ccd, truth, q0, q1, tally, what);
+      EXPECT_EQ(tally.contact, 1) << what;
+      contacts += tally.contact;
+    }
+  }
+  EXPECT_GE(contacts, 60);
+}
+
 // A planner's path: consecutive edges checked with one workspace, so every pair starts its
 // searches where its loop ended on the previous edge (CcdWarmStart). Each answer against the
 // truth, obstacles and self-collision; the warm state is then used on an unrelated edge.
