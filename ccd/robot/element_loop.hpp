@@ -54,8 +54,11 @@ class ElementLoop {
   /// which keeps each pair at least δ/2 apart over it: the result is what the pairs' own
   /// loops would find — the earliest event, a contact preferred to an unresolved pair at the
   /// same time — up to where within the last δ of an approach a contact is caught.
+  /// `prepared_at_start`: `bound` is prepared at τ = 0 for this link already (the query's
+  /// pass at τ = 0 did it, and nothing since), so the first turn need not do it again.
   LoopEnd run(const RobotCcd& ccd, const double* q0, const double* q1, robot::JointSegmentBound& bound,
-              const RobotCcdOptions& options, double end, Counters& count, Witness& closest) {
+              const RobotCcdOptions& options, double end, Counters& count, Witness& closest,
+              bool prepared_at_start) {
     // The pairs' loops point at their members' distances: started once nothing moves.
     for (Member& m : members_) m.loop.start(ccd, *m.distance.unit, options, m.distance, m.warm);
     struct SaveOnExit {
@@ -70,8 +73,8 @@ class ElementLoop {
     const int link = members_.front().distance.unit->link;
     const double half_delta = 0.5 * options.tolerance;
     double t = 0.0;
-    for (;;) {
-      bound.prepareLinks(q0, q1, t, link);
+    for (bool first = true;; first = false) {
+      if (!(first && prepared_at_start)) bound.prepareLinks(q0, q1, t, link);
       const double remaining = end - t;
       double step = remaining;  // the turn's step: within every active pair's certificate
       LoopEnd event;            // Free: none at this turn

@@ -117,6 +117,7 @@ RobotCcdResult RobotCcd::query(const double* q0, const double* q1, Workspace& ws
       earliest = end;
   };
   thread_local ElementLoop element_loop;  // scratch: its memory is kept from query to query
+  bool bound_at_start = false;  // ws.bound is prepared at τ = 0 for start_of's link
   const std::vector<Impl::Unit>& units = impl_->units;
   for (std::size_t u = 0; u < units.size() && earliest.status != CcdStatus::InitialContact;) {
     const Impl::Unit& unit = units[u];
@@ -124,6 +125,7 @@ RobotCcdResult RobotCcd::query(const double* q0, const double* q1, Workspace& ws
       CcdWarmStart& warm = ws.warm[u];
       const UnitDistance exact{&unit, detail::DistanceHint{warm.triangle_a, warm.triangle_b}};
       keepEarliest(advance(*this, unit, q0, q1, ws.bound, options, earliest.time, count, closest, exact, &warm));
+      bound_at_start = false;
       warm.triangle_a = exact.hint.triangle_a, warm.triangle_b = exact.hint.triangle_b;
       ++u;
       continue;
@@ -135,7 +137,10 @@ RobotCcdResult RobotCcd::query(const double* q0, const double* q1, Workspace& ws
     // the pairs whose balls are far enough apart, as the loop's first turn would; most far
     // obstacles are ruled out before that on their balls alone (ElementAtStart). The others
     // run from the start in one loop that shares its turns (element_loop.hpp).
-    if (unit.link != start_of.link) start_of.prepare(ws.bound, q0, q1, unit.link, options.bound);
+    if (unit.link != start_of.link) {
+      start_of.prepare(ws.bound, q0, q1, unit.link, options.bound);
+      bound_at_start = true;
+    }
     element_of.place(start_of, linkShapes(unit.link)[unit.element], unit.element);
     element_loop.clear();
     for (; u < units.size() && units[u].other < 0 && units[u].link == unit.link && units[u].element == unit.element;
@@ -157,8 +162,10 @@ RobotCcdResult RobotCcd::query(const double* q0, const double* q1, Workspace& ws
       }
       element_loop.add(pair, ws.warm[u]);
     }
-    if (!element_loop.empty())
-      keepEarliest(element_loop.run(*this, q0, q1, ws.bound, options, earliest.time, count, closest));
+    if (!element_loop.empty()) {
+      keepEarliest(element_loop.run(*this, q0, q1, ws.bound, options, earliest.time, count, closest, bound_at_start));
+      bound_at_start = false;  // the loop prepared it at its own times
+    }
   }
   r.status = earliest.status;
   r.collides = earliest.status != CcdStatus::Free;
