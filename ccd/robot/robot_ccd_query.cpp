@@ -1,6 +1,8 @@
-// The robot CCD query: one conservative-advancement loop per (link element, obstacle) pair
-// and per element pair of the self-collision link pairs, each stepping with the joint-space
-// bound of fact 8; the earliest contact of all of them is the answer (robot_ccd.hpp).
+// The robot CCD query: conservative advancement of every (link element, obstacle) pair — a
+// pass at τ = 0 settles the far ones, the others of one element share one loop's turns
+// (element_loop.hpp) — and one loop per element pair of the self-collision link pairs, each
+// stepping with the joint-space bound of fact 8; the earliest contact of all of them is the
+// answer (robot_ccd.hpp).
 #include <cdist/ccd/robot_ccd.hpp>
 #include <cdist/error.hpp>
 

@@ -4,9 +4,9 @@
 /// joint space, q(τ) = q0 + τ (q1 − q0), τ ∈ [0, 1] — a planner's roadmap edge — against a
 /// static environment, and optionally against itself.
 ///
-/// Method: conservative advancement (cdist/ccd/ccd.hpp) run separately for every pair of a
-/// link's collision element and an obstacle, and (self-collision) of two elements of a checked
-/// link pair. Each of these loops keeps its own time t:
+/// Method: conservative advancement (cdist/ccd/ccd.hpp) for every pair of a link's collision
+/// element and an obstacle, and (self-collision) of two elements of a checked link pair. Each
+/// pair is certified up to its own time t:
 ///
 ///     s ← a certified lower bound on the pair's distance at q(t)
 ///     if the computed distance is ≤ δ: contact at t
@@ -20,8 +20,11 @@
 /// turn. Both bound the displacement of every point of link k over the whole sub-interval, so
 /// every interval a loop steps over keeps the pair at least δ/2 apart. For two links the
 /// joints on both paths from the base are left out of B_a + B_b: they move the pair as one
-/// rigid body, which does not change its distance. A pair near one
-/// obstacle does not hold back the pairs of other obstacles or links.
+/// rigid body, which does not change its distance. A pair near one obstacle does not hold
+/// back the pairs of other obstacles or links: each steps on its own certificate. The pairs
+/// of one link element and its obstacles share the turns of one loop, where the link's bound
+/// is prepared once per turn (the cost of a turn) and each pair is evaluated again once it
+/// has used three quarters of its certificate; every step stays within every pair's.
 ///
 /// The lower bound s of a turn is the cheapest that serves, in this order (as in ccd.hpp):
 /// 1. the bounding balls, when they stay apart over the whole rest of the segment (B_k over
