@@ -53,7 +53,9 @@ class ElementLoop {
   /// rather than preparing their own. Every step stays within every pair's certificate,
   /// which keeps each pair at least δ/2 apart over it: the result is what the pairs' own
   /// loops would find — the earliest event, a contact preferred to an unresolved pair at the
-  /// same time — up to where within the last δ of an approach a contact is caught.
+  /// same time — up to where within the last δ of an approach a contact is caught, and
+  /// except that a pair evaluated at others' turns uses its RobotCcdOptions::max_iterations
+  /// sooner (a small budget can end it unresolved earlier than its own loop would).
   /// `prepared_at_start`: `bound` is prepared at τ = 0 for this link already (the query's
   /// pass at τ = 0 did it, and nothing since), so the first turn need not do it again.
   LoopEnd run(const RobotCcd& ccd, const double* q0, const double* q1, robot::JointSegmentBound& bound,
@@ -88,6 +90,8 @@ class ElementLoop {
         }
         if (turn.event) return noteEvent(event, turn.end);
         const double own = bound.largestStep(link, -1, turn.lower - half_delta, options.bound, remaining);
+        // (A step that is not a number would leave the pair never due and the loop stuck.)
+        if (!(own >= 0)) return noteEvent(event, m.loop.unresolvedAt(t));
         if (own >= remaining) {  // safe up to `end`
           m.active = false;
           return;
