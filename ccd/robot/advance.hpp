@@ -65,6 +65,18 @@ inline BallGap ballGap(const RobotCcd::Impl::Unit& unit, const Pose& qa, const P
 /// pairBound) by δ/2 keep the pair apart up to the loop's end.
 inline bool ballsSettle(const BallGap& balls, double need, double delta) { return balls.gap - 0.5 * delta > need; }
 
+/// A unit's witness of its balls: the gap, between their centres.
+inline Witness ballWitness(const BallGap& balls, const RobotCcd::Impl::Unit& unit) {
+  return {balls.gap, balls.centre_a, balls.centre_b, balls.centre_a, balls.centre_b,
+          unit.link, unit.other, unit.other >= 0 ? -1 : unit.target};
+}
+
+/// Counts a unit that its balls settled, and keeps them as the closest pair if they are.
+inline void settledOnBalls(const BallGap& balls, const RobotCcd::Impl::Unit& unit, Counters& count, Witness& closest) {
+  ++count.ball_checks;
+  if (balls.gap < closest.distance) closest = ballWitness(balls, unit);
+}
+
 /// The state of one unit's conservative-advancement loop (one element of a link against one
 /// obstacle or one element of another link) across its turns, and one turn of it: the loop
 /// itself (advance, or the query's loop over a link element's obstacles) prepares the
@@ -163,12 +175,11 @@ class PairLoop {
     // How far the link (pair) can move over all the rest: balls further apart settle the pair.
     // (Of a link pair, without the joints both share: they do not change the pair's distance.)
     const double need = bound.pairBound(unit.link, unit.other, remaining, options_->bound);
-    Witness w{ball, ca, cb, ca, cb, out.end.contact.link, out.end.contact.other, out.end.contact.obstacle};
+    Witness w = ballWitness(balls, unit);
     if (turns_ == 1) gjk_start_ = ca - cb;
     double lower = ball;
     if (ballsSettle(balls, need, delta)) {
-      ++count.ball_checks;
-      if (ball < closest.distance) closest = w;
+      settledOnBalls(balls, unit, count, closest);
       out.settled = true;  // safe up to `end`
       return out;
     }

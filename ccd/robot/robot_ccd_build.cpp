@@ -60,8 +60,7 @@ RobotCcd::RobotCcd(robot::RobotModel model, std::vector<Obstacle> environment, c
   for (const Obstacle& obstacle : environment_) {
     const Body& body = obstacle.body;
     impl->obstacle_balls.push_back({obstacle.pose * body.boundingCenter(), body.boundingRadius(),
-                                    obstacle.pose.translation().norm() + body.boundingCenter().norm() +
-                                        body.boundingRadius()});
+                                    detail::PairDistance::reach(body, obstacle.pose)});
   }
   for (int k = n - 1; k >= 0; --k)
     for (std::size_t e = 0; e < shapes_[k].size(); ++e)

@@ -23,6 +23,7 @@ namespace {
 using detail::robot_loop::BallGap;
 using detail::robot_loop::ballGap;
 using detail::robot_loop::ballsSettle;
+using detail::robot_loop::settledOnBalls;
 using detail::robot_loop::advance;
 using detail::robot_loop::Counters;
 using detail::robot_loop::ElementLoop;
@@ -51,17 +52,15 @@ struct LinkAtStart {
 /// (Impl::ObstacleBall) — a test of a few operations that rules out most far obstacles
 /// before their pair's own ball test (ballGap), which also computes the pair's margin.
 struct ElementAtStart {
-  int link = -1, element = -1;
   Pose pose = Pose::Identity();  ///< the element's frame → base frame
   Vec3 centre = Vec3::Zero();    ///< of its bounding ball, base frame
   double radius = 0, reach = 0;  ///< the ball's radius; the reach of PairDistance::marginBound
 
-  void place(const LinkAtStart& at, const LinkShape& shape, int element_in) {
-    link = at.link, element = element_in;
+  void place(const LinkAtStart& at, const LinkShape& shape) {
     pose = at.pose * shape.origin;
     centre = pose * shape.body.boundingCenter();
     radius = shape.body.boundingRadius();
-    reach = pose.translation().norm() + shape.body.boundingCenter().norm() + radius;
+    reach = detail::PairDistance::reach(shape.body, pose);
   }
 
   /// True if the pair's ball test (ballGap, ballsSettle with `at.need`) would settle it and
@@ -143,11 +142,12 @@ RobotCcdResult RobotCcd::query(const double* q0, const double* q1, Workspace& ws
       start_of.prepare(ws.bound, q0, q1, unit.link, options.bound);
       bound_at_start = true;
     }
-    element_of.place(start_of, linkShapes(unit.link)[unit.element], unit.element);
+    element_of.place(start_of, linkShapes(unit.link)[unit.element]);
     element_loop.clear();
     for (; u < units.size() && units[u].other < 0 && units[u].link == unit.link && units[u].element == unit.element;
          ++u) {
       const Impl::Unit& pair = units[u];
+      // Settled as its loop's first turn would be (one turn, one ball check).
       if (element_of.ruledOut(impl_->obstacle_balls[pair.target], start_of, options.tolerance, closest.distance)) {
         ++count.iterations;
         ++count.ball_checks;
@@ -156,10 +156,7 @@ RobotCcdResult RobotCcd::query(const double* q0, const double* q1, Workspace& ws
       const BallGap balls = ballGap(pair, element_of.pose, environment()[pair.target].pose, start_of.value_rounding);
       if (ballsSettle(balls, start_of.need, options.tolerance)) {
         ++count.iterations;
-        ++count.ball_checks;
-        if (balls.gap < closest.distance)
-          closest = Witness{balls.gap, balls.centre_a, balls.centre_b, balls.centre_a, balls.centre_b,
-                            pair.link, -1, pair.target};
+        settledOnBalls(balls, pair, count, closest);
         continue;
       }
       element_loop.add(pair, ws.warm[u]);

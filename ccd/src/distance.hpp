@@ -59,6 +59,10 @@ class PairDistance {
   /// bounding centre (body coordinates)| + its bounding radius: what lets a caller rule out
   /// many pairs at once (the robot query's obstacle pass) without their margins.
   static double marginBound(double reach_a, double reach_b);
+  /// A body's reach at `pose`, as marginBound counts it.
+  static double reach(const Body& body, const Pose& pose) {
+    return pose.translation().norm() + body.boundingCenter().norm() + body.boundingRadius();
+  }
   /// What placing the bodies by these motions (Motion::poseAt) adds to margin() at every pose
   /// along them: rounding of the motions' centres and displacements.
   double motionMargin(const Motion& a, const Motion& b) const;

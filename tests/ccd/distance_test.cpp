@@ -811,16 +811,13 @@ TEST(Distance, MarginBoundIsAtLeastTheMargin) {
   for (Vec3& v : off_centre.vertices) v += Vec3(3, -2, 1);
   const Body bodies[] = {Body::mesh(off_centre), Body::box(Vec3(1, 2, 0.5)), Body::sphere(1e-3),
                          Body::capsule(0.3, 2.5)};
-  const auto reach = [](const Body& b, const Pose& q) {
-    return q.translation().norm() + b.boundingCenter().norm() + b.boundingRadius();
-  };
   for (const Body& a : bodies) {
     for (const Body& b : bodies) {
       const detail::PairDistance pair(a, b);
       for (double scale : {1e-3, 1.0, 1e6}) {
         for (int i = 0; i < 50; ++i) {
           const Pose qa = randomPose(rng, scale), qb = randomPose(rng, scale);
-          EXPECT_LE(pair.margin(qa, qb), detail::PairDistance::marginBound(reach(a, qa), reach(b, qb)));
+          EXPECT_LE(pair.margin(qa, qb), detail::PairDistance::marginBound(detail::PairDistance::reach(a, qa), detail::PairDistance::reach(b, qb)));
         }
       }
     }
