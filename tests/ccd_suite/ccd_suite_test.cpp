@@ -13,8 +13,10 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -47,11 +49,27 @@ std::vector<Case> cases() {
   return out;
 }
 
+/// The scene file a case loads; a temporary copy is deleted when the case ends.
+class ResolvedScene {
+ public:
+  ResolvedScene(std::string path, bool temporary) : path_(std::move(path)), temporary_(temporary) {}
+  ResolvedScene(const ResolvedScene&) = delete;
+  ResolvedScene& operator=(const ResolvedScene&) = delete;
+  ~ResolvedScene() {
+    if (temporary_) std::remove(path_.c_str());
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  bool temporary_;
+};
+
 /// The scene file to load: the committed one, or (for a real model found elsewhere, e.g. in
 /// $CDIST_MESH_DIR) a copy whose mesh paths point at the model found. "" when absent.
-std::string resolveScene(const json& e) {
+ResolvedScene resolveScene(const json& e) {
   const std::string path = suiteDir() + e.at("scene").get<std::string>();
-  if (!e.contains("real_model")) return path;
+  if (!e.contains("real_model")) return ResolvedScene(path, false);
   std::ifstream in(path);
   json scene = json::parse(in);
   bool ok = true;
@@ -67,13 +85,13 @@ std::string resolveScene(const json& e) {
     if (found.empty()) ok = false;
     scene[body]["mesh"] = found;
   }
-  if (!ok) return "";
+  if (!ok) return ResolvedScene("", false);
   // One copy per process: ctest runs the displacement and trajectory cases of a scene in
   // parallel processes, and a shared name let one truncate the file while the other read it.
   const std::string copy = ::testing::TempDir() + "ccd_suite_" + std::to_string(std::hash<std::string>{}(path)) + "_" +
                            std::to_string(::getpid()) + ".json";
   std::ofstream(copy) << scene.dump();
-  return copy;
+  return ResolvedScene(copy, true);
 }
 
 void PrintTo(const Case& c, std::ostream* os) {
@@ -84,7 +102,8 @@ class CcdSuite : public ::testing::TestWithParam<Case> {};
 
 TEST_P(CcdSuite, AgreesWithGroundTruth) {
   const json& e = GetParam().expected;
-  const std::string path = resolveScene(e);
+  const ResolvedScene resolved = resolveScene(e);
+  const std::string& path = resolved.path();
   if (path.empty()) GTEST_SKIP() << cdist::testing::missingMeshMessage(e.value("real_model", std::string("?")));
   const cdist::ccd::Scene scene = cdist::ccd::loadScene(path);
   const cdist::truth::TruthScene truth = cdist::truth::loadTruthScene(path);
