@@ -12,8 +12,37 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// 2 sin(min(x, π)/2) for x ≥ 0: the chord of a unit circle turned by x.
-double chordOfAngle(double x) { return 2 * std::sin(0.5 * std::min(x, kPi)); }
+// The step solver evaluates the chord and its slope for every joint at every Newton iteration;
+// through libm (sin, cos) that was a quarter of a long robot edge's time. Both come from the
+// Taylor series of sin y and cos y instead, y = x/2 ≤ π/2, cut after a positive term (y¹⁷ and
+// y¹⁶): for y ≥ 0 the partial sums of either series alternate about it, so such a cut bounds
+// it from above, here within y¹⁹/19! ≤ 5e-14 of it (1e-17 for y ≤ 1). The factor 1 + 16 ε
+// covers the rounding of the evaluation and of the coefficients 1/(k (k + 1)) (about 4 ε),
+// so the value is never below the exact chord.
+constexpr double kRoundUp = 1 + 16 * std::numeric_limits<double>::epsilon();
+
+// ≥ 2 sin(min(x, π)/2) for x ≥ 0 (the chord of a unit circle turned by x), within 5e-14 of it.
+double chordOfAngle(double x) {
+  x = std::min(x, kPi);
+  const double s = 0.25 * x * x;  // y²
+  // sin y / y = 1 − y²/(2·3) (1 − y²/(4·5) (1 − … (1 − y²/(16·17))))
+  double h = 1 - s * (1.0 / (16 * 17));
+  for (double c : {1.0 / (14 * 15), 1.0 / (12 * 13), 1.0 / (10 * 11), 1.0 / (8 * 9), 1.0 / (6 * 7), 1.0 / (4 * 5),
+                   1.0 / (2 * 3)})
+    h = 1 - s * c * h;
+  return std::min(x, x * h * kRoundUp);  // the exact chord is below the arc x: keep chord ≤ trajectory
+}
+
+// ≥ the slope of chordOfAngle at x < π, cos(x/2), within 5e-14 of it: the series
+// cos y = 1 − y²/(1·2) (1 − y²/(3·4) (1 − … (1 − y²/(15·16)))).
+double chordSlope(double x) {
+  const double s = 0.25 * x * x;
+  double h = 1 - s * (1.0 / (15 * 16));
+  for (double c : {1.0 / (13 * 14), 1.0 / (11 * 12), 1.0 / (9 * 10), 1.0 / (7 * 8), 1.0 / (5 * 6), 1.0 / (3 * 4),
+                   1.0 / (1 * 2)})
+    h = 1 - s * c * h;
+  return h * kRoundUp;
+}
 
 // How far the joint value (angle or travel) that forward kinematics uses at q(t) can be from
 // the exact one, for a value of magnitude up to `value`: q0 + t (q1 − q0) rounds its
@@ -236,12 +265,13 @@ double JointSegmentBound::largestStep(int link_a, int link_b, double budget, Bou
   bool concave = true;
   double slope = 0;  // d bound / dΔ at Δ = 0 (the trajectory form's constant slope)
   double cubic = 0;  // Σ η r³ / 24: chord(rΔ) ≥ rΔ − (rΔ)³/24 for every Δ ≥ 0
-  double ceiling = 0;  // Σ (translation over max_delta + 2η): no chord exceeds 2η
+  double ceiling = 0;  // Σ (translation over max_delta + chord(π) η): no chord exceeds chord(π) η ≈ 2η
+  const double half_turn_chord = chordOfAngle(kPi);
   each_term([&](const Term& term) {
     concave = concave && !term.floating;
     slope += term.translation_rate + term.rotation_rate * term.eta;
     cubic += term.eta * term.rotation_rate * term.rotation_rate * term.rotation_rate / 24;
-    ceiling += term.translation_rate * max_delta + (term.rotation_rate > 0 ? 2 * term.eta : 0.0);
+    ceiling += term.translation_rate * max_delta + (term.rotation_rate > 0 ? half_turn_chord * term.eta : 0.0);
   });
   if (concave) {
     if (!(slope * max_delta > budget)) return max_delta;  // even the trajectory form fits
@@ -266,7 +296,7 @@ double JointSegmentBound::largestStep(int link_a, int link_b, double budget, Bou
       each_term([&](const Term& term) {
         const double angle = d * term.rotation_rate;
         value += d * term.translation_rate + chordOfAngle(angle) * term.eta;
-        derivative += term.translation_rate + (angle < kPi ? term.rotation_rate * term.eta * std::cos(0.5 * angle) : 0.0);
+        derivative += term.translation_rate + (angle < kPi ? term.rotation_rate * term.eta * chordSlope(angle) : 0.0);
       });
     };
     double value, derivative;

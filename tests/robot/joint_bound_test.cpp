@@ -11,6 +11,8 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "robot_test_util.hpp"
 #include "support/mesh_paths.hpp"
@@ -24,6 +26,16 @@ std::vector<double> lerp(const std::vector<double>& a, const std::vector<double>
   std::vector<double> q(a.size());
   for (std::size_t i = 0; i < a.size(); ++i) q[i] = a[i] + s * (b[i] - a[i]);
   return q;
+}
+
+// A segment of the all-joints chain (test_util::kAllJointsUrdf) on which only the shoulder
+// turns, by `angle` rad.
+std::pair<std::vector<double>, std::vector<double>> shoulderSweep(const RobotModel& m, double angle) {
+  std::vector<double> q0(13, 0.0);
+  q0[6] = 1;  // identity quaternion
+  auto q1 = q0;
+  q1[m.joints()[m.actuatedJoints()[2]].value_index] = angle;
+  return {q0, q1};
 }
 
 // Largest displacement of each link's vertices from q(t) over s sampled in [t, t + delta].
@@ -248,11 +260,7 @@ TEST(JointBound, StepInversionAndPairBoundsHold) {
 TEST(JointBound, SingleRevoluteJointIsTight) {
   const RobotDisp robot(loadUrdfString(test_util::kAllJointsUrdf, "/nonexistent/all.urdf"));
   const RobotModel& m = robot.model();
-  std::vector<double> q0(13, 0.0);
-  q0[6] = 1;  // identity quaternion
-  auto q1 = q0;
-  const int shoulder = m.actuatedJoints()[2];
-  q1[m.joints()[shoulder].value_index] = 2.0;  // only the shoulder turns, by 2 rad < π
+  const auto [q0, q1] = shoulderSweep(m, 2.0);  // by 2 rad < π
   JointSegmentBound bound(robot);
   bound.prepare(q0.data(), q1.data(), 0.0);
   const int upper = m.linkIndex("upper");
@@ -265,6 +273,35 @@ TEST(JointBound, SingleRevoluteJointIsTight) {
   EXPECT_NEAR(bound.chord(upper, step), budget, 1e-9);
   EXPECT_LT(step, 1.0);
   EXPECT_EQ(bound.largestStep(upper, 1e9, BoundForm::Chord, 1.0), 1.0);
+}
+
+TEST(JointBound, ChordIsNeverBelowTheExactChordAndWithin1e13OfIt) {
+  // The chord form evaluates 2 sin(Δr/2) from a series cut so that it bounds it from above
+  // (joint_bound.cpp): compared here, in long double, at angles from 1e-300 rad to 60 rad —
+  // the chord of the angle Δr as the bound rounds it, times η, less that product's rounding.
+  const RobotDisp robot(loadUrdfString(test_util::kAllJointsUrdf, "/nonexistent/all.urdf"));
+  const RobotModel& m = robot.model();
+  const auto [q0, q1] = shoulderSweep(m, 60.0);
+  JointSegmentBound bound(robot);
+  bound.prepare(q0.data(), q1.data(), 0.0);
+  const int upper = m.linkIndex("upper");
+  const JointSegmentBound::Term& term = bound.terms(upper).back();
+  ASSERT_EQ(term.rotation_rate, 60.0);
+  ASSERT_GT(term.eta, 0.0);
+  const long double pi = 3.141592653589793238462643383279502884L;
+  int checked = 0;
+  for (double delta = 1e-302; delta <= 1.0; delta *= 1.0137) {
+    for (double d : {delta, std::nextafter(delta, 1.0), 0.5 * 3.14159265358979323846 / 60 * (1 + delta)}) {
+      const long double angle = std::min<long double>(d * term.rotation_rate, pi);
+      const long double exact = 2 * std::sin(angle / 2) * term.eta * (1 - std::numeric_limits<double>::epsilon() / 2);
+      const double chord = bound.chord(upper, d);
+      ASSERT_GE(static_cast<long double>(chord), exact) << "Δ = " << d;
+      ASSERT_LE(static_cast<long double>(chord), exact * (1 + 1e-13L)) << "Δ = " << d;
+      ASSERT_LE(chord, bound.trajectory(upper, d)) << "Δ = " << d;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 100000);
 }
 
 TEST(JointBound, SaturatedChordGivesTheWholeStep) {
