@@ -191,6 +191,33 @@ void JointSegmentBound::prepareTerms(int k, const double* q0, const double* q1, 
   }
 }
 
+namespace {
+
+// Where Newton's method on the chord form starts: the root in [lo, end] of the quintic model
+// q(Δ) = slope Δ − cubic Δ³ + quintic Δ⁵ = budget, from lo = budget / slope (q(lo) ≤ budget).
+// While no joint turns by more than π (Δ ≤ end), every chord 2 sin(x/2) ≤ x − x³/24 + x⁵/1920
+// (the series of sin cut after a positive term), so q bounds the chord form from above and
+// its root is feasible; it is within 10⁻⁵ of the chord form's root while the turns stay
+// below about a radian, where Newton's method on the chord form then stops after one
+// evaluation instead of three or four. q is concave and increasing on x ≤ π (per joint,
+// 1 − x²/8 + x⁴/384 > 0 and −x/4 + x³/96 ≤ 0), so its own Newton iteration started below the
+// root stays below it.
+double quinticRoot(double lo, double budget, double slope, double cubic, double quintic, double end) {
+  double d = lo;
+  for (int iteration = 0; iteration < 8 && d < end; ++iteration) {
+    const double d2 = d * d;
+    const double model = d * (slope - d2 * (cubic - d2 * quintic));
+    const double model_slope = slope - d2 * (3 * cubic - 5 * quintic * d2);
+    if (!(model_slope > 0) || !(budget > model)) break;
+    const double next = std::min(end, d + (budget - model) / model_slope);
+    if (!(next > d * (1 + 1e-9))) break;
+    d = next;
+  }
+  return d;
+}
+
+}  // namespace
+
 int JointSegmentBound::sharedJoints(int link_a, int link_b) const {
   if (link_a < 0 || link_b < 0) return 0;
   const std::vector<int>& a = path_[link_a];
@@ -265,12 +292,17 @@ double JointSegmentBound::largestStep(int link_a, int link_b, double budget, Bou
   bool concave = true;
   double slope = 0;  // d bound / dΔ at Δ = 0 (the trajectory form's constant slope)
   double cubic = 0;  // Σ η r³ / 24: chord(rΔ) ≥ rΔ − (rΔ)³/24 for every Δ ≥ 0
+  double quintic = 0;  // Σ η r⁵ / 1920: chord(rΔ) ≤ rΔ − (rΔ)³/24 + (rΔ)⁵/1920 while rΔ ≤ π
+  double max_rate = 0;  // the fastest joint's turning rate
   double ceiling = 0;  // Σ (translation over max_delta + chord(π) η): no chord exceeds chord(π) η ≈ 2η
   const double half_turn_chord = chordOfAngle(kPi);
   each_term([&](const Term& term) {
     concave = concave && !term.floating;
     slope += term.translation_rate + term.rotation_rate * term.eta;
-    cubic += term.eta * term.rotation_rate * term.rotation_rate * term.rotation_rate / 24;
+    const double r2 = term.rotation_rate * term.rotation_rate;
+    cubic += term.eta * term.rotation_rate * r2 / 24;
+    quintic += term.eta * term.rotation_rate * r2 * r2 / 1920;
+    max_rate = std::max(max_rate, term.rotation_rate);
     ceiling += term.translation_rate * max_delta + (term.rotation_rate > 0 ? half_turn_chord * term.eta : 0.0);
   });
   if (concave) {
@@ -283,7 +315,7 @@ double JointSegmentBound::largestStep(int link_a, int link_b, double budget, Bou
     // Near an obstacle the steps are small and chord ≈ arc: when the cubic lower bound of the
     // chord form already exceeds the budget at lo (1 + 10⁻³), the chord root is below that,
     // and the trajectory root lo (feasible for both forms) is within 0.1 % of it: no
-    // trigonometry is needed.
+    // Newton step is needed.
     const double reach = lo * (1 + 1e-3);
     if (form == BoundForm::Trajectory || slope * reach - cubic * reach * reach * reach > budget) {
       while (lo > 0 && sum(lo) > budget) lo *= 1 - 1e-12;  // rounding: back off to a step that holds
@@ -300,7 +332,13 @@ double JointSegmentBound::largestStep(int link_a, int link_b, double budget, Bou
       });
     };
     double value, derivative;
-    evaluate(lo, value, derivative);
+    const double start = quinticRoot(lo, budget, slope, cubic, quintic, std::min(max_delta, kPi / max_rate));
+    evaluate(start, value, derivative);
+    if (value <= budget) {
+      lo = start;
+    } else {  // the model's root lost to rounding: start from the trajectory root
+      evaluate(lo, value, derivative);
+    }
     while (lo > 0 && value > budget) lo *= 1 - 1e-12, evaluate(lo, value, derivative);  // rounding
     for (int iteration = 0; iteration < 8; ++iteration) {
       if (!(derivative > 0) || !(budget > value)) break;
