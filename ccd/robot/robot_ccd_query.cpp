@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "advance.hpp"
 #include "element_loop.hpp"
@@ -78,6 +79,36 @@ struct ElementAtStart {
   }
 };
 
+/// The self-collision units (the last ones of Impl::units) at τ = 0: the ball test of each
+/// one's first turn (PairLoop::turn), made for all of them after one preparation of every
+/// link's bound (forward kinematics once, each η once) instead of one per pair — on a chain
+/// of N links the pairs' own first turns cost N² forward kinematics and N³/6 η. A pair its
+/// balls settle up to `end` (the earliest event when the self units are reached) would settle
+/// at its own first turn too, whose end is never later; the query counts it and keeps its
+/// witness at the pair's place in the order, so the answer and counters are the pairs' own.
+struct SelfPairsAtStart {
+  std::size_t first = 0;        ///< the first self unit
+  std::vector<char> settles;    ///< per self unit (from `first`)
+  std::vector<BallGap> balls;   ///< per self unit: its balls at τ = 0
+
+  void prepare(robot::JointSegmentBound& bound, const double* q0, const double* q1,
+               const std::vector<RobotCcd::Impl::Unit>& units, std::size_t first_self, double end,
+               const RobotCcd& ccd, const RobotCcdOptions& options) {
+    first = first_self;
+    settles.assign(units.size() - first, 0);
+    balls.resize(units.size() - first);
+    bound.prepare(q0, q1, 0.0);
+    for (std::size_t u = first; u < units.size(); ++u) {
+      const RobotCcd::Impl::Unit& unit = units[u];
+      const Pose qa = bound.linkPose(unit.link) * ccd.linkShapes(unit.link)[unit.element].origin;
+      const Pose qb = bound.linkPose(unit.other) * ccd.linkShapes(unit.other)[unit.target].origin;
+      const BallGap gap = ballGap(unit, qa, qb, bound.pairValueRounding(unit.link, unit.other));
+      balls[u - first] = gap;
+      settles[u - first] = ballsSettle(gap, bound.pairBound(unit.link, unit.other, end, options.bound), options.tolerance);
+    }
+  }
+};
+
 void setWitness(RobotCcdResult& r, const Witness& w) {
   r.point_a = w.a;
   r.point_b = w.b;
@@ -118,11 +149,24 @@ RobotCcdResult RobotCcd::query(const double* q0, const double* q1, Workspace& ws
       earliest = end;
   };
   thread_local ElementLoop element_loop;  // scratch: its memory is kept from query to query
+  thread_local SelfPairsAtStart self_at_start;
+  bool self_prepared = false;   // self_at_start holds this query's self units
   bool bound_at_start = false;  // ws.bound is prepared at τ = 0 for start_of's link
   const std::vector<Impl::Unit>& units = impl_->units;
   for (std::size_t u = 0; u < units.size() && earliest.status != CcdStatus::InitialContact;) {
     const Impl::Unit& unit = units[u];
-    if (unit.other >= 0) {  // a self-collision pair: its own loop
+    if (unit.other >= 0) {  // a self-collision pair: settled on its balls at τ = 0, or its own loop
+      if (!self_prepared) {
+        self_at_start.prepare(ws.bound, q0, q1, units, u, earliest.time, *this, options);
+        self_prepared = true;
+        bound_at_start = false;
+      }
+      if (self_at_start.settles[u - self_at_start.first]) {
+        ++count.iterations;  // the pair's first turn, as its loop would count it
+        settledOnBalls(self_at_start.balls[u - self_at_start.first], unit, count, closest);
+        ++u;
+        continue;
+      }
       CcdWarmStart& warm = ws.warm[u];
       const UnitDistance exact{&unit, detail::DistanceHint{warm.triangle_a, warm.triangle_b}};
       keepEarliest(advance(*this, unit, q0, q1, ws.bound, options, earliest.time, count, closest, exact, &warm));

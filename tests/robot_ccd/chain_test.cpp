@@ -396,6 +396,35 @@ TEST(RobotCcdChain, SelfCollisionAgreesWithGroundTruth) {
   EXPECT_EQ(self_contacts, tally.contact + 0 * tally.ambiguous) << "ambiguous edges: " << tally.ambiguous;
 }
 
+// A long chain that starts nearly straight and curls up: links far apart at τ = 0 come into
+// contact late in the segment. The query settles self pairs on their balls at τ = 0 from one
+// preparation of every link's bound (robot_ccd_query.cpp, SelfPairsAtStart); a pair settled
+// on a bound over less than the rest of the segment would miss these contacts.
+TEST(RobotCcdChain, SelfPairsFarApartAtTheStartThatMeetLateAgreeWithGroundTruth) {
+  const robot::RobotModel model = planarChain(std::vector<double>(10, 0.3));
+  ccd::SelfCollisionSetup setup;
+  setup.enabled = true;
+  const RobotCcd ccd(model, {}, setup);
+  const TruthScene truth(model, {});
+  std::mt19937_64 rng(19);
+  std::uniform_real_distribution<double> U(0, 1);
+  Tally tally;
+  int late = 0;
+  for (int i = 0; i < 30; ++i) {
+    std::vector<double> q0(10), q1(10);
+    const double sign = i % 2 ? 1.0 : -1.0;
+    for (int j = 0; j < 10; ++j) {
+      q0[j] = 0.05 * (2 * U(rng) - 1);
+      q1[j] = j == 0 ? 2 * U(rng) - 1 : sign * (0.4 + 0.5 * U(rng));  // curls by 3.6 … 8.1 rad
+    }
+    const auto r = ccd.query(q0, q1);
+    expectAgrees(r, truth, q0, q1, 1e-4, ccd.selfPairs(), tally, "fold edge " + std::to_string(i));
+    if (r.collides && r.toc > 0.5) ++late;
+  }
+  EXPECT_GE(tally.contact, 10);
+  EXPECT_GE(late, 5) << "contacts late in the segment";
+}
+
 TEST(RobotCcdChain, DegenerateEdgesAndFarLinks) {
   const robot::RobotModel model = planarChain();
   const RobotCcd ccd(model, ccdObstacles({{Vec3(0.1, 0.1, 0.1), at(0, -0.8, 0.1)}}));
