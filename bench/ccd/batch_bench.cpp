@@ -59,7 +59,10 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--rounds") && i + 1 < argc) rounds = std::max(1, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--csv") && i + 1 < argc) csv_path = argv[++i];
-    else {
+    else if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
+      std::printf("usage: ccd_batch_bench [--rounds N] [--csv FILE]\n");
+      return 0;
+    } else {
       std::fprintf(stderr, "usage: ccd_batch_bench [--rounds N] [--csv FILE]\n");
       return 2;
     }

@@ -24,7 +24,7 @@ enum class ErrorCode {
 const char* toString(ErrorCode code) noexcept;
 
 /// A number as error messages show it: up to 6 significant digits, in exponent form when
-/// very large or small ("0.25", "1e-320", "4.2e+99", "nan", "inf").
+/// very large or small ("0.25", "1e-300", "4.2e+99", "nan", "inf").
 std::string formatNumber(double x);
 
 /// The exception thrown by every cdist function that can fail on its input.

@@ -78,8 +78,12 @@ int runDispRobot(const RobotOptions& options) {
   const RobotDisp robot(robot::loadUrdf(options.urdf, urdfPackageOptions(options.packages)));
   const double preprocess_s = monotonicSeconds() - t0;
   const std::size_t n = robot.model().jointVectorSize();
-  const std::vector<CsvRow> rows =
-      readNumericCsv(options.joints, 2 * n, "two joint vectors of " + std::to_string(n) + " values each");
+  std::string joint_names;  // named in the message of a line with the wrong number of values
+  for (int j : robot.model().actuatedJoints())
+    joint_names += (joint_names.empty() ? "" : ", ") + robot.model().joints()[j].name;
+  const std::vector<CsvRow> rows = readNumericCsv(
+      options.joints, 2 * n,
+      "two joint vectors of " + std::to_string(n) + " values each, for the joints " + joint_names);
   for (const CsvRow& row : rows) {
     try {
       robot.model().checkJointVector(row.values.data(), n);

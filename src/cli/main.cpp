@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
     }
   if (argc <= 1) {
     // No arguments: the usage (on stderr, as for any bad usage) says what there is to run.
+    app.name(argv[0]);  // as parse() would name it, for the usage line
     std::cerr << app.help() << "cdist: error: a subcommand is required\n";
     return cdist::cli::kExitBadInput;
   }

@@ -131,7 +131,8 @@ TEST_F(RobotCli, BadInputExitsTwoWithoutOutput) {
   writeFile(dir / "ball.urdf", "<robot name='r'><link name='a'/><link name='b'/><joint name='j' type='ball'>"
                                "<parent link='a'/><child link='b'/></joint></robot>");
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
-      {{"disp-robot", "--urdf", "all.urdf", "--joints", "short.csv", "--output", "out.csv"}, "short.csv:1"},
+      {{"disp-robot", "--urdf", "all.urdf", "--joints", "short.csv", "--output", "out.csv"},
+       "short.csv:1: expected 26 comma-separated numbers (two joint vectors of 13 values each, for the joints "},
       {{"disp-robot", "--urdf", "all.urdf", "--joints", "nan.csv", "--output", "out.csv"}, "nan.csv:1"},
       {{"disp-robot", "--urdf", "bare.urdf", "--joints", "pair.csv", "--output", "out.csv"},
        "bare.urdf: no link has collision geometry"},

@@ -51,7 +51,8 @@ struct Joint {
   int parent_link = -1;              ///< index into RobotModel::links()
   int child_link = -1;               ///< index into RobotModel::links()
   Pose origin = Pose::Identity();    ///< joint frame in the parent link's frame
-  Vec3 axis = Vec3::UnitX();         ///< unit axis in the joint frame (rotation, translation or plane normal)
+  Vec3 axis = Vec3::UnitX();         ///< axis in the joint frame (rotation, translation or plane normal); any finite
+                                     ///< non-zero length, RobotModel normalises it
   Vec3 plane_u = Vec3::UnitY();      ///< planar joints: unit in-plane direction of the x value
   Vec3 plane_v = Vec3::UnitZ();      ///< planar joints: unit in-plane direction of the y value (axis × plane_u)
   /// Index of the joint's first value in the joint vector; -1 for fixed and mimic joints.
@@ -114,7 +115,7 @@ class RobotModel {
  public:
   /// Builds a model from its parts and checks it: every joint names existing links; every
   /// link has at most one parent joint; exactly one root; every link reachable from it (no
-  /// cycles, nothing disconnected); unique names; unit, finite axes; mimic joints refer to
+  /// cycles, nothing disconnected); unique names; finite non-zero axes (normalised here); mimic joints refer to
   /// one-value joints and do not form a cycle. Links and joints are reordered parent before
   /// child (root first); `value_index` is assigned in the given order of the actuated joints.
   /// @param[in] links   the links (parent_joint is ignored and recomputed)

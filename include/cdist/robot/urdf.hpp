@@ -23,8 +23,8 @@
 /// (1) a `--package NAME=DIR` entry of UrdfOptions::packages, (2) each folder F of the
 /// environment variable CDIST_PACKAGE_PATH (colon-separated): F/NAME/REST, or F/REST when F's
 /// own folder name is NAME, (3) the folder above the URDF's folder (the usual ROS layout
-/// NAME/urdf/ROBOT.urdf), as F/REST when that folder is named NAME or otherwise as well; the
-/// first existing file wins. `file://ABS` is an absolute path; anything else is relative to
+/// NAME/urdf/ROBOT.urdf), as F/REST when that folder is named NAME or otherwise as well, then
+/// as F/../NAME/REST (a sibling package); the first existing file wins. `file://ABS` is an absolute path; anything else is relative to
 /// the URDF's folder.
 
 #include <map>
