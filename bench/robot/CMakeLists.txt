@@ -33,3 +33,11 @@ if(TARGET cdist::robot_ccd)
   target_compile_definitions(cdist_bench_obstacles PRIVATE CDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(cdist_bench_obstacles PRIVATE cdist::robot_ccd cdist_warnings)
 endif()
+
+# cdist_bench_chain_self: self-collision edge queries of chains of 6 … 48 box links (how robot
+# CCD scales with the number of self-collision pairs).
+if(TARGET cdist::robot_ccd)
+  add_executable(cdist_bench_chain_self chain_self_main.cpp)
+  target_include_directories(cdist_bench_chain_self PRIVATE ${PROJECT_SOURCE_DIR}/bench/common)
+  target_link_libraries(cdist_bench_chain_self PRIVATE cdist::robot_ccd cdist_warnings)
+endif()

@@ -166,7 +166,8 @@ Candidate SsvTree::farthestFromLine(const Vec3& a, const Vec3& w) const { return
 Candidate SsvTree::farthestFromPoint(const Vec3& p) const { return search(p, Vec3::Zero(), false); }
 
 
-// The plain double-precision scan, for lines too far away for the float search.
+// The plain double-precision scan, for lines too far away for the float search and for small
+// point sets.
 Candidate SsvTree::scanAll(const Vec3& a, const Vec3& w) const {
   Candidate best;
   for (std::size_t i = 0; i < points_.size(); ++i) {
@@ -253,6 +254,10 @@ Candidate SsvTree::search(const Vec3& a_in, const Vec3& w, bool is_line) const {
   if (points_.empty()) return Candidate{};
   // Use the point of the line closest to the origin: then dist² = ‖a‖² + D(y).
   const Vec3 a = is_line ? Vec3(a_in - w * w.dot(a_in)) : a_in;
+  // Up to 32 points a double scan costs less than the float search's fixed part (seeds,
+  // thresholds, the double decision): 28 against 75 ns for a box's 8 corners, the η of a URDF
+  // box link. Its value is the same: the largest exactDistanceSq, which decides the search too.
+  if (points_.size() <= kScanAtMost) return scanAll(a, w);
   const Vec3 as = a * inv_scale_;
   if (!(as.squaredNorm() < kFarLine * kFarLine)) return scanAll(a, w);
   // Work lists with room for every leaf and node, plus the eight slots that compactLanes

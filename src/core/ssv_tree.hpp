@@ -53,6 +53,7 @@ class SsvTree {
   static constexpr int kFanout = 8;    // children per node, one 8-float vector
   static constexpr int kLeafSize = FloatLeaf::kSize;  // points per leaf (padded with copies)
   static constexpr std::size_t kStackSlots = 2048;  // work-list entries a query keeps on its stack (8 KB)
+  static constexpr std::size_t kScanAtMost = 32;    // point sets up to this size are scanned in double
 
   struct alignas(32) Node {
     float cx[kFanout], cy[kFanout], cz[kFanout], cc[kFanout], r[kFanout];  // children's spheres; cc = ‖c‖²

@@ -1,0 +1,115 @@
+// Self-collision on long chains: the cost of one edge query of a serial chain of N box links
+// (N = 6 … 48, every non-adjacent link pair checked, no environment) — a snake robot, a long
+// manipulator, or the many pairs of a humanoid. How the query scales with N is set by the pairs
+// it settles on their bounding balls at τ = 0 (N²/2 of them) and by the loops of the pairs
+// that come close.
+//
+// Usage: cdist_bench_chain_self [EDGES] [--csv FILE]
+// EDGES (default 100, at least 10) edges per row, of two kinds: short (a planner's local step:
+// q0 + U(−0.1, 0.1) rad per joint) and long (q1 = U(−1.5, 1.5) rad per joint); q0 bends each
+// joint by U(−0.6, 0.6) rad (fixed seed: every run and every commit see the same edges).
+// Links are 0.3 × 0.06 × 0.06 boxes 0.34 apart; the joints turn about z and y in turn.
+// Answers are not checked against a ground truth here (tests/robot_ccd does that, e.g.
+// SelfPairsFarApartAtTheStartThatMeetLateAgreeWithGroundTruth); the table reports how many
+// edges collide so that runs can be compared.
+// Output: a human table on stdout and, with --csv, one row per (N, edge kind).
+#include <cdist/ccd/robot_ccd.hpp>
+#include <cdist/robot/urdf.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "csv_file.hpp"
+
+using namespace cdist;
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: cdist_bench_chain_self [EDGES] [--csv FILE]\n"
+    "  self-collision edge queries (robot CCD, chord bound) of chains of 6 ... 48 box links; EDGES per row (default 100)\n";
+
+double percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, std::size_t(p * double(v.size())))];
+}
+
+std::string chainUrdf(int links) {
+  std::ostringstream s;
+  const char* box = "<collision><origin xyz=\"0.15 0 0\"/><geometry><box size=\"0.3 0.06 0.06\"/></geometry></collision>";
+  s << "<robot name=\"chain\"><link name=\"l0\">" << box << "</link>";
+  for (int i = 1; i < links; ++i) {
+    s << "<link name=\"l" << i << "\">" << box << "</link>"
+      << "<joint name=\"j" << i << "\" type=\"revolute\"><parent link=\"l" << i - 1 << "\"/><child link=\"l" << i
+      << "\"/><origin xyz=\"0.34 0 0\"/><axis xyz=\"0 " << i % 2 << " " << 1 - i % 2
+      << "\"/><limit lower=\"-3\" upper=\"3\" effort=\"1\" velocity=\"1\"/></joint>";
+  }
+  s << "</robot>";
+  return s.str();
+}
+
+struct Row {
+  int links = 0, pairs = 0;
+  std::string kind;
+  std::vector<double> us;
+  int colliding = 0;
+  double turns = 0, balls = 0, calls = 0;  // per edge
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int edges = 100;
+  std::string csv_path;
+  if (const int code = bench::parseSizeAndCsv(argc, argv, kUsage, 10, edges, csv_path); code >= 0) return code;
+  bench::CsvFile csv;
+  if (!bench::openCsv(csv, csv_path, "cdist_bench_chain_self",
+                      "links,self_pairs,edges,kind,us_median,us_p90,colliding,loop_turns_per_edge,"
+                      "pairs_settled_by_balls_per_edge,distance_calls_per_edge\n"))
+    return 1;
+  std::vector<Row> rows;
+  for (int links : {6, 12, 24, 48}) {
+    ccd::SelfCollisionSetup self;
+    self.enabled = true;
+    const ccd::RobotCcd checker(robot::loadUrdfString(chainUrdf(links), "chain.urdf"), {}, self);
+    ccd::RobotCcd::Workspace ws = checker.makeWorkspace();
+    const int dof = checker.model().jointVectorSize();
+    for (const char* kind : {"short", "long"}) {
+      const bool short_edges = std::string(kind) == "short";
+      std::mt19937_64 rng(11);
+      std::uniform_real_distribution<double> u(-1.0, 1.0);
+      Row row;
+      row.links = links, row.pairs = int(checker.selfPairs().size()), row.kind = kind;
+      for (int e = 0; e < edges; ++e) {
+        std::vector<double> q0(dof), q1(dof);
+        for (int j = 0; j < dof; ++j) {
+          q0[j] = 0.6 * u(rng);
+          q1[j] = short_edges ? q0[j] + 0.1 * u(rng) : 1.5 * u(rng);
+        }
+        const auto start = std::chrono::steady_clock::now();
+        const ccd::RobotCcdResult r = checker.query(q0.data(), q1.data(), ws);
+        row.us.push_back(1e6 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+        row.colliding += r.collides;
+        row.turns += double(r.iterations) / edges;
+        row.balls += double(r.ball_checks) / edges;
+        row.calls += double(r.distance_calls) / edges;
+      }
+      rows.push_back(row);
+      if (csv.get())
+        std::fprintf(csv.get(), "%d,%d,%d,%s,%.3f,%.3f,%d,%.1f,%.1f,%.2f\n", links, row.pairs, edges, kind,
+                     percentile(row.us, 0.5), percentile(row.us, 0.9), row.colliding, row.turns, row.balls, row.calls);
+    }
+  }
+  std::printf("Chains of N box links, self-collision, %d edges per row (robot CCD, chord bound, δ = 1e-4)\n\n", edges);
+  std::printf("| links | self pairs | edges | median µs | p90 µs | colliding | loop turns / edge | settled by balls / edge | distance calls / edge |\n");
+  std::printf("|---:|---:|---|---:|---:|---:|---:|---:|---:|\n");
+  for (const Row& r : rows)
+    std::printf("| %d | %d | %s | %.1f | %.1f | %d | %.1f | %.1f | %.2f |\n", r.links, r.pairs, r.kind.c_str(),
+                percentile(r.us, 0.5), percentile(r.us, 0.9), r.colliding, r.turns, r.balls, r.calls);
+  return bench::commitCsv(csv, csv_path, "cdist_bench_chain_self") ? 0 : 1;
+}
