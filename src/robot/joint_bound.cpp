@@ -90,12 +90,12 @@ JointSegmentBound::JointSegmentBound(const RobotDisp& robot) : robot_(robot) {
 }
 
 void JointSegmentBound::prepare(const double* q0, const double* q1, double t) {
-  placeAt(q0, q1, t);
+  placeAt(q0, q1, t, -1, -1);
   for (std::size_t k = 0; k < terms_.size(); ++k) prepareTerms(int(k), q0, q1, 0);
 }
 
 void JointSegmentBound::prepareLinks(const double* q0, const double* q1, double t, int link_a, int link_b) {
-  placeAt(q0, q1, t);
+  placeAt(q0, q1, t, link_a, link_b);
   if (link_b < 0 || link_b == link_a) {
     prepareTerms(link_a, q0, q1, 0);
     return;
@@ -106,9 +106,12 @@ void JointSegmentBound::prepareLinks(const double* q0, const double* q1, double 
   prepareTerms(link_b, q0, q1, shared);
 }
 
-void JointSegmentBound::placeAt(const double* q0, const double* q1, double t) {
+void JointSegmentBound::placeAt(const double* q0, const double* q1, double t, int link_a, int link_b) {
   for (std::size_t i = 0; i < qt_.size(); ++i) qt_[i] = q0[i] + t * (q1[i] - q0[i]);
-  robot_.model().forwardKinematics(qt_.data(), poses_.data());
+  if (link_a < 0 && link_b < 0)
+    robot_.model().forwardKinematics(qt_.data(), poses_.data());
+  else  // only the links on their root paths: the terms of link_a and link_b read nothing else
+    robot_.model().forwardKinematics(qt_.data(), poses_.data(), link_a, link_b);
 }
 
 void JointSegmentBound::prepareTerms(int k, const double* q0, const double* q1, int first) {

@@ -182,6 +182,11 @@ RobotModel::RobotModel(std::vector<Link> links, std::vector<Joint> joints, const
   }
   for (std::size_t j = 0; j < joints.size(); ++j)
     if (value_index[j] >= 0) actuated_.push_back(new_joint[j]);
+  // In depth-first order a link's subtree is the links k … subtree_end_[k] − 1.
+  std::vector<int> subtree_size(links_.size(), 1);
+  for (std::size_t k = links_.size() - 1; k >= 1; --k) subtree_size[joints_[k - 1].parent_link] += subtree_size[k];
+  subtree_end_.resize(links_.size());
+  for (std::size_t k = 0; k < links_.size(); ++k) subtree_end_[k] = int(k) + subtree_size[k];
 }
 
 std::size_t RobotModel::degreesOfFreedom() const {
@@ -282,36 +287,54 @@ Mat3 axisRotation(const Vec3& a, double angle) {
 
 }  // namespace
 
+void RobotModel::placeLink(std::size_t k, const double* q, Pose* poses) const {
+  const Joint& joint = joints_[k - 1];
+  const Pose& parent = poses[joint.parent_link];
+  Pose& pose = poses[k];
+  // parent · origin, then the joint's motion; the one-value joints without a Pose product.
+  const Mat3 R = parent.linear() * joint.origin.linear();
+  const Vec3 t = parent.translation() + parent.linear() * joint.origin.translation();
+  switch (joint.type) {
+    case JointType::Fixed:
+      pose.linear() = R, pose.translation() = t;
+      break;
+    case JointType::Revolute:
+    case JointType::Continuous:
+    case JointType::Prismatic: {
+      const double value = joint.mimic_of >= 0
+                               ? joint.mimic_multiplier * q[joints_[joint.mimic_of].value_index] + joint.mimic_offset
+                               : q[joint.value_index];
+      if (joint.type == JointType::Prismatic) {
+        pose.linear() = R, pose.translation() = t + R * (value * joint.axis);
+      } else {
+        pose.linear() = R * axisRotation(joint.axis, value), pose.translation() = t;
+      }
+      break;
+    }
+    default: {
+      const Pose m = jointMotion(int(k - 1), q);
+      pose.linear() = R * m.linear(), pose.translation() = t + R * m.translation();
+    }
+  }
+}
+
 void RobotModel::forwardKinematics(const double* q, Pose* poses) const {
   poses[0] = Pose::Identity();
-  for (std::size_t k = 1; k < links_.size(); ++k) {
-    const Joint& joint = joints_[k - 1];
-    const Pose& parent = poses[joint.parent_link];
-    Pose& pose = poses[k];
-    // parent · origin, then the joint's motion; the one-value joints without a Pose product.
-    const Mat3 R = parent.linear() * joint.origin.linear();
-    const Vec3 t = parent.translation() + parent.linear() * joint.origin.translation();
-    switch (joint.type) {
-      case JointType::Fixed:
-        pose.linear() = R, pose.translation() = t;
-        break;
-      case JointType::Revolute:
-      case JointType::Continuous:
-      case JointType::Prismatic: {
-        const double value = joint.mimic_of >= 0
-                                 ? joint.mimic_multiplier * q[joints_[joint.mimic_of].value_index] + joint.mimic_offset
-                                 : q[joint.value_index];
-        if (joint.type == JointType::Prismatic) {
-          pose.linear() = R, pose.translation() = t + R * (value * joint.axis);
-        } else {
-          pose.linear() = R * axisRotation(joint.axis, value), pose.translation() = t;
-        }
-        break;
-      }
-      default: {
-        const Pose m = jointMotion(int(k - 1), q);
-        pose.linear() = R * m.linear(), pose.translation() = t + R * m.translation();
-      }
+  for (std::size_t k = 1; k < links_.size(); ++k) placeLink(k, q, poses);
+}
+
+void RobotModel::forwardKinematics(const double* q, Pose* poses, int link_a, int link_b) const {
+  poses[0] = Pose::Identity();
+  // The links on the two root paths, in order, each after its parent; a link on neither
+  // path skips its whole subtree.
+  auto on_path = [&](int k, int link) { return link >= k && link < subtree_end_[std::size_t(k)]; };
+  const int last = std::max(link_a, link_b);
+  for (int k = 1; k <= last;) {
+    if (on_path(k, link_a) || on_path(k, link_b)) {
+      placeLink(std::size_t(k), q, poses);
+      ++k;
+    } else {
+      k = subtree_end_[std::size_t(k)];
     }
   }
 }

@@ -8,6 +8,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <string>
+#include <vector>
 
 #include "robot_test_util.hpp"
 #include "support/mesh_paths.hpp"
@@ -210,6 +213,42 @@ struct RealModel {
   Vec3 lo, hi;  // bounding box of the collision meshes at q = 0, from SOURCE.md
 };
 }  // namespace
+
+// forwardKinematics(q, poses, a, b) places exactly the links on the root paths of a and b,
+// as the full version does, and leaves every other pose as it was: on a tree (two branches
+// below "upper"), for every pair of links and one of them alone.
+TEST(UrdfFk, PartialForwardKinematicsPlacesTheTwoRootPathsOnly) {
+  const RobotModel m = loadUrdfString(test_util::kAllJointsUrdf, "/nonexistent/all.urdf");
+  const int n = int(m.links().size());
+  std::mt19937_64 rng(3);
+  const std::vector<double> q = test_util::randomJoints(m, rng);
+  const std::vector<Pose> full = m.forwardKinematics(q);
+  auto on_root_path = [&](int k, int link) {
+    for (int at = link; at >= 0; at = m.links()[at].parent_joint < 0 ? -1 : m.joints()[m.links()[at].parent_joint].parent_link)
+      if (at == k) return true;
+    return false;
+  };
+  Pose sentinel = Pose::Identity();
+  sentinel.translation() = Vec3(7, 7, 7);
+  int placed_somewhere = 0, left_somewhere = 0;
+  for (int a = -1; a < n; ++a)
+    for (int b = -1; b < n; ++b) {
+      std::vector<Pose> poses(n, sentinel);
+      m.forwardKinematics(q.data(), poses.data(), a, b);
+      for (int k = 0; k < n; ++k) {
+        const std::string what = "links " + std::to_string(a) + ", " + std::to_string(b) + ": link " + m.links()[k].name;
+        if (k == 0 || on_root_path(k, a) || on_root_path(k, b)) {
+          EXPECT_EQ(poses[k].matrix(), full[k].matrix()) << what;
+          placed_somewhere += k > 0;
+        } else {
+          EXPECT_EQ(poses[k].matrix(), sentinel.matrix()) << what;
+          ++left_somewhere;
+        }
+      }
+    }
+  EXPECT_GT(placed_somewhere, 0);
+  EXPECT_GT(left_somewhere, 0);
+}
 
 TEST(UrdfFk, RealModelsAssembleAsDocumented) {
   const RealModel models[] = {

@@ -64,7 +64,9 @@ class JointSegmentBound {
   /// either link alone return +∞ resp. 0 rather than a value without those joints.
   void prepareLinks(const double* q0, const double* q1, double t, int link_a, int link_b = -1);
 
-  /// The pose (link frame → base frame) of link k at q(t) of the last prepare / prepareLinks.
+  /// The pose (link frame → base frame) of link k at q(t) of the last prepare, or of the last
+  /// prepareLinks for its links and their ancestors (the other links' poses are not updated
+  /// by prepareLinks).
   const Pose& linkPose(int link) const { return poses_[static_cast<std::size_t>(link)]; }
 
   /// Bound on ‖p(s) − p(t)‖ over s ∈ [t, t + delta] and every point p of link `link`.
@@ -134,7 +136,9 @@ class JointSegmentBound {
   std::vector<Pose> poses_;
   std::vector<double> qt_;
 
-  void placeAt(const double* q0, const double* q1, double t);
+  // q(t) and forward kinematics there: of every link, or (link_a or link_b ≥ 0) of those two
+  // and their ancestors only.
+  void placeAt(const double* q0, const double* q1, double t, int link_a, int link_b);
   std::vector<int> prepared_from_;          // per link: the first term the last prepare computed
   bool prepared(int link, int first) const {
     const auto k = static_cast<std::size_t>(link);

@@ -163,6 +163,13 @@ class RobotModel {
   void forwardKinematics(const double* q, Pose* poses) const;
   /// Forward kinematics with checking. @throws Error as checkJointVector.
   std::vector<Pose> forwardKinematics(const std::vector<double>& q) const;
+  /// Forward kinematics of two links and the links between them and the root only (what a
+  /// bound on one link or one link pair needs): poses[k] is set for those links and left as
+  /// it was for every other link. As the full version, it neither allocates nor checks q.
+  /// @param[in]  q               jointVectorSize() values
+  /// @param[out] poses           links().size() poses
+  /// @param[in]  link_a, link_b  indices of links() (−1: none)
+  void forwardKinematics(const double* q, Pose* poses, int link_a, int link_b) const;
 
   /// The motion of one joint for a given joint vector: motion(value) of the Joint docs
   /// (identity for fixed joints). Mimic joints take their source's value. A floating joint's
@@ -171,8 +178,11 @@ class RobotModel {
   Pose jointMotion(int joint, const double* q) const;
 
  private:
+  void placeLink(std::size_t k, const double* q, Pose* poses) const;  // link k from its parent's pose
+
   std::vector<Link> links_;
   std::vector<Joint> joints_;
+  std::vector<int> subtree_end_;  // links k … subtree_end_[k] − 1 are link k's subtree
   std::vector<int> actuated_;
   std::size_t dof_ = 0;
   std::string what_;
