@@ -32,7 +32,9 @@
 ///    no distance call at all. At τ = 0 this runs once per link, not once per pair: the link is
 ///    placed and bounded over the whole segment once, and each obstacle costs a test of its
 ///    ball (most far ones without even their pair's rounding margin), so many obstacles are
-///    cheap (UR5, short edges among 10,000 boxes: 0.26 ms; docs/robot_benchmarks.md);
+///    cheap (UR5, short edges among 10,000 boxes: 0.26 ms; docs/robot_benchmarks.md). The
+///    self-collision pairs get their first ball test from one preparation of every link at
+///    τ = 0 (a 48-link chain's 1,081 pairs: 0.54 ms per short edge);
 /// 2. the separating slab of the convex hulls: GJK on the hull vertices (warm-started from the
 ///    pair's previous turn) chooses the direction, and the bound is the exact support values
 ///    along it minus the inflation radii and the rounding margin, so it holds however GJK
