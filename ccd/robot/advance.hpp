@@ -11,6 +11,7 @@
 #include <string>
 
 #include "body_impl.hpp"  // ccd/src: hull vertices of the bodies
+#include "deadline.hpp"   // ccd/src: the query's time budget
 #include "distance.hpp"   // ccd/src: pointToBody
 #include "hull_gap.hpp"   // ccd/src: the hulls' certified slab bound (GJK-chosen direction)
 #include "impl.hpp"
@@ -105,13 +106,14 @@ class PairLoop {
 
   PairLoop() = default;
   PairLoop(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const RobotCcdOptions& options,
-           const ExactDistance& exact_distance, CcdWarmStart* warm) {
-    start(ccd, unit, options, exact_distance, warm);
+           const ExactDistance& exact_distance, CcdWarmStart* warm, const detail::Deadline* deadline = nullptr) {
+    start(ccd, unit, options, exact_distance, warm, deadline);
   }
 
+  /// `deadline` (optional): the query's time budget (RobotCcdOptions::max_seconds).
   void start(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const RobotCcdOptions& options,
-             const ExactDistance& exact_distance, CcdWarmStart* warm) {
-    ccd_ = &ccd, unit_ = &unit, options_ = &options, exact_ = &exact_distance, warm_ = warm;
+             const ExactDistance& exact_distance, CcdWarmStart* warm, const detail::Deadline* deadline = nullptr) {
+    ccd_ = &ccd, unit_ = &unit, options_ = &options, exact_ = &exact_distance, warm_ = warm, deadline_ = deadline;
     a_ = &unit.checker.a().impl(), b_ = &unit.checker.b().impl();
     origin_a_ = &ccd.linkShapes(unit.link)[unit.element].origin;
     hint_a_ = hint_b_ = 0;
@@ -133,8 +135,11 @@ class PairLoop {
 
   const RobotCcd::Impl::Unit& unit() const { return *unit_; }
 
-  /// Whether the pair has had its RobotCcdOptions::max_iterations turns.
-  bool outOfTurns() const { return turns_ >= options_->max_iterations; }
+  /// Whether the pair has had its RobotCcdOptions::max_iterations turns, or (after its first
+  /// turn) the query has spent its RobotCcdOptions::max_seconds.
+  bool outOfTurns() const {
+    return turns_ >= options_->max_iterations || (turns_ > 0 && deadline_ && deadline_->passed());
+  }
 
   /// The pair unresolved at time t (out of turns).
   LoopEnd unresolvedAt(double t) const {
@@ -293,6 +298,7 @@ class PairLoop {
   const RobotCcdOptions* options_ = nullptr;
   const ExactDistance* exact_ = nullptr;
   CcdWarmStart* warm_ = nullptr;
+  const detail::Deadline* deadline_ = nullptr;
   const Body::Impl* a_ = nullptr;
   const Body::Impl* b_ = nullptr;
   const Pose* origin_a_ = nullptr;      // the element's frame in its link's frame
@@ -313,8 +319,9 @@ class PairLoop {
 template <class ExactDistance>
 LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const double* q0, const double* q1,
                 robot::JointSegmentBound& bound, const RobotCcdOptions& options, double end, Counters& count,
-                Witness& closest, const ExactDistance& exact_distance, CcdWarmStart* warm = nullptr) {
-  PairLoop<ExactDistance> pair(ccd, unit, options, exact_distance, warm);
+                Witness& closest, const ExactDistance& exact_distance, CcdWarmStart* warm = nullptr,
+                const detail::Deadline* deadline = nullptr) {
+  PairLoop<ExactDistance> pair(ccd, unit, options, exact_distance, warm, deadline);
   // Whichever way the loop ends (an exception too), its search state goes back to `warm`.
   struct SaveOnExit {
     const PairLoop<ExactDistance>& pair;

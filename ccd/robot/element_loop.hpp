@@ -58,11 +58,12 @@ class ElementLoop {
   /// sooner (a small budget can end it unresolved earlier than its own loop would).
   /// `prepared_at_start`: `bound` is prepared at τ = 0 for this link already (the query's
   /// pass at τ = 0 did it, and nothing since), so the first turn need not do it again.
+  /// `deadline` (optional): the query's time budget, as PairLoop::outOfTurns checks it.
   LoopEnd run(const RobotCcd& ccd, const double* q0, const double* q1, robot::JointSegmentBound& bound,
               const RobotCcdOptions& options, double end, Counters& count, Witness& closest,
-              bool prepared_at_start) {
+              bool prepared_at_start, const detail::Deadline* deadline = nullptr) {
     // The pairs' loops point at their members' distances: started once nothing moves.
-    for (Member& m : members_) m.loop.start(ccd, *m.distance.unit, options, m.distance, m.warm);
+    for (Member& m : members_) m.loop.start(ccd, *m.distance.unit, options, m.distance, m.warm, deadline);
     struct SaveOnExit {
       std::vector<Member>& members;
       ~SaveOnExit() {

@@ -133,7 +133,11 @@ RobotCcdResult RobotCcd::query(const double* q0, const double* q1, Workspace& ws
   if (&ws.bound.robot() != robot_.get())
     throw Error(ErrorCode::InvalidArgument,
                 "robot CCD: the workspace was made for another robot (use this RobotCcd's makeWorkspace())");
+  if (!(options.max_seconds > 0))
+    throw Error(ErrorCode::InvalidArgument, "robot CCD max_seconds must be positive (or infinite: no budget), got " +
+                                                formatNumber(options.max_seconds));
   const auto start = std::chrono::steady_clock::now();
+  const detail::Deadline deadline(start, options.max_seconds);
   RobotCcdResult r;
   Counters count;
   Witness closest;
@@ -169,7 +173,7 @@ RobotCcdResult RobotCcd::query(const double* q0, const double* q1, Workspace& ws
       }
       CcdWarmStart& warm = ws.warm[u];
       const UnitDistance exact{&unit, detail::DistanceHint{warm.triangle_a, warm.triangle_b}};
-      keepEarliest(advance(*this, unit, q0, q1, ws.bound, options, earliest.time, count, closest, exact, &warm));
+      keepEarliest(advance(*this, unit, q0, q1, ws.bound, options, earliest.time, count, closest, exact, &warm, &deadline));
       bound_at_start = false;
       warm.triangle_a = exact.hint.triangle_a, warm.triangle_b = exact.hint.triangle_b;
       ++u;
@@ -206,7 +210,8 @@ RobotCcdResult RobotCcd::query(const double* q0, const double* q1, Workspace& ws
       element_loop.add(pair, ws.warm[u]);
     }
     if (!element_loop.empty()) {
-      keepEarliest(element_loop.run(*this, q0, q1, ws.bound, options, earliest.time, count, closest, bound_at_start));
+      keepEarliest(
+          element_loop.run(*this, q0, q1, ws.bound, options, earliest.time, count, closest, bound_at_start, &deadline));
       bound_at_start = false;  // the loop prepared it at its own times
     }
   }

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "body_impl.hpp"
+#include "deadline.hpp"
 #include "distance.hpp"
 #include "distance_recall.hpp"
 #include "hull_gap.hpp"
@@ -102,7 +103,11 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
   if (options.max_iterations < 1)
     throw Error(ErrorCode::InvalidArgument, "CCD max_iterations must be at least 1, got " +
                                                 std::to_string(options.max_iterations));
+  if (!(options.max_seconds > 0))
+    throw Error(ErrorCode::InvalidArgument, "CCD max_seconds must be positive (or infinite: no budget), got " +
+                                                formatNumber(options.max_seconds));
   const auto start = std::chrono::steady_clock::now();
+  const detail::Deadline deadline(start, options.max_seconds);
   const Impl& impl = *impl_;
   const double delta = options.tolerance;
   const MotionBound bound_a = motionBound(impl.a, motion_a);
@@ -193,7 +198,8 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
   const bool triangle_slabs = options.triangle_slabs && (path == detail::DistancePath::TrianglesFcl || mesh_shape);
   detail::SlabSchedule slab_schedule;
   for (;;) {
-    if (r.iterations + r.reused_steps >= options.max_iterations) {
+    if (r.iterations + r.reused_steps >= options.max_iterations ||
+        (r.iterations + r.reused_steps > 0 && deadline.passed())) {
       r.status = CcdStatus::Unresolved;
       r.collides = true;
       r.toc = t;

@@ -24,6 +24,7 @@ struct CcdCliOptions {
   std::string bound = "displacement";
   std::optional<double> tolerance;
   std::optional<long long> max_iterations;
+  std::optional<double> max_seconds;  // --max-seconds
   bool no_swept_sets = false;  // --no-swept-sets
   bool no_reuse = false;       // --no-reuse
   bool no_relative = false;    // --no-relative-motion
@@ -39,7 +40,7 @@ int runCcd(const CcdCliOptions& cli) {
   options.relative_motion = !cli.no_relative;
   options.periodicity = !cli.no_periodicity;
   options.triangle_slabs = !cli.no_triangle_slabs;
-  checkLoopOptions(cli.tolerance, cli.max_iterations);
+  checkLoopOptions(cli.tolerance, cli.max_iterations, cli.max_seconds);
   const ccd::Scene scene = ccd::loadScene(cli.scene);
   // The scene reader accepts "obstacles" for `cdist ccd-robot`; ignoring them here would
   // report "free" for a scene in which an obstacle is hit.
@@ -49,6 +50,7 @@ int runCcd(const CcdCliOptions& cli) {
   options = scene.options(options);  // then the command line's, which override the scene's
   if (cli.tolerance) options.tolerance = *cli.tolerance;
   if (cli.max_iterations) options.max_iterations = static_cast<int>(*cli.max_iterations);
+  if (cli.max_seconds) options.max_seconds = *cli.max_seconds;
 
   const ccd::CcdChecker checker(scene.a.body, scene.b.body);
   // The query's own errors (a tolerance below the rounding margin at the scene's coordinates)
@@ -106,6 +108,8 @@ const RegisterCommand kRegister{Command{[](CLI::App& top) {
                 "speed near contact, instead of their speed along each near pair's normal)");
   app->add_option("--max-iterations", options->max_iterations,
                   "budget of loop turns, evaluated and reused (overrides the scene's \"max_iterations\")");
+  app->add_option("--max-seconds", options->max_seconds,
+                  "time budget of the query: once spent, the answer is \"unresolved\" at the last certified time");
   return Subcommand{app, [options] { return runCcd(*options); }};
 }}};
 

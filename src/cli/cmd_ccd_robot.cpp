@@ -33,6 +33,7 @@ struct CcdRobotOptions {
   std::string bound = "displacement";
   std::optional<double> tolerance;
   std::optional<long long> max_iterations;
+  std::optional<double> max_seconds;  // --max-seconds
   bool self_collision = false;
   std::vector<std::string> skip_pairs, check_pairs;  // LINK_A,LINK_B
   std::string srdf;                                  // "": none
@@ -73,7 +74,7 @@ int runCcdRobot(const CcdRobotOptions& cli) {
     options.bound = robot::BoundForm::Trajectory;
   else
     throw Error(ErrorCode::InvalidArgument, "unknown --bound " + quoted(cli.bound) + " (expected displacement or trajectory)");
-  checkLoopOptions(cli.tolerance, cli.max_iterations);
+  checkLoopOptions(cli.tolerance, cli.max_iterations, cli.max_seconds);
   const std::vector<double> q0 = parseJointVector(cli.from, "--from");
   const std::vector<double> q1 = parseJointVector(cli.to, "--to");
   ccd::SelfCollisionSetup self;
@@ -91,6 +92,7 @@ int runCcdRobot(const CcdRobotOptions& cli) {
   options = env.options(options);  // then the command line's, which override the scene's
   if (cli.tolerance) options.tolerance = *cli.tolerance;
   if (cli.max_iterations) options.max_iterations = static_cast<int>(*cli.max_iterations);
+  if (cli.max_seconds) options.max_seconds = *cli.max_seconds;
   std::vector<std::string> obstacle_names;
   for (const auto& o : env.obstacles) obstacle_names.push_back(o.name);
   const ccd::RobotCcd ccd(std::move(model), std::move(env.obstacles), self);
@@ -141,6 +143,8 @@ const RegisterCommand kRegister{Command{[](CLI::App& top) {
   app->add_option("--tolerance", options->tolerance, "contact distance (default: the scene's \"tolerance\" or 1e-4)");
   app->add_option("--max-iterations", options->max_iterations,
                   "iteration budget per link and per link pair (default: the scene's or 10000)");
+  app->add_option("--max-seconds", options->max_seconds,
+                  "time budget of the query: once spent, the answer is \"unresolved\" at the last certified time");
   app->add_flag("--self-collision", options->self_collision,
                 "also check non-adjacent link pairs against each other (adjacent: a link and its nearest ancestor "
                 "with geometry)");

@@ -110,6 +110,13 @@ TEST_F(CcdCli, FreeHasNullTocAndOptionsOverride) {
   EXPECT_EQ(j["status"], "unresolved");
   EXPECT_EQ(j["collides"], true);
   EXPECT_EQ(j["iterations"], 1);
+  // A time budget far below the query's time on a spin that takes hundreds of turns near a
+  // cylinder: unresolved after at least one turn.
+  r = run("ccd --scene " + path + " --no-swept-sets --no-periodicity --tolerance 1e-7 --max-seconds 1e-9");
+  ASSERT_EQ(r.status, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "unresolved");
+  EXPECT_GE(j["iterations"].get<int>(), 1);
 }
 
 TEST_F(CcdCli, InitialContact) {
@@ -147,6 +154,8 @@ TEST_F(CcdCli, BadInputExitsTwoWithOneMessage) {
       {"ccd --scene " + far, far + ": CCD tolerance 0.0001 is too small for this scene"},
       {"ccd --scene " + good + " --tolerance 0", "tolerance"},
       {"ccd --scene " + good + " --max-iterations 0", "max-iterations"},
+      {"ccd --scene " + good + " --max-seconds 0", "--max-seconds must be a positive number of seconds"},
+      {"ccd --scene " + good + " --max-seconds -1", "--max-seconds must be a positive number of seconds"},
       {"ccd", "--scene"},
   };
   for (const Case& c : cases) {

@@ -274,11 +274,56 @@ TEST(Loop, UnresolvedOnATinyBudget) {
   }
 }
 
+// CcdOptions::max_seconds: a spin near a wall that the plain loop takes hundreds of turns
+// to prove free (ten spins) ends "unresolved" within the budget, at a time before which it is
+// free; a bar that hits the wall is never reported later than the truth; the first turn always
+// runs (an initial contact is found on any budget); an ample budget changes nothing.
+TEST(Loop, TimeBudgetEndsUnresolvedNeverFreeNeverLate) {
+  const BarScene near(2.05, 2 * kPi * 10);
+  CcdOptions o = plain(BoundKind::Displacement);
+  const CcdResult full = near.checker.query(near.bar(), near.wall(), o);
+  ASSERT_EQ(full.status, CcdStatus::Free);
+  ASSERT_GT(full.iterations, 300);
+  o.max_seconds = 1e-5;
+  const CcdResult cut = near.checker.query(near.bar(), near.wall(), o);
+  EXPECT_EQ(cut.status, CcdStatus::Unresolved);
+  EXPECT_TRUE(cut.collides);
+  EXPECT_GE(cut.iterations, 1);
+  EXPECT_LT(cut.iterations, full.iterations);
+  EXPECT_GE(cut.toc, 0.0);
+  EXPECT_LT(cut.toc, 1.0);
+  o.max_seconds = 1e3;
+  const CcdResult ample = near.checker.query(near.bar(), near.wall(), o);
+  EXPECT_EQ(ample.status, full.status);
+  EXPECT_EQ(ample.iterations, full.iterations);
+
+  const BarScene hit(1.9, 2 * kPi * 10);
+  for (double budget : {1e-300, 1e-6, 1e-4, 1e3}) {
+    CcdOptions h = plain(BoundKind::Displacement);
+    h.max_seconds = budget;
+    const CcdResult r = hit.checker.query(hit.bar(), hit.wall(), h);
+    ASSERT_NE(r.status, CcdStatus::Free) << budget;
+    EXPECT_LE(r.toc, hit.trueToc()) << budget;
+    EXPECT_GE(r.iterations, 1) << budget;
+  }
+
+  const CcdChecker boxes(Body::box(Vec3(1, 1, 1)), Body::box(Vec3(1, 1, 1)));
+  CcdOptions tiny;
+  tiny.max_seconds = 1e-300;
+  const Motion moving = Motion::linearAngular(Pose::Identity(), Vec3::Zero(), Vec3(10, 0, 0), Vec3::Zero());
+  EXPECT_EQ(boxes.query(moving, Motion::stationary(at(-1, 0, 0)), tiny).status, CcdStatus::InitialContact);
+}
+
 TEST(Loop, RejectsBadOptions) {
   const CcdChecker checker(Body::sphere(1.0), Body::sphere(1.0));
   EXPECT_THROW(checker.query(Motion(), Motion(), options(BoundKind::Displacement, 0.0)), Error);
   EXPECT_THROW(checker.query(Motion(), Motion(), options(BoundKind::Displacement, std::nan(""))), Error);
   EXPECT_THROW(checker.query(Motion(), Motion(), options(BoundKind::Displacement, 1e-4, 0)), Error);
+  for (double seconds : {0.0, -1.0, std::nan("")}) {
+    CcdOptions o;
+    o.max_seconds = seconds;
+    EXPECT_THROW(checker.query(Motion(), Motion(), o), Error) << seconds;
+  }
   // A tolerance below the floating-point margin at these coordinates cannot be honoured; the
   // message gives the numbers readably and says which setting to change.
   try {

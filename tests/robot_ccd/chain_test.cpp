@@ -425,6 +425,56 @@ TEST(RobotCcdChain, SelfPairsFarApartAtTheStartThatMeetLateAgreeWithGroundTruth)
   EXPECT_GE(late, 5) << "contacts late in the segment";
 }
 
+// RobotCcdOptions::max_seconds: on the curling chain (self-collision) and among boxes, a
+// budget far below the query's own time ends it "unresolved" at a time no later than the
+// truth's first touch, never "free" where the truth touches; an ample budget changes nothing;
+// a value that is not positive is refused.
+TEST(RobotCcdChain, TimeBudgetEndsUnresolvedNeverFreeNeverLate) {
+  const robot::RobotModel model = planarChain(std::vector<double>(10, 0.3));
+  ccd::SelfCollisionSetup setup;
+  setup.enabled = true;
+  std::vector<BoxObstacle> boxes;
+  for (int i = 0; i < 12; ++i) boxes.push_back({Vec3(0.1, 0.1, 0.3), at(-1.5 + 0.27 * i, 1.2 - 0.2 * (i % 3), 0.1)});
+  const RobotCcd ccd(model, ccdObstacles(boxes), setup);
+  const TruthScene truth(model, truthObstacles(boxes));
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> U(0, 1);
+  int cut = 0, touching = 0;
+  for (int i = 0; i < 16; ++i) {
+    std::vector<double> q0(10), q1(10);
+    for (int j = 0; j < 10; ++j) {
+      q0[j] = 0.05 * (2 * U(rng) - 1);
+      q1[j] = j == 0 ? 3 * U(rng) - 1.5 : (i % 2 ? 1.0 : -1.0) * (0.4 + 0.5 * U(rng));
+    }
+    ccd::RobotCcdOptions ample, tight;
+    ample.max_seconds = 1e3;
+    tight.max_seconds = 1e-6;
+    const auto full = ccd.query(q0, q1), same = ccd.query(q0, q1, ample), r = ccd.query(q0, q1, tight);
+    const std::string what = "edge " + std::to_string(i);
+    EXPECT_EQ(same.status, full.status) << what;
+    EXPECT_EQ(same.iterations, full.iterations) << what;
+    const TruthAnswer t = truth.firstTouch(q0, q1, 1e-5, ccd.selfPairs());
+    touching += t.touches;
+    if (t.touches) {
+      EXPECT_TRUE(r.collides) << what;
+      EXPECT_LE(r.toc, t.first + 1e-12) << what;
+    }
+    if (r.status == ccd::CcdStatus::Unresolved) {
+      ++cut;
+      EXPECT_LE(r.toc, full.collides ? full.toc : 1.0) << what;
+    } else {
+      EXPECT_EQ(r.status, full.status) << what;  // done before the budget ran out
+    }
+  }
+  EXPECT_GE(touching, 4);
+  EXPECT_GE(cut, 8);
+  for (double seconds : {0.0, -1.0, std::nan("")}) {
+    ccd::RobotCcdOptions bad;
+    bad.max_seconds = seconds;
+    EXPECT_THROW(ccd.query(std::vector<double>(10, 0.0), std::vector<double>(10, 0.1), bad), Error) << seconds;
+  }
+}
+
 TEST(RobotCcdChain, DegenerateEdgesAndFarLinks) {
   const robot::RobotModel model = planarChain();
   const RobotCcd ccd(model, ccdObstacles({{Vec3(0.1, 0.1, 0.1), at(0, -0.8, 0.1)}}));

@@ -273,6 +273,7 @@ TEST_F(CcdRobotCli, BadInputExitsTwoWithOneMessageAndNoOutput) {
   for (const auto& extra : std::vector<std::vector<std::string>>{{"--bound", "chord"},
                                                                 {"--tolerance", "-1"},
                                                                 {"--max-iterations", "0"},
+                                                                {"--max-seconds", "0"},
                                                                 {"--skip-pair", "base,fore"},
                                                                 {"--self-collision", "--skip-pair", "base"},
                                                                 {"--self-collision", "--skip-pair", "base,nosuch"},

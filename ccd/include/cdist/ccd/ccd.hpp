@@ -53,6 +53,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <memory>
 
 namespace cdist::ccd {
@@ -73,6 +74,13 @@ struct CcdOptions {
   BoundKind bound = BoundKind::Displacement;  ///< λ (cdist) or μ (trajectory length)
   double tolerance = 1e-4;  ///< δ > 0: contact is reported once the distance is ≤ δ
   int max_iterations = 10000;  ///< ≥ 1: loop turns and reused steps before "unresolved"
+  /// > 0: a time budget for one query, in seconds of the steady clock (+∞: none). Once a
+  /// query has run this long it ends "unresolved" at the last time it had certified (never
+  /// a false "free"), as when its turns run out. Checked before each turn after the first,
+  /// so a query overruns it by at most one turn (one distance evaluation) and always gets
+  /// its first turn (a contact at τ = 0 is still found). For a caller that must answer within
+  /// a frame: a near-parallel sliding contact between meshes can take many turns.
+  double max_seconds = std::numeric_limits<double>::infinity();
   /// Try the swept-set certificate for rotating bodies: a body turning about the axis of its
   /// motion stays within η (its largest distance to that axis) of the axis, inside the
   /// cylinder spanned by its extent along the axis and swept by the axis's own travel,

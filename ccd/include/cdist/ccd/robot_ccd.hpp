@@ -85,6 +85,7 @@
 #include <cdist/robot/robot_disp.hpp>
 #include <cdist/robot/srdf.hpp>
 
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -106,6 +107,11 @@ struct RobotCcdOptions {
   double tolerance = 1e-4;     ///< δ > 0: contact once a distance is ≤ δ (base-frame units)
   int max_iterations = 10000;  ///< ≥ 1: loop turns per (element, obstacle) or (element, element) pair before "unresolved"
   bool check_limits = true;    ///< checked query: reject joint vectors outside the URDF limits
+  /// > 0: a time budget for one query, in seconds of the steady clock (+∞: none). Once the
+  /// query has run this long, a pair that is due for a turn after its first ends the query
+  /// "unresolved" at the last time all pairs had certified (never a false "free"), as when its
+  /// turns run out; a query overruns it by at most about one turn of each pair still running.
+  double max_seconds = std::numeric_limits<double>::infinity();
 };
 
 /// A static environment and the loop settings a scene file may carry.
