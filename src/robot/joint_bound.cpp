@@ -13,7 +13,8 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 // The step solver evaluates the chord and its slope for every joint at every Newton iteration;
-// through libm (sin, cos) that was a quarter of a long robot edge's time. Both come from the
+// libm's sin and cos were the largest single cost in a profile of long robot edges (removing
+// them made those edges 10–14 % faster). Both come from the
 // Taylor series of sin y and cos y instead, y = x/2 ≤ π/2, cut after a positive term (y¹⁷ and
 // y¹⁶): for y ≥ 0 the partial sums of either series alternate about it, so such a cut bounds
 // it from above, here within y¹⁹/19! ≤ 5e-14 of it (1e-17 for y ≤ 1). The factor 1 + 16 ε
