@@ -34,7 +34,8 @@ double chordOfAngle(double x) {
   return std::min(x, x * h * kRoundUp);  // the exact chord is below the arc x: keep chord ≤ trajectory
 }
 
-// ≥ the slope of chordOfAngle at x < π, cos(x/2), within 5e-14 of it: the series
+// ≥ the slope of chordOfAngle at x < π, cos(x/2), within 6e-13 of it (absolute; relative to
+// cos(x/2) the excess grows as x nears π, where cos vanishes): the series
 // cos y = 1 − y²/(1·2) (1 − y²/(3·4) (1 − … (1 − y²/(15·16)))).
 double chordSlope(double x) {
   const double s = 0.25 * x * x;
@@ -311,7 +312,7 @@ double JointSegmentBound::largestStep(int link_a, int link_b, double budget, Bou
   });
   if (concave) {
     if (!(slope * max_delta > budget)) return max_delta;  // even the trajectory form fits
-    // A budget of 2η or more for every turning joint: the chord form allows the whole step
+    // A budget of chord(π) η ≈ 2η (1 + 5e-14) or more for every turning joint: the chord form allows the whole step
     // however far they turn (Newton's method below would stop where the chords saturate, at
     // Δr = π, where its derivative vanishes: a joint turning several times crept by π/r).
     if (form == BoundForm::Chord && !(ceiling > budget) && sum(max_delta) <= budget) return max_delta;
@@ -344,7 +345,10 @@ double JointSegmentBound::largestStep(int link_a, int link_b, double budget, Bou
       evaluate(lo, value, derivative);
     }
     while (lo > 0 && value > budget) lo *= 1 - 1e-12, evaluate(lo, value, derivative);  // rounding
-    for (int iteration = 0; iteration < 8; ++iteration) {
+    // Up to 24 steps: where several fast joints' chords saturate one after another the bound
+    // is nearly flat and the steps creep (an audit found multi-turn UR5 steps 5 % short of the
+    // root after 8); each step is one evaluation of the series above.
+    for (int iteration = 0; iteration < 24; ++iteration) {
       if (!(derivative > 0) || !(budget > value)) break;
       const double next = std::min(max_delta, lo + (budget - value) / derivative);
       if (!(next > lo * (1 + 1e-5))) break;  // converged: the next step would gain < 10⁻⁵

@@ -80,7 +80,7 @@ class JointSegmentBound {
   /// The largest Δ ∈ [0, max_delta] with bound(link, Δ, form) ≤ budget; the answer always
   /// satisfies the inequality as evaluated. Without floating joints the bound is concave in Δ:
   /// the trajectory form is linear (one division) and the chord form is solved by Newton's
-  /// method from below (until a step gains less than 10⁻⁵ of Δ, at most 8 steps; skipped
+  /// method from below (until a step gains less than 10⁻⁵ of Δ, at most 24 steps; skipped
   /// when the trajectory root is provably within 0.1 % of the chord root); with a floating
   /// joint, bisection on the monotone bound to a relative 1e-12 of max_delta. 0 if budget < 0.
   double largestStep(int link, double budget, BoundForm form, double max_delta) const;
