@@ -8,7 +8,8 @@
 // EDGES (default 100, at least 10) edges per row, of two kinds: short (a planner's local step:
 // q0 + U(−0.1, 0.1) rad per joint) and long (q1 = U(−1.5, 1.5) rad per joint); q0 bends each
 // joint by U(−0.6, 0.6) rad (fixed seed: every run and every commit see the same edges).
-// Links are 0.3 × 0.06 × 0.06 boxes 0.34 apart; the joints turn about z and y in turn.
+// Links are 0.3 × 0.06 × 0.06 boxes 0.34 apart (or three boxes that split each, for N = 6 … 24);
+// the joints turn about z and y in turn.
 // Answers are not checked against a ground truth here (tests/robot_ccd does that, e.g.
 // SelfPairsFarApartAtTheStartThatMeetLateAgreeWithGroundTruth); the table reports how many
 // edges collide so that runs can be compared.
@@ -22,6 +23,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "csv_file.hpp"
@@ -39,9 +41,19 @@ double percentile(std::vector<double> v, double p) {
   return v[std::min(v.size() - 1, std::size_t(p * double(v.size())))];
 }
 
-std::string chainUrdf(int links) {
+// A link's collision geometry: one 0.3 × 0.06 × 0.06 box along x, or `elements` boxes that
+// split it (the element pairs of a link pair then share the pair's loop).
+std::string linkBoxes(int elements) {
   std::ostringstream s;
-  const char* box = "<collision><origin xyz=\"0.15 0 0\"/><geometry><box size=\"0.3 0.06 0.06\"/></geometry></collision>";
+  for (int e = 0; e < elements; ++e)
+    s << "<collision><origin xyz=\"" << 0.3 * (e + 0.5) / elements << " 0 0\"/><geometry><box size=\"" << 0.3 / elements
+      << " 0.06 0.06\"/></geometry></collision>";
+  return s.str();
+}
+
+std::string chainUrdf(int links, int elements) {
+  std::ostringstream s;
+  const std::string box = linkBoxes(elements);
   s << "<robot name=\"chain\"><link name=\"l0\">" << box << "</link>";
   for (int i = 1; i < links; ++i) {
     s << "<link name=\"l" << i << "\">" << box << "</link>"
@@ -54,7 +66,7 @@ std::string chainUrdf(int links) {
 }
 
 struct Row {
-  int links = 0, pairs = 0;
+  int links = 0, elements = 1, pairs = 0;
   std::string kind;
   std::vector<double> us;
   int colliding = 0;
@@ -69,14 +81,15 @@ int main(int argc, char** argv) {
   if (const int code = bench::parseSizeAndCsv(argc, argv, kUsage, 10, edges, csv_path); code >= 0) return code;
   bench::CsvFile csv;
   if (!bench::openCsv(csv, csv_path, "cdist_bench_chain_self",
-                      "links,self_pairs,edges,kind,us_median,us_p90,colliding,loop_turns_per_edge,"
+                      "links,elements_per_link,self_pairs,edges,kind,us_median,us_p90,colliding,loop_turns_per_edge,"
                       "pairs_settled_by_balls_per_edge,distance_calls_per_edge\n"))
     return 1;
   std::vector<Row> rows;
-  for (int links : {6, 12, 24, 48}) {
+  const std::pair<int, int> chains[] = {{6, 1}, {12, 1}, {24, 1}, {48, 1}, {6, 3}, {12, 3}, {24, 3}};
+  for (const auto& [links, elements] : chains) {
     ccd::SelfCollisionSetup self;
     self.enabled = true;
-    const ccd::RobotCcd checker(robot::loadUrdfString(chainUrdf(links), "chain.urdf"), {}, self);
+    const ccd::RobotCcd checker(robot::loadUrdfString(chainUrdf(links, elements), "chain.urdf"), {}, self);
     ccd::RobotCcd::Workspace ws = checker.makeWorkspace();
     const int dof = checker.model().jointVectorSize();
     for (const char* kind : {"short", "long"}) {
@@ -84,7 +97,7 @@ int main(int argc, char** argv) {
       std::mt19937_64 rng(11);
       std::uniform_real_distribution<double> u(-1.0, 1.0);
       Row row;
-      row.links = links, row.pairs = int(checker.selfPairs().size()), row.kind = kind;
+      row.links = links, row.elements = elements, row.pairs = int(checker.selfPairs().size()), row.kind = kind;
       for (int e = 0; e < edges; ++e) {
         std::vector<double> q0(dof), q1(dof);
         for (int j = 0; j < dof; ++j) {
@@ -101,15 +114,15 @@ int main(int argc, char** argv) {
       }
       rows.push_back(row);
       if (csv.get())
-        std::fprintf(csv.get(), "%d,%d,%d,%s,%.3f,%.3f,%d,%.1f,%.1f,%.2f\n", links, row.pairs, edges, kind,
+        std::fprintf(csv.get(), "%d,%d,%d,%d,%s,%.3f,%.3f,%d,%.1f,%.1f,%.2f\n", links, elements, row.pairs, edges, kind,
                      percentile(row.us, 0.5), percentile(row.us, 0.9), row.colliding, row.turns, row.balls, row.calls);
     }
   }
   std::printf("Chains of N box links, self-collision, %d edges per row (robot CCD, chord bound, δ = 1e-4)\n\n", edges);
-  std::printf("| links | self pairs | edges | median µs | p90 µs | colliding | loop turns / edge | settled by balls / edge | distance calls / edge |\n");
-  std::printf("|---:|---:|---|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| links | elements / link | self pairs | edges | median µs | p90 µs | colliding | loop turns / edge | settled by balls / edge | distance calls / edge |\n");
+  std::printf("|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|\n");
   for (const Row& r : rows)
-    std::printf("| %d | %d | %s | %.1f | %.1f | %d | %.1f | %.1f | %.2f |\n", r.links, r.pairs, r.kind.c_str(),
+    std::printf("| %d | %d | %d | %s | %.1f | %.1f | %d | %.1f | %.1f | %.2f |\n", r.links, r.elements, r.pairs, r.kind.c_str(),
                 percentile(r.us, 0.5), percentile(r.us, 0.9), r.colliding, r.turns, r.balls, r.calls);
   return bench::commitCsv(csv, csv_path, "cdist_bench_chain_self") ? 0 : 1;
 }

@@ -1,8 +1,10 @@
 #pragma once
-// Internal to cdist::robot_ccd: the loop over the obstacle pairs of one link element that
-// their balls did not settle at τ = 0. They share its turns: each turn prepares the link's
-// joint-space bound once (forward kinematics and one η per joint on its path, the cost of a
-// turn) and evaluates the pairs due at that time; the step is the shortest of theirs.
+// Internal to cdist::robot_ccd: the loop over the pairs that their balls did not settle at
+// τ = 0 and that step on one bound — the obstacle pairs of one link element, or the element
+// pairs of one self-collision link pair. They share its turns: each turn prepares the
+// joint-space bound of the link (pair) once (forward kinematics and one η per joint on the
+// paths, the cost of a turn) and evaluates the pairs due at that time; the step is the
+// shortest of theirs.
 #include <cdist/ccd/robot_ccd.hpp>
 
 #include <algorithm>
@@ -30,8 +32,9 @@ struct UnitDistance {
   }
 };
 
-/// The pairs of one link element with its obstacles, run as one loop. Reused across queries
-/// (clear() keeps the memory).
+/// Pairs of one link with obstacles, or of one link with one other link (Unit::link and
+/// Unit::other the same for all), run as one loop. Reused across queries (clear() keeps the
+/// memory).
 class ElementLoop {
  public:
   void clear() { members_.clear(); }
@@ -74,10 +77,11 @@ class ElementLoop {
       }
     } save_on_exit{members_};
     const int link = members_.front().distance.unit->link;
+    const int other = members_.front().distance.unit->other;  // −1: obstacle pairs
     const double half_delta = 0.5 * options.tolerance;
     double t = 0.0;
     for (bool first = true;; first = false) {
-      if (!(first && prepared_at_start)) bound.prepareLinks(q0, q1, t, link);
+      if (!(first && prepared_at_start)) bound.prepareLinks(q0, q1, t, link, other);
       const double remaining = end - t;
       double step = remaining;  // the turn's step: within every active pair's certificate
       LoopEnd event;            // Free: none at this turn
@@ -90,7 +94,7 @@ class ElementLoop {
           return;
         }
         if (turn.event) return noteEvent(event, turn.end);
-        const double own = bound.largestStep(link, -1, turn.lower - half_delta, options.bound, remaining);
+        const double own = bound.largestStep(link, other, turn.lower - half_delta, options.bound, remaining);
         // (A step that is not a number would leave the pair never due and the loop stuck.)
         if (!(own >= 0)) return noteEvent(event, m.loop.unresolvedAt(t));
         if (own >= remaining) {  // safe up to `end`

@@ -1,8 +1,8 @@
-// The robot CCD query: conservative advancement of every (link element, obstacle) pair — a
-// pass at τ = 0 settles the far ones, the others of one element share one loop's turns
-// (element_loop.hpp) — and one loop per element pair of the self-collision link pairs, each
-// stepping with the joint-space bound of fact 8; the earliest contact of all of them is the
-// answer (robot_ccd.hpp).
+// The robot CCD query: conservative advancement of every (link element, obstacle) pair and
+// of every element pair of the self-collision link pairs, stepping with the joint-space bound
+// of fact 8 — passes at τ = 0 settle the far ones on their balls, and the others share one
+// loop's turns per link element (obstacles) or per link pair (self-collision,
+// element_loop.hpp); the earliest contact of all of them is the answer (robot_ccd.hpp).
 #include <cdist/ccd/robot_ccd.hpp>
 #include <cdist/error.hpp>
 
@@ -25,11 +25,9 @@ using detail::robot_loop::BallGap;
 using detail::robot_loop::ballGap;
 using detail::robot_loop::ballsSettle;
 using detail::robot_loop::settledOnBalls;
-using detail::robot_loop::advance;
 using detail::robot_loop::Counters;
 using detail::robot_loop::ElementLoop;
 using detail::robot_loop::LoopEnd;
-using detail::robot_loop::UnitDistance;
 using detail::robot_loop::Witness;
 
 /// A link at τ = 0 of the segment: its pose, the rounding of the joint values that place it,
@@ -165,18 +163,20 @@ RobotCcdResult RobotCcd::query(const double* q0, const double* q1, Workspace& ws
         self_prepared = true;
         bound_at_start = false;
       }
-      if (self_at_start.settles[u - self_at_start.first]) {
-        ++count.iterations;  // the pair's first turn, as its loop would count it
-        settledOnBalls(self_at_start.balls[u - self_at_start.first], unit, count, closest);
-        ++u;
-        continue;
+      // The element pairs of one link pair come one after the other; those the pass did not
+      // settle share one loop's turns (one preparation of the pair's bound per turn).
+      element_loop.clear();
+      for (; u < units.size() && units[u].other == unit.other && units[u].link == unit.link; ++u) {
+        if (self_at_start.settles[u - self_at_start.first]) {
+          ++count.iterations;  // the pair's first turn, as its loop would count it
+          settledOnBalls(self_at_start.balls[u - self_at_start.first], units[u], count, closest);
+        } else {
+          element_loop.add(units[u], ws.warm[u]);
+        }
       }
-      CcdWarmStart& warm = ws.warm[u];
-      const UnitDistance exact{&unit, detail::DistanceHint{warm.triangle_a, warm.triangle_b}};
-      keepEarliest(advance(*this, unit, q0, q1, ws.bound, options, earliest.time, count, closest, exact, &warm, &deadline));
+      if (!element_loop.empty())
+        keepEarliest(element_loop.run(*this, q0, q1, ws.bound, options, earliest.time, count, closest, false, &deadline));
       bound_at_start = false;
-      warm.triangle_a = exact.hint.triangle_a, warm.triangle_b = exact.hint.triangle_b;
-      ++u;
       continue;
     }
     // The obstacle units of one link element come one after the other. Their first turn runs

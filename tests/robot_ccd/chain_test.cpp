@@ -425,6 +425,35 @@ TEST(RobotCcdChain, SelfPairsFarApartAtTheStartThatMeetLateAgreeWithGroundTruth)
   EXPECT_GE(late, 5) << "contacts late in the segment";
 }
 
+// Links of three elements each (the element pairs of one link pair share one loop's turns,
+// robot_ccd_query.cpp): the curling chain against the ground truth, both bound forms. The
+// extra elements are short boxes at a third and two thirds of each link, raised so that
+// they also meet on their own.
+TEST(RobotCcdChain, SelfPairsOfThreeElementLinksShareTurnsAndAgreeWithGroundTruth) {
+  robot::RobotModel base = planarChain(std::vector<double>(8, 0.3));
+  std::vector<robot::Link> links = base.links();
+  for (std::size_t k = 1; k < links.size(); ++k)
+    for (double along : {0.1, 0.2})
+      robot::addCollisionShape(links[k], {robot::ShapeType::Box, at(along, 0, 0.04), Vec3(0.06, 0.08, 0.08), {}});
+  const robot::RobotModel model(links, base.joints(), "three-element chain");
+  ccd::SelfCollisionSetup setup;
+  setup.enabled = true;
+  const RobotCcd ccd(model, {}, setup);
+  const TruthScene truth(model, {});
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> U(0, 1);
+  Tally tally;
+  for (int i = 0; i < 24; ++i) {
+    std::vector<double> q0(8), q1(8);
+    for (int j = 0; j < 8; ++j) {
+      q0[j] = 0.05 * (2 * U(rng) - 1);
+      q1[j] = j == 0 ? 2 * U(rng) - 1 : (i % 2 ? 1.0 : -1.0) * (0.5 + 0.6 * U(rng));
+    }
+    expectBothFormsAgree(ccd, truth, q0, q1, tally, "three-element edge " + std::to_string(i));
+  }
+  EXPECT_GE(tally.contact, 8);
+}
+
 // RobotCcdOptions::max_seconds: on the curling chain (self-collision) and among boxes, a
 // budget far below the query's own time ends it "unresolved" at a time no later than the
 // truth's first touch, never "free" where the truth touches; an ample budget changes nothing;
