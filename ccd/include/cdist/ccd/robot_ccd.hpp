@@ -22,9 +22,10 @@
 /// joints on both paths from the base are left out of B_a + B_b: they move the pair as one
 /// rigid body, which does not change its distance. A pair near one obstacle does not hold
 /// back the pairs of other obstacles or links: each steps on its own certificate. The pairs
-/// of one link element and its obstacles share the turns of one loop, where the link's bound
-/// is prepared once per turn (the cost of a turn) and each pair is evaluated again once it
-/// has used three quarters of its certificate; every step stays within every pair's.
+/// of one link element and its obstacles share the turns of one loop, and so do the element
+/// pairs of one self-collision link pair: the link's (pair's) bound is prepared once per turn
+/// (the cost of a turn) and each pair is evaluated again once it has used three quarters of
+/// its certificate; every step stays within every pair's.
 ///
 /// The lower bound s of a turn is the cheapest that serves, in this order (as in ccd.hpp):
 /// 1. the bounding balls, when they stay apart over the whole rest of the segment (B_k over
@@ -34,7 +35,8 @@
 ///    ball (most far ones without even their pair's rounding margin), so many obstacles are
 ///    cheap (UR5, short edges among 10,000 boxes: 0.26 ms; docs/robot_benchmarks.md). The
 ///    self-collision pairs get their first ball test from one preparation of every link at
-///    τ = 0 (a 48-link chain's 1,081 pairs: 0.54 ms per short edge);
+///    τ = 0 (a 48-link chain's 1,081 pairs: 0.54 ms per short edge), and the element pairs of
+///    one link pair that it leaves share one loop's turns;
 /// 2. the separating slab of the convex hulls: GJK on the hull vertices (warm-started from the
 ///    pair's previous turn) chooses the direction, and the bound is the exact support values
 ///    along it minus the inflation radii and the rounding margin, so it holds however GJK
