@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "csv_file.hpp"
+#include "edge_timing.hpp"
 
 using namespace cdist;
 
@@ -35,11 +36,6 @@ namespace {
 constexpr const char* kUsage =
     "usage: cdist_bench_chain_self [EDGES] [--csv FILE]\n"
     "  self-collision edge queries (robot CCD, chord bound) of chains of 6 ... 48 box links; EDGES per row (default 100)\n";
-
-double percentile(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, std::size_t(p * double(v.size())))];
-}
 
 // A link's collision geometry: one 0.3 × 0.06 × 0.06 box along x, or `elements` boxes that
 // split it (the element pairs of a link pair then share the pair's loop).
@@ -67,10 +63,7 @@ std::string chainUrdf(int links, int elements) {
 
 struct Row {
   int links = 0, elements = 1, pairs = 0;
-  std::string kind;
-  std::vector<double> us;
-  int colliding = 0;
-  double turns = 0, balls = 0, calls = 0;  // per edge
+  bench::EdgeRow timed;
 };
 
 }  // namespace
@@ -91,38 +84,22 @@ int main(int argc, char** argv) {
     self.enabled = true;
     const ccd::RobotCcd checker(robot::loadUrdfString(chainUrdf(links, elements), "chain.urdf"), {}, self);
     ccd::RobotCcd::Workspace ws = checker.makeWorkspace();
-    const int dof = checker.model().jointVectorSize();
     for (const char* kind : {"short", "long"}) {
-      const bool short_edges = std::string(kind) == "short";
-      std::mt19937_64 rng(11);
-      std::uniform_real_distribution<double> u(-1.0, 1.0);
       Row row;
-      row.links = links, row.elements = elements, row.pairs = int(checker.selfPairs().size()), row.kind = kind;
-      for (int e = 0; e < edges; ++e) {
-        std::vector<double> q0(dof), q1(dof);
-        for (int j = 0; j < dof; ++j) {
-          q0[j] = 0.6 * u(rng);
-          q1[j] = short_edges ? q0[j] + 0.1 * u(rng) : 1.5 * u(rng);
-        }
-        const auto start = std::chrono::steady_clock::now();
-        const ccd::RobotCcdResult r = checker.query(q0.data(), q1.data(), ws);
-        row.us.push_back(1e6 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-        row.colliding += r.collides;
-        row.turns += double(r.iterations) / edges;
-        row.balls += double(r.ball_checks) / edges;
-        row.calls += double(r.distance_calls) / edges;
-      }
+      row.timed = bench::timeEdges(checker, ws, kind, edges, 11, 0.6, 1.5);
+      row.links = links, row.elements = elements, row.pairs = int(checker.selfPairs().size());
       rows.push_back(row);
       if (csv.get())
         std::fprintf(csv.get(), "%d,%d,%d,%d,%s,%.3f,%.3f,%d,%.1f,%.1f,%.2f\n", links, elements, row.pairs, edges, kind,
-                     percentile(row.us, 0.5), percentile(row.us, 0.9), row.colliding, row.turns, row.balls, row.calls);
+                     row.timed.median(), row.timed.p90(), row.timed.colliding, row.timed.turns, row.timed.balls,
+                     row.timed.calls);
     }
   }
   std::printf("Chains of N box links, self-collision, %d edges per row (robot CCD, chord bound, δ = 1e-4)\n\n", edges);
   std::printf("| links | elements / link | self pairs | edges | median µs | p90 µs | colliding | loop turns / edge | settled by balls / edge | distance calls / edge |\n");
   std::printf("|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|\n");
   for (const Row& r : rows)
-    std::printf("| %d | %d | %d | %s | %.1f | %.1f | %d | %.1f | %.1f | %.2f |\n", r.links, r.elements, r.pairs, r.kind.c_str(),
-                percentile(r.us, 0.5), percentile(r.us, 0.9), r.colliding, r.turns, r.balls, r.calls);
+    std::printf("| %d | %d | %d | %s | %.1f | %.1f | %d | %.1f | %.1f | %.2f |\n", r.links, r.elements, r.pairs, r.timed.kind.c_str(),
+                r.timed.median(), r.timed.p90(), r.timed.colliding, r.timed.turns, r.timed.balls, r.timed.calls);
   return bench::commitCsv(csv, csv_path, "cdist_bench_chain_self") ? 0 : 1;
 }

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "csv_file.hpp"
+#include "edge_timing.hpp"
 #include "support/mesh_paths.hpp"
 
 using namespace cdist;
@@ -32,11 +33,6 @@ namespace {
 constexpr const char* kUsage =
     "usage: cdist_bench_obstacles [EDGES] [--csv FILE]\n"
     "  UR5 edge queries (robot CCD, chord bound) among 10 ... 10,000 boxes; EDGES per row (default 200)\n";
-
-double percentile(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, std::size_t(p * double(v.size())))];
-}
 
 std::vector<ccd::Obstacle> scatteredBoxes(int n, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-2.0, 2.0);
@@ -53,10 +49,7 @@ std::vector<ccd::Obstacle> scatteredBoxes(int n, std::mt19937_64& rng) {
 
 struct Row {
   int obstacles = 0;
-  std::string kind;
-  std::vector<double> us;
-  int colliding = 0;
-  double turns = 0, balls = 0, calls = 0;  // per edge
+  bench::EdgeRow timed;
 };
 
 }  // namespace
@@ -76,43 +69,26 @@ int main(int argc, char** argv) {
                       "pairs_settled_by_balls_per_edge,distance_calls_per_edge\n"))
     return 1;
   const robot::RobotModel model = robot::loadUrdf(urdf);
-  const int dof = model.jointVectorSize();
   std::vector<Row> rows;
   for (int n : {10, 100, 1000, 10000}) {
     std::mt19937_64 rng(5);
     const ccd::RobotCcd checker(model, scatteredBoxes(n, rng));
     ccd::RobotCcd::Workspace ws = checker.makeWorkspace();
     for (const char* kind : {"short", "long"}) {
-      const bool short_edges = std::string(kind) == "short";
-      std::mt19937_64 edge_rng(17);  // the same edges for every N
-      std::uniform_real_distribution<double> u(-1.0, 1.0);
       Row row;
-      row.obstacles = n, row.kind = kind;
-      for (int e = 0; e < edges; ++e) {
-        std::vector<double> q0(dof), q1(dof);
-        for (int j = 0; j < dof; ++j) {
-          q0[j] = 3.0 * u(edge_rng);
-          q1[j] = short_edges ? q0[j] + 0.1 * u(edge_rng) : 3.0 * u(edge_rng);
-        }
-        const auto start = std::chrono::steady_clock::now();
-        const ccd::RobotCcdResult r = checker.query(q0.data(), q1.data(), ws);
-        row.us.push_back(1e6 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-        row.colliding += r.collides;
-        row.turns += double(r.iterations) / edges;
-        row.balls += double(r.ball_checks) / edges;
-        row.calls += double(r.distance_calls) / edges;
-      }
+      row.timed = bench::timeEdges(checker, ws, kind, edges, 17, 3.0, 3.0);
+      row.obstacles = n;
       rows.push_back(row);
       if (csv.get())
-        std::fprintf(csv.get(), "%d,%d,%s,%.3f,%.3f,%d,%.1f,%.1f,%.2f\n", n, edges, kind, percentile(row.us, 0.5),
-                     percentile(row.us, 0.9), row.colliding, row.turns, row.balls, row.calls);
+        std::fprintf(csv.get(), "%d,%d,%s,%.3f,%.3f,%d,%.1f,%.1f,%.2f\n", n, edges, kind, row.timed.median(),
+                     row.timed.p90(), row.timed.colliding, row.timed.turns, row.timed.balls, row.timed.calls);
     }
   }
   std::printf("UR5 among N boxes, %d edges per row (robot CCD, chord bound, δ = 1e-4)\n\n", edges);
   std::printf("| obstacles | edges | median µs | p90 µs | colliding | loop turns / edge | settled by balls / edge | distance calls / edge |\n");
   std::printf("|---:|---|---:|---:|---:|---:|---:|---:|\n");
   for (const Row& r : rows)
-    std::printf("| %d | %s | %.1f | %.1f | %d | %.1f | %.1f | %.2f |\n", r.obstacles, r.kind.c_str(),
-                percentile(r.us, 0.5), percentile(r.us, 0.9), r.colliding, r.turns, r.balls, r.calls);
+    std::printf("| %d | %s | %.1f | %.1f | %d | %.1f | %.1f | %.2f |\n", r.obstacles, r.timed.kind.c_str(),
+                r.timed.median(), r.timed.p90(), r.timed.colliding, r.timed.turns, r.timed.balls, r.timed.calls);
   return bench::commitCsv(csv, csv_path, "cdist_bench_obstacles") ? 0 : 1;
 }
