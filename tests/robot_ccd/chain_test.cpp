@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <utility>
 
 #include "robot/robot_test_util.hpp"
 #include "robot_ccd_test_util.hpp"
@@ -396,6 +397,20 @@ TEST(RobotCcdChain, SelfCollisionAgreesWithGroundTruth) {
   EXPECT_EQ(self_contacts, tally.contact + 0 * tally.ambiguous) << "ambiguous edges: " << tally.ambiguous;
 }
 
+// An edge of a planar chain that starts nearly straight (every joint within ±0.05 rad) and
+// curls up: the base joint ends within ±base_turn, every other joint turns by
+// sign · U(bend, bend + spread), so links far apart at τ = 0 come into contact late.
+std::pair<std::vector<double>, std::vector<double>> curlingEdge(int joints, std::mt19937_64& rng, double sign,
+                                                                double base_turn, double bend, double spread) {
+  std::uniform_real_distribution<double> U(0, 1);
+  std::vector<double> q0(joints), q1(joints);
+  for (int j = 0; j < joints; ++j) {
+    q0[j] = 0.05 * (2 * U(rng) - 1);
+    q1[j] = j == 0 ? base_turn * (2 * U(rng) - 1) : sign * (bend + spread * U(rng));
+  }
+  return {q0, q1};
+}
+
 // A long chain that starts nearly straight and curls up: links far apart at τ = 0 come into
 // contact late in the segment. The query settles self pairs on their balls at τ = 0 from one
 // preparation of every link's bound (robot_ccd_query.cpp, SelfPairsAtStart); a pair settled
@@ -407,16 +422,10 @@ TEST(RobotCcdChain, SelfPairsFarApartAtTheStartThatMeetLateAgreeWithGroundTruth)
   const RobotCcd ccd(model, {}, setup);
   const TruthScene truth(model, {});
   std::mt19937_64 rng(19);
-  std::uniform_real_distribution<double> U(0, 1);
   Tally tally;
   int late = 0;
   for (int i = 0; i < 30; ++i) {
-    std::vector<double> q0(10), q1(10);
-    const double sign = i % 2 ? 1.0 : -1.0;
-    for (int j = 0; j < 10; ++j) {
-      q0[j] = 0.05 * (2 * U(rng) - 1);
-      q1[j] = j == 0 ? 2 * U(rng) - 1 : sign * (0.4 + 0.5 * U(rng));  // curls by 3.6 … 8.1 rad
-    }
+    const auto [q0, q1] = curlingEdge(10, rng, i % 2 ? 1.0 : -1.0, 1.0, 0.4, 0.5);  // curls by 3.6 … 8.1 rad
     const auto r = ccd.query(q0, q1);
     expectAgrees(r, truth, q0, q1, 1e-4, ccd.selfPairs(), tally, "fold edge " + std::to_string(i));
     if (r.collides && r.toc > 0.5) ++late;
@@ -441,14 +450,9 @@ TEST(RobotCcdChain, SelfPairsOfThreeElementLinksShareTurnsAndAgreeWithGroundTrut
   const RobotCcd ccd(model, {}, setup);
   const TruthScene truth(model, {});
   std::mt19937_64 rng(29);
-  std::uniform_real_distribution<double> U(0, 1);
   Tally tally;
   for (int i = 0; i < 24; ++i) {
-    std::vector<double> q0(8), q1(8);
-    for (int j = 0; j < 8; ++j) {
-      q0[j] = 0.05 * (2 * U(rng) - 1);
-      q1[j] = j == 0 ? 2 * U(rng) - 1 : (i % 2 ? 1.0 : -1.0) * (0.5 + 0.6 * U(rng));
-    }
+    const auto [q0, q1] = curlingEdge(8, rng, i % 2 ? 1.0 : -1.0, 1.0, 0.5, 0.6);
     expectBothFormsAgree(ccd, truth, q0, q1, tally, "three-element edge " + std::to_string(i));
   }
   EXPECT_GE(tally.contact, 8);
@@ -467,14 +471,9 @@ TEST(RobotCcdChain, TimeBudgetEndsUnresolvedNeverFreeNeverLate) {
   const RobotCcd ccd(model, ccdObstacles(boxes), setup);
   const TruthScene truth(model, truthObstacles(boxes));
   std::mt19937_64 rng(23);
-  std::uniform_real_distribution<double> U(0, 1);
   int cut = 0, touching = 0;
   for (int i = 0; i < 16; ++i) {
-    std::vector<double> q0(10), q1(10);
-    for (int j = 0; j < 10; ++j) {
-      q0[j] = 0.05 * (2 * U(rng) - 1);
-      q1[j] = j == 0 ? 3 * U(rng) - 1.5 : (i % 2 ? 1.0 : -1.0) * (0.4 + 0.5 * U(rng));
-    }
+    const auto [q0, q1] = curlingEdge(10, rng, i % 2 ? 1.0 : -1.0, 1.5, 0.4, 0.5);
     ccd::RobotCcdOptions ample, tight;
     ample.max_seconds = 1e3;
     tight.max_seconds = 1e-6;
