@@ -80,7 +80,7 @@ inline void settledOnBalls(const BallGap& balls, const RobotCcd::Impl::Unit& uni
 
 /// The state of one unit's conservative-advancement loop (one element of a link against one
 /// obstacle or one element of another link) across its turns, and one turn of it: the loop
-/// itself (advance, or the query's loop over a link element's obstacles) prepares the
+/// itself (ElementLoop in the query; advance, one pair alone, in the tests) prepares the
 /// joint-space bound at the turn's time and steps. Each turn takes the cheapest lower bound
 /// on the distance that serves: the bounding balls when they settle the pair for all the
 /// rest, the hulls' separating slab when it exceeds δ and is at least kSlabShare of a real
@@ -313,15 +313,16 @@ class PairLoop {
   bool has_cover_ = false;
 };
 
-/// Runs the conservative-advancement loop of one unit from t = 0 up to `end` (≤ 1, the
+/// Runs the conservative-advancement loop of one unit alone from t = 0 up to `end` (≤ 1, the
 /// earliest event found so far: a pair safe until then can stop there), one PairLoop turn
-/// per step.
+/// per step — what ElementLoop does with one member. The query runs every pair through
+/// ElementLoop; the tests run this one with distances of their own (a loose lower bound, to
+/// reach the "cannot step" path), which ElementLoop's UnitDistance does not take.
 template <class ExactDistance>
 LoopEnd advance(const RobotCcd& ccd, const RobotCcd::Impl::Unit& unit, const double* q0, const double* q1,
                 robot::JointSegmentBound& bound, const RobotCcdOptions& options, double end, Counters& count,
-                Witness& closest, const ExactDistance& exact_distance, CcdWarmStart* warm = nullptr,
-                const detail::Deadline* deadline = nullptr) {
-  PairLoop<ExactDistance> pair(ccd, unit, options, exact_distance, warm, deadline);
+                Witness& closest, const ExactDistance& exact_distance, CcdWarmStart* warm = nullptr) {
+  PairLoop<ExactDistance> pair(ccd, unit, options, exact_distance, warm);
   // Whichever way the loop ends (an exception too), its search state goes back to `warm`.
   struct SaveOnExit {
     const PairLoop<ExactDistance>& pair;

@@ -46,6 +46,9 @@ double chordSlope(double x) {
   return h * kRoundUp;
 }
 
+// The chord of a half turn as chordOfAngle evaluates it (2 (1 + 5e-14)): no chord exceeds it.
+const double kHalfTurnChord = chordOfAngle(kPi);
+
 // How far the joint value (angle or travel) that forward kinematics uses at q(t) can be from
 // the exact one, for a value of magnitude up to `value`: q0 + t (q1 − q0) rounds its
 // difference, product and sum, a mimic its product and offset, and a rotation's sine and
@@ -300,7 +303,6 @@ double JointSegmentBound::largestStep(int link_a, int link_b, double budget, Bou
   double quintic = 0;  // Σ η r⁵ / 1920: chord(rΔ) ≤ rΔ − (rΔ)³/24 + (rΔ)⁵/1920 while rΔ ≤ π
   double max_rate = 0;  // the fastest joint's turning rate
   double ceiling = 0;  // Σ (translation over max_delta + chord(π) η): no chord exceeds chord(π) η ≈ 2η
-  const double half_turn_chord = chordOfAngle(kPi);
   each_term([&](const Term& term) {
     concave = concave && !term.floating;
     slope += term.translation_rate + term.rotation_rate * term.eta;
@@ -308,7 +310,7 @@ double JointSegmentBound::largestStep(int link_a, int link_b, double budget, Bou
     cubic += term.eta * term.rotation_rate * r2 / 24;
     quintic += term.eta * term.rotation_rate * r2 * r2 / 1920;
     max_rate = std::max(max_rate, term.rotation_rate);
-    ceiling += term.translation_rate * max_delta + (term.rotation_rate > 0 ? half_turn_chord * term.eta : 0.0);
+    ceiling += term.translation_rate * max_delta + (term.rotation_rate > 0 ? kHalfTurnChord * term.eta : 0.0);
   });
   if (concave) {
     if (!(slope * max_delta > budget)) return max_delta;  // even the trajectory form fits
