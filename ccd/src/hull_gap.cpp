@@ -304,6 +304,22 @@ HullGap hullGap(const SupportPoints& pa, const Pose& qa, const SupportPoints& pb
     }
     have_simplex = true;
   }
+  // Face contacts (a box resting on a floor, a cylinder lying on one): GJK's iterate v is a
+  // short vector combined from vertices as large as the bodies, so its direction is off by
+  // about ε · size / distance, and the support gap along it can come out at or below 0 (a
+  // floor 200 wide 3e-7 below: the loop could not step along the floor and ended unresolved,
+  // or not, by the order of the floor's vertices). The normal of GJK's last triangle, a face
+  // of A − B, comes from differences of those vertices: accurate to ε.
+  if (!overlap && n == 3 && gap.lower < (1 - kRelativeGap) * v.norm()) {
+    Vec3 normal = (w[1] - w[0]).cross(w[2] - w[0]);
+    if (normal.dot(v) < 0) normal = -normal;
+    if (const double len = normal.norm(); len > 0) {
+      const Vec3 d = normal / len;
+      const std::uint32_t a = pa.support(Ra_t * (-d), hint_a), b = pb.support(Rb_t * d, hint_b);
+      const double bound = d.dot(qa * pa.point(a) - qb * pb.point(b));
+      if (bound > gap.lower) gap.lower = bound, gap.direction = d;
+    }
+  }
   if (warm) {
     warm->n = overlap ? n - 1 : n;
     for (int i = 0; i < warm->n; ++i) warm->a[i] = std::uint32_t(ia[i]), warm->b[i] = std::uint32_t(ib[i]);

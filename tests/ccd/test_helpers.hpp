@@ -88,6 +88,23 @@ inline Mesh boxMesh(const Vec3& s, const Vec3& c = Vec3::Zero()) {
   return m;
 }
 
+/// The same mesh with its vertices in another order (a shuffle by `seed`; seed 0: as given).
+/// Which of several tied vertices a support query or GJK picks follows the order, and no
+/// answer may depend on it.
+inline Mesh withShuffledVertices(const Mesh& mesh, std::uint64_t seed) {
+  std::vector<std::uint32_t> order(mesh.vertices.size());
+  for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+  if (seed != 0) {
+    std::mt19937_64 rng(seed);
+    std::shuffle(order.begin(), order.end(), rng);
+  }
+  Mesh out;
+  std::vector<std::uint32_t> where(order.size());
+  for (std::uint32_t k = 0; k < order.size(); ++k) out.vertices.push_back(mesh.vertices[order[k]]), where[order[k]] = k;
+  for (const auto& t : mesh.triangles) out.triangles.push_back({where[t[0]], where[t[1]], where[t[2]]});
+  return out;
+}
+
 /// Points of the body's surface (meshes: vertices; primitives: a dense sample), body frame.
 inline std::vector<Vec3> surfaceSample(const Body& body, std::mt19937_64& rng, int count = 400) {
   std::vector<Vec3> pts;
