@@ -324,20 +324,33 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
       // Rounding: the margin of these poses, twice, and of the cores' reach (c + v).
       const double rounding =
           2 * margin + 1e-10 * (motion_a.velocity().stableNorm() + motion_b.velocity().stableNorm() + radius_a + radius_b);
-      // Two tries: the K-gons as built, then each turned towards the other body's nearest
-      // point (the first try's, if the sets were apart; else the hulls' at t), where the
+      // Two tries: the K-gons as built, then each turned to face the other body, where the
       // polytope is exactly as far out as the cylinder (swept_core.hpp). The second proves a
       // needle or plate spinning over a floor closer than the K-gon's 2 % of η excess.
+      // It faces along the closest pair of the axis's parallelogram and the other body (its
+      // hull, or its own parallelogram if it turns too): a direction, not the other body's
+      // nearest point, since on a face (a floor) that point is anywhere under the body, and the
+      // direction from the axis to it was as slanted as chance made it.
       bool proved = false;
-      Vec3 near_a = hull.hull_a, near_b = hull.hull_b;
+      Vec3 a_to_b = Vec3::Zero();
       for (int attempt = 0; attempt < 2 && !proved; ++attempt) {
-        if (swept_a.usable()) swept_a.corners(t, core_a, attempt == 0 ? nullptr : &near_b);
-        if (swept_b.usable()) swept_b.corners(t, core_b, attempt == 0 ? nullptr : &near_a);
+        if (attempt == 1) {
+          thread_local detail::SupportPoints axis_a, axis_b;
+          if (swept_a.usable()) swept_a.axisCorners(t, axis_a);
+          if (swept_b.usable()) swept_b.axisCorners(t, axis_b);
+          std::uint32_t ha = 0, hb = 0;
+          const detail::HullGap axes = detail::hullGap(swept_a.usable() ? axis_a : ia.hull_points, swept_a.usable() ? Pose::Identity() : qa,
+                                                       swept_b.usable() ? axis_b : ib.hull_points, swept_b.usable() ? Pose::Identity() : qb,
+                                                       hull.hull_a - hull.hull_b, ha, hb);
+          if (axes.upper > 0) a_to_b = axes.hull_b - axes.hull_a;
+        }
+        const Vec3 b_to_a = -a_to_b;
+        if (swept_a.usable()) swept_a.corners(t, core_a, attempt == 0 ? nullptr : &a_to_b);
+        if (swept_b.usable()) swept_b.corners(t, core_b, attempt == 0 ? nullptr : &b_to_a);
         std::uint32_t ha = 0, hb = 0;
         const detail::HullGap swept = detail::hullGap(*pa, pose_a, *pb, pose_b, hull.hull_a - hull.hull_b, ha, hb);
         ++r.swept_checks;
         proved = swept.lower - radius_a - radius_b - rounding > 0.5 * delta;
-        if (swept.upper > 0) near_a = swept.hull_a, near_b = swept.hull_b;
       }
       if (proved) {
         if (hull_len - inflation < best_distance) {  // the closest pair seen: this turn's hulls

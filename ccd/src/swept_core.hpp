@@ -69,13 +69,29 @@ class SweptCore {
     return best;
   }
 
+  /// The axis's positions over [t, 1] (world): the four points c + τ v + s u, τ ∈ {t, 1},
+  /// s ∈ {a_min, a_max}. The swept set is their hull ⊕ the disc of radius η across u, so the
+  /// direction from this parallelogram to an obstacle is the one in which the swept set
+  /// comes closest to it (across u).
+  void axisCorners(double t, SupportPoints& out) const {
+    out.x.resize(4), out.y.resize(4), out.z.resize(4);
+    out.offsets.clear(), out.neighbors.clear();
+    int k = 0;
+    for (double tau : {t, 1.0})
+      for (double s : {a_min_, a_max_}) {
+        const Vec3 p = motion_.center() + tau * motion_.velocity() + s * axis_;
+        out.x[k] = p.x(), out.y[k] = p.y(), out.z[k] = p.z();
+        ++k;
+      }
+  }
+
   /// Writes the corners of the swept set's polytope for [t, 1] (world) into `out`. With
-  /// `toward` (a world point, e.g. the obstacle's point nearest to the body), the K-gon is
-  /// turned so that the direction from the axis to that point is the normal of one of its
-  /// sides, where a circumscribed K-gon is exactly as far out as the disc: the polytope then
-  /// reaches no closer to an obstacle on that side than the cylinder itself does (elsewhere it
-  /// reaches up to 1/cos(π/K) − 1 ≈ 2 % of η beyond it). Any turn of the K-gon still holds the
-  /// disc, so the certificate stays valid whatever `toward` is.
+  /// `toward` (a world direction, e.g. from axisCorners to the obstacle), the K-gon is turned
+  /// so that that direction, across the axis, is the normal of one of its sides, where a
+  /// circumscribed K-gon is exactly as far out as the disc: the polytope then reaches no
+  /// closer to an obstacle on that side than the cylinder itself does (elsewhere it reaches
+  /// up to 1/cos(π/K) − 1 ≈ 2 % of η beyond it). Any turn of the K-gon still holds the disc,
+  /// so the certificate stays valid whatever `toward` is.
   void corners(double t, SupportPoints& out, const Vec3* toward = nullptr) const {
     const std::size_t n = 4 * kSides;
     out.x.resize(n), out.y.resize(n), out.z.resize(n);
@@ -86,12 +102,16 @@ class SweptCore {
     Vec3 f1 = e1_, f2 = e2_;
     const Polygon* unit = &polygon();
     if (toward) {
-      const Vec3 w = *toward - (c + t * v);
-      const Vec3 across = w - w.dot(axis_) * axis_;
+      const Vec3 across = *toward - toward->dot(axis_) * axis_;
       const double length = across.norm();
-      // (Not for a point on the axis, or one whose direction rounding would decide.)
-      if (length > 1e-9 * (radius_ + w.norm())) {
-        f1 = across / length, f2 = axis_.cross(f1);
+      // Not for a direction (nearly) along the axis: its part across is then mostly rounding,
+      // and so would be the orthogonality of f1 to the axis, which the polytope needs in
+      // order to hold the disc (a K-gon tilted by 2e-8 rad out of the disc's plane, 1e5 wide,
+      // missed its rim by 2e-3 and proved a hit free). f1 is made orthogonal again.
+      if (length > 1e-3 * toward->norm()) {
+        f1 = across / length;
+        f1 = (f1 - f1.dot(axis_) * axis_).normalized();
+        f2 = axis_.cross(f1).normalized();
         unit = &polygon(true);  // corners at ±π/K about f1: f1 is a side's normal
       }
     }

@@ -35,10 +35,12 @@ struct FloorStep {
   truth::TruthScene truth;
 };
 
-FloorStep floorStep(const Spinner& s, double height, double spin, const Vec3& drift, const Pose& frame) {
+// The floor (10 × 10 × 1) may be turned by `floor_yaw` about its normal.
+FloorStep floorStep(const Spinner& s, double height, double spin, const Vec3& drift, const Pose& frame,
+                    double floor_yaw = 0.0) {
   // A capsule's or box's long side along the scene's x (FCL's capsule lies along z).
   const Pose lying = frame * Pose(Eigen::Translation3d(0, 0, height)) * Pose(Eigen::AngleAxisd(0.5 * kPi, Vec3::UnitY()));
-  const Pose floor = frame * Pose(Eigen::Translation3d(0, 0, -0.5));
+  const Pose floor = frame * Pose(Eigen::Translation3d(0, 0, -0.5)) * Pose(Eigen::AngleAxisd(floor_yaw, Vec3::UnitZ()));
   const Vec3 centre = lying.translation(), velocity = frame.linear() * drift, omega = frame.linear() * Vec3(0, spin, 0);
   FloorStep step;
   step.a = Motion::linearAngular(lying, centre, velocity, omega);
@@ -72,6 +74,43 @@ TEST(SweptSets, ThinBodiesSpinningJustAboveAFloorAreProvedFree) {
       proved += r.status == CcdStatus::Free;
     }
   EXPECT_EQ(proved, 6);
+}
+
+// The same spins over floors turned about their normal and built with their vertices in other
+// orders: a face contact's closest point is anywhere on the floor under the body, and the
+// K-gon was turned towards whichever one GJK met — slanted, by the floor's vertex order and
+// turn, so that its corners reached into the floor: up to a sixth of these stayed unresolved
+// after 200–630 turns. It now faces along the direction from the spin axis to the floor.
+TEST(SweptSets, ThinSpinsOverFloorsOfAnyVertexOrderAreProvedFree) {
+  const Spinner needle{Body::capsule(0.001, 1.0), truth::capsuleBody(0.001, 1.0), 0.501};
+  const Spinner plate{Body::box(Vec3(0.002, 0.3, 1.0)), truth::boxBody(Vec3(0.002, 0.3, 1.0)), std::hypot(0.5, 0.001)};
+  const Mesh slab = testing::boxMesh(Vec3(10, 10, 1));
+  std::vector<Body> floors = {Body::box(Vec3(10, 10, 1))};
+  for (std::uint64_t seed : {0, 1, 2, 3, 4}) floors.push_back(Body::mesh(testing::withShuffledVertices(slab, seed)));
+  int cases = 0, proved = 0;
+  for (std::size_t f = 0; f < floors.size(); ++f)
+    for (const Spinner* s : {&needle, &plate}) {
+      const CcdChecker checker(s->body, floors[f]);
+      for (double yaw : {0.0, 0.4, 0.25 * kPi, 1.2, 2.0})
+        for (double clearance : {1e-3, 5e-3}) {
+          const Vec3 drift = s == &needle ? Vec3(0.01, 0, 0) : Vec3(0, 0, -1e-4);
+          const FloorStep step = floorStep(*s, s->reach + clearance, 200.0, drift, Pose::Identity(), yaw);
+          const CcdResult r = checker.query(step.a, step.b);
+          const std::string what = std::string(s == &needle ? "needle" : "plate") + " over floor " + std::to_string(f) +
+                                   " turned by " + std::to_string(yaw) + ", clearance " + std::to_string(clearance);
+          // Free by construction (the lowest point of the turn stays `clearance` above the
+          // floor; the drift keeps it above); checked by the ground truth on the first floor.
+          if (f == 0) {
+            const truth::TruthResult tr = truth::groundTruth(step.truth);
+            ASSERT_FALSE(tr.collides) << what;
+          }
+          EXPECT_EQ(r.status, CcdStatus::Free) << what << ": " << toString(r.status) << " after " << r.iterations << " turns";
+          EXPECT_LE(r.iterations, 10) << what;
+          ++cases, proved += r.status == CcdStatus::Free;
+        }
+    }
+  EXPECT_EQ(cases, 6 * 2 * 5 * 2);
+  EXPECT_EQ(proved, cases);
 }
 
 // Random frames (the floor tilted and placed anywhere), drifts and spins of 50–500 rad, the
