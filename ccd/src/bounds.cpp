@@ -75,16 +75,17 @@ double MotionBound::displacementLimit() const {
 
 MotionBound motionBound(const Body& body, const Motion& motion) {
   MotionBound bound;
-  const Vec3& w = motion.angularVelocity();
   const Vec3& v = motion.velocity();
-  // Norms without overflow: an angle beyond ~1.3e154 made w.norm() infinite, u = w / ∞ = 0,
+  // Norms without overflow: an angle beyond ~1.3e154 made ω.norm() infinite, u = ω / ∞ = 0,
   // and η of a zero direction 0: a body that turns wildly was bounded as if it did not turn.
   bound.omega = motion.angle();
   if (!(bound.omega > 0)) {
     bound.v_par = v.stableNorm();  // a pure translation: every point moves by τ v
     return bound;
   }
-  const Vec3 u = w / bound.omega;
+  // (ω / |ω| is not of unit length for subnormal ω: the split of v came out 21 % short, and
+  // a step went through a wall.)
+  const Vec3 u = motion.axis();
   const double along = u.dot(v);
   bound.v_par = std::abs(along);
   bound.v_perp = (v - along * u).stableNorm();

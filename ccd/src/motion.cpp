@@ -62,6 +62,7 @@ const char* toString(MotionKind kind) noexcept {
 }
 
 double Motion::angle() const { return rotationAngle(angular_velocity_); }
+Vec3 Motion::axis() const { return unitVector(angular_velocity_); }
 
 Motion Motion::stationary(const Pose& start) {
   requireFinite(start, "start pose");

@@ -28,10 +28,7 @@ struct SlabMotion {
   MotionBound bound;
   Vec3 axis = Vec3::Zero();
   Vec3 velocity = Vec3::Zero();
-  SlabMotion(const MotionBound& b, const Motion& m) : bound(b), velocity(m.velocity()) {
-    const double w = m.angle();
-    if (w > 0) axis = m.angularVelocity() / w;
-  }
+  SlabMotion(const MotionBound& b, const Motion& m) : bound(b), axis(m.axis()), velocity(m.velocity()) {}
 };
 
 /// The projected bounds of A and B for the unit slab direction d (from B towards A).

@@ -36,7 +36,7 @@ class SweptCore {
   SweptCore(const Body& body, const Motion& motion) : motion_(motion) {
     const double angle = motion.angle();
     if (!(angle > 0)) return;
-    axis_ = motion.angularVelocity() / angle;
+    axis_ = motion.axis();
     // In body coordinates (the body turns about this line, so it is the same line at every τ).
     const Pose& q0 = motion.start();
     const Mat3 Rt = q0.linear().transpose();

@@ -115,6 +115,24 @@ TEST(Bounds, StaticAndTranslatingBodies) {
   EXPECT_NEAR(slide.trajectory(0.5), 2.5, 1e-12);
 }
 
+// A rotation vector of subnormal components (found by an audit, 2026-12-25): its length
+// rounds to a few units of 4.9e-324, so ω / |ω| was 0.87 long, the translation's split along
+// and across the axis came out 21 % short, and a step went through a wall. The bound must
+// never be below the translation itself, and the axis must be a unit vector.
+TEST(Bounds, SubnormalRotationsStillBoundTheTranslation) {
+  const Body box = Body::box(Vec3(1, 2, 3));
+  const double tiny = 4.9406564584124654e-324;
+  for (const Vec3& omega : {Vec3(tiny, tiny, tiny), Vec3(3 * tiny, -tiny, 0), Vec3(0, 0, 7 * tiny), Vec3(1e-310, 2e-310, -1e-310)}) {
+    const Vec3 v(1, 1, 1);
+    const Motion m = Motion::linearAngular(Pose::Identity(), Vec3::Zero(), v, omega);
+    EXPECT_NEAR(m.axis().norm(), 1.0, 1e-15) << omega.transpose();
+    const MotionBound bound = motionBound(box, m);
+    for (BoundKind kind : {BoundKind::Displacement, BoundKind::Trajectory})
+      for (double delta : {1.0, 0.5, 1e-3}) EXPECT_GE(bound(kind, delta), delta * v.norm() * (1 - 1e-15)) << omega.transpose();
+  }
+  EXPECT_EQ(Motion::stationary(Pose::Identity()).axis(), Vec3::Zero());
+}
+
 TEST(Bounds, StepIsFeasibleAndMaximal) {
   std::mt19937_64 rng(13);
   std::uniform_real_distribution<double> u(0.0, 1.0);

@@ -134,6 +134,38 @@ TEST(Loop, AnglesBeyondTheRangeOfASquaredNormStillHit) {
       EXPECT_NE(top.checker.query(top.bar(), top.wall(), o).status, CcdStatus::Free) << toString(bound);
 }
 
+// The audit's false free (2026-12-25): a flat square, nearly square-on to its motion along
+// (1, 1, 1), moves into the bottom of an open box; ω = (w, w, w) with w the smallest
+// subnormal. Its axis ω / |ω| was 0.87 long and the first step went through the bottom.
+// A rotation that small turns nothing: the answer must be the one without it.
+TEST(Loop, ASubnormalRotationIsNoRotation) {
+  Mesh cup = testing::boxMesh(Vec3(2, 2, 2), Vec3(0, 0, 1));  // bottom at z = 0
+  cup.triangles.erase(cup.triangles.begin() + 10, cup.triangles.end());  // no top face
+  Mesh square;
+  square.vertices = {Vec3(-0.3, -0.3, 0), Vec3(0.3, -0.3, 0), Vec3(0.3, 0.3, 0), Vec3(-0.3, 0.3, 0)};
+  square.triangles = {{0, 1, 2}, {0, 2, 3}};
+  const Vec3 dir = Vec3(1, 1, 1).normalized();
+  const Eigen::Quaterniond facing = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), -dir);
+  const Pose start(facing * Eigen::AngleAxisd(0.02, Vec3::UnitX()));
+  const Pose cup_pose = Pose(Eigen::Translation3d(0.5 * dir)) * Pose(facing);
+  const CcdChecker checker(Body::mesh(square), Body::mesh(cup));
+  const double w = 4.9406564584124654e-324;
+  for (BoundKind bound : kBounds)
+    for (const CcdOptions& o : {options(bound), plain(bound)}) {
+      const CcdResult still = checker.query(Motion::linearAngular(start, Vec3::Zero(), dir, Vec3::Zero()),
+                                            Motion::stationary(cup_pose), o);
+      ASSERT_EQ(still.status, CcdStatus::Contact) << toString(bound);
+      for (const Vec3& omega : {Vec3(w, w, w), Vec3(3 * w, -w, 2 * w)}) {
+        const CcdResult r = checker.query(Motion::linearAngular(start, Vec3::Zero(), dir, omega), Motion::stationary(cup_pose), o);
+        EXPECT_EQ(r.status, CcdStatus::Contact) << toString(bound) << " " << omega.transpose();
+        EXPECT_LE(r.toc, still.toc + 1e-12) << toString(bound);
+        // A screw of that angle: its axis is normalised first, then scaled by the angle.
+        const CcdResult s = checker.query(Motion::screw(start, Vec3::Zero(), dir, 2 * w, 1.0), Motion::stationary(cup_pose), o);
+        EXPECT_EQ(s.status, CcdStatus::Contact) << toString(bound);
+      }
+    }
+}
+
 TEST(Loop, FastSpinNearAWallIsProvenFree) {
   // The corner's circle has radius ρ = 2.0025; the wall is at 2.05: free for any spin.
   for (double turns : {1.0, 10.0}) {

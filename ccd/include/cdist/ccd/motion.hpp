@@ -103,6 +103,10 @@ class Motion {
   /// |ω|: the total angle turned over the interval, radians, ≥ 0 (finite for every finite ω:
   /// computed without overflow).
   double angle() const;
+  /// ω / |ω|, the unit rotation axis (world), or zero if the motion does not rotate: of unit
+  /// length to rounding for every finite ω, subnormal components included (where ω / angle()
+  /// is not: |ω| of (5e-324, 5e-324, 5e-324) rounds to 1e-323, and that quotient is 0.87 long).
+  Vec3 axis() const;
   /// True if the body does not move (v = ω = 0).
   bool isStatic() const { return velocity_.isZero(0.0) && angular_velocity_.isZero(0.0); }
 
