@@ -7,6 +7,8 @@
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 
+#include <array>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -23,6 +25,9 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kCylinderSides = 64;
+// Boxes and cylinders thinner than this (smallest size over largest) take the general hull
+// path, as flat ones do.
+constexpr double kThin = 1e-6;
 
 void requirePositive(double value, const char* what) {
   if (!std::isfinite(value)) throw Error(ErrorCode::NonFiniteValue, std::string(what) + " is not finite");
@@ -69,13 +74,55 @@ std::shared_ptr<BvhModel> buildBvh(const std::vector<Vec3>& vertices,
   return bvh;
 }
 
-// Fills the DISP model and the bounding ball from the point set P and the inflation.
-void finish(Body::Impl& impl, std::vector<Vec3> points) {
+using Facets = std::vector<std::array<std::uint32_t, 3>>;
+
+RigidModelOptions modelOptions(std::size_t points) {
   RigidModelOptions options;
-  options.select_auto_by_timing = points.size() > 256;
+  options.select_auto_by_timing = points > 256;
+  return options;
+}
+
+// The DISP model of a point set P: its convex hull computed (Qhull).
+RigidModel pointModel(std::vector<Vec3> points) {
+  const RigidModelOptions options = modelOptions(points.size());
+  return RigidModel(std::move(points), options);
+}
+
+// The DISP model of a solid whose boundary is known: the hull checked instead of computed,
+// which for a box or a prism is most of the build (docs/ccd_benchmarks.md, "Building bodies").
+RigidModel polytopeModel(std::vector<Vec3> corners, const Facets& facets) {
+  const RigidModelOptions options = modelOptions(corners.size());
+  return RigidModel::fromConvexPolytope(std::move(corners), facets, options);
+}
+
+// The 12 triangles of a box whose corner i has its x, y, z at the upper side by bits 0, 1, 2.
+Facets boxFacets() {
+  const std::uint32_t faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  Facets facets;
+  for (const auto& f : faces) facets.push_back({f[0], f[1], f[2]}), facets.push_back({f[0], f[2], f[3]});
+  return facets;
+}
+
+// The 4n − 4 triangles of a prism over a convex n-gon (counter-clockwise about +z), bottom
+// corner i at 2i and top corner i at 2i + 1: two per side, the caps as fans from corner 0.
+Facets prismFacets(std::uint32_t n) {
+  auto bottom = [n](std::uint32_t i) { return 2 * (i % n); };
+  auto top = [n](std::uint32_t i) { return 2 * (i % n) + 1; };
+  Facets facets;
+  for (std::uint32_t i = 0; i < n; ++i)
+    facets.push_back({bottom(i), bottom(i + 1), top(i + 1)}), facets.push_back({bottom(i), top(i + 1), top(i)});
+  for (std::uint32_t i = 1; i + 1 < n; ++i)
+    facets.push_back({bottom(0), bottom(i + 1), bottom(i)}), facets.push_back({top(0), top(i), top(i + 1)});
+  return facets;
+}
+
+// Fills the DISP model and the bounding ball from the model of the point set P and the
+// inflation.
+void finish(Body::Impl& impl, RigidModel model) {
+  const std::vector<Vec3>& points = model.vertices();
   Vec3 lo = points[0], hi = lo;
   for (const auto& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  impl.model.emplace(std::move(points), options);
+  impl.model.emplace(std::move(model));
   impl.hull_points = detail::SupportPoints(impl.model->hull());
   impl.bounding_center = 0.5 * (lo + hi);
   const double core_radius = impl.model->maxDistanceToPoint(impl.bounding_center);
@@ -112,7 +159,7 @@ Body Body::mesh(const Mesh& mesh, double scale) {
     for (auto& v : impl->mesh.vertices) v *= scale;
   // The DISP model first: it rejects coordinates out of range (e.g. after scaling) with a
   // clear error before FCL's BVH builder, which only prints warnings about them.
-  finish(*impl, impl->mesh.vertices);
+  finish(*impl, pointModel(impl->mesh.vertices));
   impl->triangles = buildBvh(impl->mesh.vertices, impl->mesh.triangles);
   impl->geometry = impl->triangles;
   std::vector<bool> used(impl->mesh.vertices.size(), false);
@@ -143,7 +190,10 @@ Body Body::box(const Vec3& sides) {
   for (int i = 0; i < 8; ++i)
     corners.emplace_back((i & 1 ? 1 : -1) * impl->half_extents.x(), (i & 2 ? 1 : -1) * impl->half_extents.y(),
                          (i & 4 ? 1 : -1) * impl->half_extents.z());
-  finish(*impl, corners);
+  // A box with a zero side is flat (or a segment, or a point), and a very thin one nearly
+  // so: their hulls are computed (Qhull's path stretches thin models for accuracy).
+  const bool solid = sides.minCoeff() >= kThin * sides.maxCoeff() && sides.minCoeff() > 0;
+  finish(*impl, solid ? polytopeModel(std::move(corners), boxFacets()) : pointModel(std::move(corners)));
   return Body(std::move(impl));
 }
 
@@ -158,7 +208,7 @@ Body Body::sphere(double radius) {
   auto shape = std::make_shared<fcl::Sphere<double>>(radius);
   shape->computeLocalAABB();
   impl->geometry = shape;
-  finish(*impl, {Vec3::Zero()});
+  finish(*impl, pointModel({Vec3::Zero()}));
   return Body(std::move(impl));
 }
 
@@ -175,7 +225,7 @@ Body Body::capsule(double radius, double length) {
   auto shape = std::make_shared<fcl::Capsule<double>>(radius, length);
   shape->computeLocalAABB();
   impl->geometry = shape;
-  finish(*impl, {Vec3(0, 0, -impl->half_length), Vec3(0, 0, impl->half_length)});
+  finish(*impl, pointModel({Vec3(0, 0, -impl->half_length), Vec3(0, 0, impl->half_length)}));
   return Body(std::move(impl));
 }
 
@@ -199,7 +249,10 @@ Body Body::cylinder(double radius, double length) {
     for (double z : {-impl->half_length, impl->half_length})
       points.emplace_back(corner * std::cos(a), corner * std::sin(a), z);
   }
-  finish(*impl, std::move(points));
+  // A disc or a segment (length or radius 0), or nearly one: its hull is computed.
+  const bool solid = std::min(radius, length) >= kThin * std::max(radius, length) && std::min(radius, length) > 0;
+  finish(*impl, solid ? polytopeModel(std::move(points), prismFacets(std::uint32_t(kCylinderSides)))
+                      : pointModel(std::move(points)));
   return Body(std::move(impl));
 }
 

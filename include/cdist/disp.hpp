@@ -17,6 +17,7 @@
 /// It is immutable after construction: every const member may be called from many threads
 /// at once, and copies share the preprocessed data.
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -82,6 +83,25 @@ class RigidModel {
   /// Preprocesses a mesh's vertices (triangles are not needed: see Mesh); as above.
   explicit RigidModel(const Mesh& mesh, const RigidModelOptions& options = {});
 
+  /// Preprocesses a convex polytope whose boundary the caller already has (a box, a prism),
+  /// without computing its convex hull: for small models the hull computation is most of the
+  /// cost (a box: 4.5 µs instead of 34). The result answers every query as the point-set
+  /// constructor's model of the same vertices does, and hull() returns exactly these
+  /// vertices (in this order) and facets.
+  /// @param[in] vertices  the polytope's corners (body coordinates), range as above
+  /// @param[in] facets    triangles over the vertices covering the boundary, each
+  ///                      counter-clockwise seen from outside (coplanar triangles allowed)
+  /// Checked, in O(vertices × facets), with InvalidArgument naming the first failure: at
+  /// least 4 vertices, no two equal; every facet of positive area; every edge in exactly two
+  /// facets, once in each direction (closed and consistently oriented), V − E + F = 2; every
+  /// vertex on the inner side of every facet's plane (within 1e-12 of the model size: convex,
+  /// facing out); every vertex in some facet and a corner (not inside a face or an edge);
+  /// positive volume. Non-finite coordinates: NonFiniteValue; an index out of range:
+  /// InvalidArgument.
+  static RigidModel fromConvexPolytope(std::vector<Vec3> vertices,
+                                       const std::vector<std::array<std::uint32_t, 3>>& facets,
+                                       const RigidModelOptions& options = {});
+
   /// DISP between two configurations.
   /// @param[in] q0, q1  the two configurations (body to world)
   /// @param[in] method  how to compute it; every method gives the same value
@@ -129,6 +149,7 @@ class RigidModel {
   struct Impl;
 
  private:
+  explicit RigidModel(std::shared_ptr<const Impl> impl);
   std::shared_ptr<const Impl> impl_;
 };
 

@@ -17,8 +17,13 @@ extern "C" {
 #include <libqhull_r/qhull_ra.h>
 }
 
+#include "hull_adjacency.hpp"
+
 namespace cdist {
 namespace {
+
+using detail::Edge;
+using detail::setAdjacency;
 
 // Points this close (relative to the model's extent) to the affine span of the others are
 // treated as lying in it; dropping them changes any DISP by at most this fraction of the size.
@@ -32,25 +37,6 @@ std::size_t farthestFrom(const std::vector<Vec3>& p, const Vec3& origin) {
     if (d > best_d) best_d = d, best = i;
   }
   return best;
-}
-
-using Edge = std::pair<std::uint32_t, std::uint32_t>;  // (smaller, larger) vertex index
-
-// Fills the compressed adjacency from a list of edges (duplicates allowed, any order).
-void setAdjacency(ConvexHull& hull, std::vector<Edge>& edges) {
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  const std::size_t n = hull.vertices.size();
-  std::vector<std::uint32_t> degree(n, 0);
-  for (const auto& e : edges) ++degree[e.first], ++degree[e.second];
-  hull.neighbor_offsets.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) hull.neighbor_offsets[i + 1] = hull.neighbor_offsets[i] + degree[i];
-  hull.neighbors.assign(hull.neighbor_offsets[n], 0);
-  std::vector<std::uint32_t> fill(hull.neighbor_offsets.begin(), hull.neighbor_offsets.end() - 1);
-  for (const auto& e : edges) {
-    hull.neighbors[fill[e.first]++] = e.second;
-    hull.neighbors[fill[e.second]++] = e.first;
-  }
 }
 
 void addVertex(ConvexHull& hull, const std::vector<Vec3>& input, std::size_t index) {

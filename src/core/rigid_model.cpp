@@ -15,6 +15,7 @@
 #include "body_screw.hpp"
 #include "candidate.hpp"
 #include "centre_offset.hpp"
+#include "convex_polytope.hpp"
 #include "gauss_walk.hpp"
 #include "point_scan.hpp"
 #include "ssv_tree.hpp"
@@ -88,6 +89,8 @@ struct RigidModel::Impl {
   // DISP² (by the chosen method) of the motion with M = R1 − R0, b = t1 − t0 + M·centre;
   // the index returned is a hull vertex (or a model vertex for Brute).
   Candidate run(const Pose& q0, const Pose& q1, DispMethod method) const;
+  // Fills everything but `vertices` and `hull` (and the hull's time), which are set.
+  void prepare(const RigidModelOptions& options);
 };
 
 Candidate RigidModel::Impl::run(const Pose& q0, const Pose& q1, DispMethod method) const {
@@ -131,48 +134,70 @@ RigidModel::RigidModel(std::vector<Vec3> points, const RigidModelOptions& option
   validateMesh(Mesh{points, {}}, "rigid model");
   checkRange(points);
   impl->vertices = std::move(points);
-  auto start = std::chrono::steady_clock::now();
+  const auto start = std::chrono::steady_clock::now();
   impl->hull = computeConvexHull(impl->vertices);
   impl->stats.hull_seconds = secondsSince(start);
+  impl->prepare(options);
+  impl_ = std::move(impl);
+}
 
-  Vec3 lo = impl->hull.vertices[0], hi = lo;
-  for (const auto& p : impl->hull.vertices) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  impl->centre = 0.5 * (lo + hi);
-  impl->size = (hi - lo).cwiseAbs().maxCoeff();
-  std::vector<Vec3> centred(impl->hull.vertices.size());
-  for (std::size_t i = 0; i < centred.size(); ++i) centred[i] = impl->hull.vertices[i] - impl->centre;
-  impl->hull_points = PointArrays(centred);
-  std::vector<Vec3> all(impl->vertices.size());
-  for (std::size_t i = 0; i < all.size(); ++i) all[i] = impl->vertices[i] - impl->centre;
-  impl->all = PointArrays(all);
+RigidModel RigidModel::fromConvexPolytope(std::vector<Vec3> vertices,
+                                          const std::vector<std::array<std::uint32_t, 3>>& facets,
+                                          const RigidModelOptions& options) {
+  auto impl = std::make_shared<Impl>();
+  validateMesh(Mesh{vertices, facets}, "convex polytope");
+  checkRange(vertices);
+  const auto start = std::chrono::steady_clock::now();
+  impl->hull = detail::hullOfConvexPolytope(vertices, facets);
+  impl->stats.hull_seconds = secondsSince(start);
+  impl->vertices = std::move(vertices);
+  impl->prepare(options);
+  return RigidModel(std::move(impl));
+}
+
+RigidModel::RigidModel(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
+
+// Everything after the hull: centring, the point arrays, the SSV tree, the Gauss map and
+// the choice of Auto's method.
+void RigidModel::Impl::prepare(const RigidModelOptions& options) {
+  Vec3 lo = hull.vertices[0], hi = lo;
+  for (const auto& p : hull.vertices) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  centre = 0.5 * (lo + hi);
+  size = (hi - lo).cwiseAbs().maxCoeff();
+  std::vector<Vec3> centred(hull.vertices.size());
+  for (std::size_t i = 0; i < centred.size(); ++i) centred[i] = hull.vertices[i] - centre;
+  hull_points = PointArrays(centred);
+  std::vector<Vec3> all_centred(vertices.size());
+  for (std::size_t i = 0; i < all_centred.size(); ++i) all_centred[i] = vertices[i] - centre;
+  all = PointArrays(all_centred);
+
+  auto start = std::chrono::steady_clock::now();
+  tree = detail::SsvTree(centred);
+  stats.tree_seconds = secondsSince(start);
 
   start = std::chrono::steady_clock::now();
-  impl->tree = detail::SsvTree(centred);
-  impl->stats.tree_seconds = secondsSince(start);
-
-  start = std::chrono::steady_clock::now();
-  ConvexHull centred_hull = impl->hull;
+  ConvexHull centred_hull = hull;
   centred_hull.vertices = centred;
-  impl->walk = detail::GaussMapWalk(centred_hull);
-  impl->stats.walk_seconds = secondsSince(start);
+  walk = detail::GaussMapWalk(centred_hull);
+  stats.walk_seconds = secondsSince(start);
 
-  impl->stats.vertices = impl->vertices.size();
-  impl->stats.hull_vertices = impl->hull.vertices.size();
+  stats.vertices = vertices.size();
+  stats.hull_vertices = hull.vertices.size();
 
   start = std::chrono::steady_clock::now();
-  const std::size_t h = impl->hull.vertices.size();
+  const std::size_t h = hull.vertices.size();
   if (h < 64) {
-    impl->auto_method = DispMethod::Hull;
+    auto_method = DispMethod::Hull;
   } else if (!options.select_auto_by_timing) {
-    impl->auto_method = DispMethod::Ssv;
+    auto_method = DispMethod::Ssv;
   } else {
     // Time the candidates on the same random queries (interleaved, best of several rounds,
     // which is robust to a noisy machine) and keep the fastest.
-    const double size = std::max(modelSize(impl->hull.vertices), 1e-300);
+    const double extent = std::max(modelSize(hull.vertices), 1e-300);
     std::mt19937_64 rng(12345);
     std::normal_distribution<double> normal;
     std::vector<Pose> poses(64);
-    for (auto& q : poses) q = makePose(Vec3(normal(rng), normal(rng), normal(rng)) * size, normal(rng),
+    for (auto& q : poses) q = makePose(Vec3(normal(rng), normal(rng), normal(rng)) * extent, normal(rng),
                                        normal(rng), normal(rng), normal(rng));
     const DispMethod candidates[] = {DispMethod::Hull, DispMethod::Ssv, DispMethod::Walk};
     double best_time[3] = {1e300, 1e300, 1e300};
@@ -180,7 +205,7 @@ RigidModel::RigidModel(std::vector<Vec3> points, const RigidModelOptions& option
     for (int round = 0; round < 5; ++round)
       for (int k = 0; k < 3; ++k) {
         const auto t0 = std::chrono::steady_clock::now();
-        for (std::size_t i = 0; i + 1 < poses.size(); ++i) sink = sink + impl->run(poses[i], poses[i + 1], candidates[k]).value;
+        for (std::size_t i = 0; i + 1 < poses.size(); ++i) sink = sink + run(poses[i], poses[i + 1], candidates[k]).value;
         best_time[k] = std::min(best_time[k], secondsSince(t0));
       }
     // The hull scan stays unless another method is clearly faster: at a near-tie (hand,
@@ -188,10 +213,9 @@ RigidModel::RigidModel(std::vector<Vec3> points, const RigidModelOptions& option
     // faster, and the scan's cost does not depend on the pose, so Auto never loses to it.
     constexpr double kRequiredGain = 0.9;
     const int fastest = int(std::min_element(best_time, best_time + 3) - best_time);
-    impl->auto_method = best_time[fastest] < kRequiredGain * best_time[0] ? candidates[fastest] : DispMethod::Hull;
+    auto_method = best_time[fastest] < kRequiredGain * best_time[0] ? candidates[fastest] : DispMethod::Hull;
   }
-  impl->stats.select_seconds = secondsSince(start);
-  impl_ = std::move(impl);
+  stats.select_seconds = secondsSince(start);
 }
 
 DispResult RigidModel::disp(const Pose& q0, const Pose& q1, DispMethod method) const {

@@ -824,5 +824,27 @@ TEST(Distance, MarginBoundIsAtLeastTheMargin) {
   }
 }
 
+// Boxes and cylinders are built from their known hulls (RigidModel::fromConvexPolytope) unless
+// flat or nearly so (then Qhull's path, which keeps thin ones solid): either way the DISP model
+// is the shape's corners, with the same η as a scan over them.
+TEST(Body, BoxesAndCylindersHaveTheirCornersAsHull) {
+  std::mt19937_64 rng(41);
+  const std::vector<std::pair<Body, std::size_t>> shapes = {
+      {Body::box(Vec3(1, 2, 3)), 8},      {Body::box(Vec3(1, 1, 1e-7)), 8},   {Body::box(Vec3(1, 1, 1e-9)), 8},
+      {Body::box(Vec3(0, 1, 2)), 4},      {Body::cylinder(0.5, 2), 128},      {Body::cylinder(1, 1e-9), 128},
+      {Body::cylinder(1e-9, 1), 128},     {Body::cylinder(1, 0), 64},         {Body::cylinder(0, 1), 2}};
+  for (const auto& [body, corners] : shapes) {
+    const RigidModel& model = body.dispModel();
+    EXPECT_EQ(model.hull().vertices.size(), corners) << toString(body.kind()) << " " << body.parameters().transpose();
+    for (int i = 0; i < 200; ++i) {
+      const Vec3 a = testing::randomVec(rng, 2.0), w = testing::randomVec(rng).normalized();
+      double eta = 0;
+      for (const Vec3& p : model.vertices()) eta = std::max(eta, ((p - a) - w * w.dot(p - a)).norm());
+      ASSERT_NEAR(body.maxDistanceToLine(a, w), eta, 1e-12 * std::max(1.0, eta)) << body.parameters().transpose();
+    }
+  }
+}
+
+
 }  // namespace
 }  // namespace cdist::ccd

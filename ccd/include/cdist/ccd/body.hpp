@@ -24,10 +24,12 @@
 /// const member may be called from many threads at once.
 ///
 /// Building one costs (bench/ccd/body_build_bench.cpp, docs/ccd_benchmarks.md "Building
-/// bodies"): about 1.5 µs for a sphere or capsule, 35 µs for a box, 0.7 ms for a cylinder
-/// (the hull of its 128-point prism), and for a mesh about 4–8 µs and 0.4–0.6 KB per
-/// triangle, most of both FCL's OBBRSS tree. Build a body once per model and copy it for
-/// every object that uses the model.
+/// bodies"): about 1.2 µs for a sphere or capsule, 5 µs for a box, 0.16 ms for a cylinder
+/// (the hulls of a box and of the cylinder's prism are known, so they are checked instead of
+/// computed; flat or nearly flat ones, a size below 1e-6 of the largest, take the general
+/// path: 35 µs and 0.7 ms), and for a mesh about 4–8 µs and 0.4–0.6 KB per triangle, most of
+/// both FCL's OBBRSS tree. Build a body once per model and copy it for every object that
+/// uses the model.
 
 #include <cdist/disp.hpp>
 #include <cdist/mesh.hpp>

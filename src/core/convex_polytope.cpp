@@ -1,0 +1,150 @@
+// The known-hull path of RigidModel: a caller who has a convex polytope's boundary (a box, a
+// prism) skips Qhull, whose fixed cost is most of a small model's preprocessing; the boundary
+// is checked to be what Qhull would have returned, since the Gauss-map walk relies on it.
+#include "convex_polytope.hpp"
+
+#include <cdist/error.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <utility>
+
+#include "hull_adjacency.hpp"
+
+namespace cdist::detail {
+namespace {
+
+// A vertex may lie this far (relative to the model's size) outside a facet's plane: far
+// above the rounding of the test (~1e-16), far below any real dent.
+constexpr double kOutside = 1e-12;
+// A vertex is a corner if three of its facets' unit normals span a parallelepiped of at
+// least this volume (one lying inside a face or on an edge between two faces gives ~1e-16).
+constexpr double kCorner = 1e-12;
+
+[[noreturn]] void reject(const std::string& what) {
+  throw Error(ErrorCode::InvalidArgument, "convex polytope: " + what);
+}
+
+std::string number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", value);
+  return text;
+}
+
+using DirectedEdge = std::pair<std::uint32_t, std::uint32_t>;  // (tail, head)
+
+// Every edge in exactly one facet each way: a closed, consistently oriented surface in
+// which each edge joins two facets.
+void checkClosedAndOriented(std::vector<DirectedEdge> directed) {
+  std::sort(directed.begin(), directed.end());
+  for (std::size_t k = 0; k + 1 < directed.size(); ++k)
+    if (directed[k] == directed[k + 1])
+      reject("edge " + std::to_string(directed[k].first) + " -> " + std::to_string(directed[k].second) +
+             " is in two facets in the same direction (the facets must be oriented alike and each edge shared by two)");
+  for (const auto& e : directed)
+    if (!std::binary_search(directed.begin(), directed.end(), DirectedEdge{e.second, e.first}))
+      reject("edge " + std::to_string(e.first) + " -> " + std::to_string(e.second) + " has no facet with the edge " +
+             std::to_string(e.second) + " -> " + std::to_string(e.first) +
+             " (the surface must be closed and its facets oriented alike)");
+}
+
+// The unit normals of a vertex's facets span space: the vertex is a corner of the polytope,
+// not a point inside one of its faces or edges (which no hull lists, and where the walk
+// could stop on a tie).
+bool isCorner(const std::vector<Vec3>& normals) {
+  const Vec3& n1 = normals[0];
+  Vec3 n2 = n1;
+  double across = 0;
+  for (const Vec3& n : normals)
+    if (n1.cross(n).norm() > across) across = n1.cross(n).norm(), n2 = n;
+  double volume = 0;
+  for (const Vec3& n : normals) volume = std::max(volume, std::abs(n1.cross(n2).dot(n)));
+  return volume >= kCorner;
+}
+
+}  // namespace
+
+ConvexHull hullOfConvexPolytope(const std::vector<Vec3>& vertices,
+                                const std::vector<std::array<std::uint32_t, 3>>& facets) {
+  const std::size_t n = vertices.size(), m = facets.size();
+  if (n < 4) reject("needs at least 4 vertices, has " + std::to_string(n));
+  Vec3 lo = vertices[0], hi = lo;
+  for (const Vec3& v : vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  const Vec3 mid = 0.5 * (lo + hi);
+  const double size = (hi - lo).maxCoeff();
+
+  std::vector<std::uint32_t> order(n);
+  for (std::uint32_t i = 0; i < n; ++i) order[i] = i;
+  auto before = [&](std::uint32_t a, std::uint32_t b) {
+    return std::lexicographical_compare(vertices[a].data(), vertices[a].data() + 3, vertices[b].data(), vertices[b].data() + 3);
+  };
+  std::sort(order.begin(), order.end(), before);
+  for (std::size_t k = 0; k + 1 < n; ++k)
+    if (vertices[order[k]] == vertices[order[k + 1]])
+      reject("vertices " + std::to_string(std::min(order[k], order[k + 1])) + " and " +
+             std::to_string(std::max(order[k], order[k + 1])) + " coincide");
+
+  // The geometric checks in units of the model's size about its centre, so that they do not
+  // depend on its scale (cross products of a model 1e-140 wide would underflow).
+  std::vector<Vec3> unit(n);
+  for (std::size_t i = 0; i < n; ++i) unit[i] = (vertices[i] - mid) / size;
+
+  ConvexHull hull;
+  hull.dimension = 3;
+  hull.vertices = vertices;
+  hull.source_index.resize(n);
+  for (std::uint32_t i = 0; i < n; ++i) hull.source_index[i] = i;
+  hull.facets = facets;
+  hull.facet_normals.resize(m);
+  std::vector<DirectedEdge> directed;
+  directed.reserve(3 * m);
+  std::vector<std::vector<Vec3>> normals_at(n);
+  for (std::size_t f = 0; f < m; ++f) {
+    const auto& t = facets[f];
+    if (t[0] >= n || t[1] >= n || t[2] >= n) reject("facet " + std::to_string(f) + " names a vertex out of range");
+    const Vec3 normal = (unit[t[1]] - unit[t[0]]).cross(unit[t[2]] - unit[t[0]]);
+    if (!(normal.norm() > 0) || !normal.allFinite()) reject("facet " + std::to_string(f) + " has no area");
+    hull.facet_normals[f] = normal.normalized();
+    for (int k = 0; k < 3; ++k) {
+      directed.push_back({t[k], t[(k + 1) % 3]});
+      normals_at[t[k]].push_back(hull.facet_normals[f]);
+    }
+  }
+  checkClosedAndOriented(directed);
+  for (std::size_t i = 0; i < n; ++i)
+    if (normals_at[i].empty()) reject("vertex " + std::to_string(i) + " is in no facet");
+  // A sphere: V − E + F = 2, with E = 3F/2 edges (each in two facets).
+  const long long euler = static_cast<long long>(n) - static_cast<long long>(directed.size() / 2) + static_cast<long long>(m);
+  if (euler != 2)
+    reject("V - E + F = " + std::to_string(euler) + ", not 2 (the facets must form one closed surface without handles)");
+
+  // Convex, facets facing out: every vertex on the inner side of every facet's plane.
+  double volume = 0;
+  for (std::size_t f = 0; f < m; ++f) {
+    const Vec3& normal = hull.facet_normals[f];
+    const Vec3& a = unit[facets[f][0]];
+    const double offset = normal.dot(a);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double outside = normal.dot(unit[i]) - offset;
+      if (outside > kOutside)
+        reject("vertex " + std::to_string(i) + " is " + number(outside * size) + " outside the plane of facet " +
+               std::to_string(f) + " (the polytope must be convex, its facets counter-clockwise seen from outside)");
+    }
+    volume += a.dot(unit[facets[f][1]].cross(unit[facets[f][2]]));
+  }
+  if (!(volume > 0)) reject("the facets enclose no volume");
+  for (std::size_t i = 0; i < n; ++i)
+    if (!isCorner(normals_at[i]))
+      reject("vertex " + std::to_string(i) + " is not a corner (it lies inside a face or an edge of the polytope)");
+
+  std::vector<Edge> edges;
+  edges.reserve(directed.size() / 2);
+  for (const auto& e : directed)
+    if (e.first < e.second) edges.push_back(e);
+  setAdjacency(hull, edges);
+  return hull;
+}
+
+}  // namespace cdist::detail
