@@ -112,7 +112,9 @@ struct RobotCcdOptions {
   /// > 0: a time budget for one query, in seconds of the steady clock (+∞: none). Once the
   /// query has run this long, a pair that is due for a turn after its first ends the query
   /// "unresolved" at the last time all pairs had certified (never a false "free"), as when its
-  /// turns run out; a query overruns it by at most about one turn of each pair still running.
+  /// turns run out. Every pair still gets its first turn (a contact at τ = 0 is always found),
+  /// so a query overruns it by up to one turn of every pair not settled when it runs out
+  /// (of a 48-link chain's 1,128 self pairs: 4.4 ms on a budget of 1e-9 s).
   double max_seconds = std::numeric_limits<double>::infinity();
 };
 
@@ -172,7 +174,8 @@ struct RobotCcdResult {
   int other_link = -1;  ///< self-collision: the other link; −1 otherwise
   int obstacle = -1;    ///< environment contact: index into environment(); −1 otherwise
   /// Closest points (base frame) on `link` and on the obstacle / other link at toc (Contact,
-  /// InitialContact); otherwise those of the smallest distance computed.
+  /// InitialContact); otherwise (Free, Unresolved) those of the smallest distance computed,
+  /// which may be of another pair than the one `link` names.
   Vec3 point_a = Vec3::Zero();
   Vec3 point_b = Vec3::Zero();
   Vec3 normal = Vec3::Zero();  ///< unit vector from point_a to point_b (zero if undefined)
