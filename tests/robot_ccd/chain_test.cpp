@@ -689,4 +689,30 @@ TEST(RobotCcdChain, BadInputs) {
   expectError([&] { RobotCcd(model, obstacles); }, ErrorCode::NonFiniteValue, "obstacle 'nanbox' pose is not finite");
 }
 
+// The ground truth takes boxes as solids, as cdist does (found by an audit, 2026-12-25): an
+// element inside another link's box was "apart" from it (its surface far from the box's
+// surface), so the truth could not have caught a false "free" there. And a flat box (a zero
+// side) is measured without its faces of no area (FCL's triangle distance returned 6.9e-310
+// for some poses of one in the audit).
+TEST(RobotCcdChain, TheGroundTruthTakesBoxesAsSolids) {
+  const robot::RobotModel model = robot::loadUrdfString(R"(<?xml version="1.0"?>
+<robot name="nested">
+  <link name="base"><collision><geometry><box size="1 1 1"/></geometry></collision></link>
+  <link name="inner"><collision><origin xyz="0.1 0 0"/><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link>
+  <link name="flat"><collision><origin xyz="2 0 0"/><geometry><box size="0.5 0.5 0"/></geometry></collision></link>
+  <joint name="j" type="continuous"><parent link="base"/><child link="inner"/><axis xyz="0 0 1"/></joint>
+  <joint name="k" type="continuous"><parent link="base"/><child link="flat"/><axis xyz="0 0 1"/></joint>
+</robot>
+)", "nested.urdf");
+  const TruthScene truth(model, {});
+  const std::vector<double> q{0.3, 0};
+  EXPECT_EQ(truth.distance(q, 1, 0), 0.0);  // the small box is inside the large one
+  EXPECT_NEAR(truth.distance(q, 2, 0), 2 - 0.25 - 0.5, 1e-9);  // the flat box is 1.25 from the large one
+  ccd::SelfCollisionSetup self;
+  self.enabled = true;
+  self.check = {{"inner", "base"}};
+  const RobotCcd ccd(model, {}, self);
+  EXPECT_EQ(ccd.query(q, q).status, CcdStatus::InitialContact);
+}
+
 }  // namespace

@@ -2,6 +2,7 @@
 #include "robot_truth.hpp"
 
 #include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/math/bv/OBBRSS.h>
@@ -37,6 +38,13 @@ std::vector<double> lerp(const std::vector<double>& a, const std::vector<double>
   return q;
 }
 
+bool fclCollide(const fcl::CollisionGeometry<double>* a, const Pose& pa, const fcl::CollisionGeometry<double>* b,
+                const Pose& pb) {
+  fcl::CollisionRequest<double> creq;
+  fcl::CollisionResult<double> cres;
+  return fcl::collide(a, pa, b, pb, creq, cres) > 0;
+}
+
 double fclDistance(const fcl::CollisionGeometry<double>* a, const Pose& pa, const fcl::CollisionGeometry<double>* b,
                    const Pose& pb) {
   fcl::DistanceRequest<double> request(false);
@@ -46,12 +54,27 @@ double fclDistance(const fcl::CollisionGeometry<double>* a, const Pose& pa, cons
   fcl::distance(a, pa, b, pb, request, result);
   if (result.min_distance <= 0) return 0.0;
   // FCL's distance of overlapping triangle models is not always 0; its collision test is.
-  if (result.min_distance < 1e-3) {
-    fcl::CollisionRequest<double> creq;
-    fcl::CollisionResult<double> cres;
-    if (fcl::collide(a, pa, b, pb, creq, cres) > 0) return 0.0;
-  }
+  if (result.min_distance < 1e-3 && fclCollide(a, pa, b, pb)) return 0.0;
   return result.min_distance;
+}
+
+// The distance of two elements' surfaces, or 0 where a solid box holds (part of) the other.
+double elementDistance(const fcl::CollisionGeometry<double>* a, const fcl::CollisionGeometry<double>* solid_a,
+                       const Pose& pa, const fcl::CollisionGeometry<double>* b,
+                       const fcl::CollisionGeometry<double>* solid_b, const Pose& pb) {
+  const double d = fclDistance(a, pa, b, pb);
+  if (d > 0 && (solid_a || solid_b) && fclCollide(solid_a ? solid_a : a, pa, solid_b ? solid_b : b, pb)) return 0.0;
+  return d;
+}
+
+// A box's surface as triangles; a flat box (a zero side) without the faces of no area, on
+// which FCL's triangle distance returned garbage (6.9e-310).
+Mesh boxSurface(const Vec3& size) {
+  Mesh m = boxMesh(size), kept;
+  kept.vertices = m.vertices;
+  for (const auto& t : m.triangles)
+    if ((m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]).norm() > 0) kept.triangles.push_back(t);
+  return kept.triangles.empty() ? m : kept;
 }
 
 }  // namespace
@@ -78,7 +101,10 @@ TruthScene::TruthScene(const robot::RobotModel& model, std::vector<TruthObstacle
       e.origin = s.origin;
       switch (s.type) {
         case robot::ShapeType::Mesh: e.geometry = bvh(s.mesh); break;
-        case robot::ShapeType::Box: e.geometry = bvh(boxMesh(s.size)); break;
+        case robot::ShapeType::Box:
+          e.geometry = bvh(boxSurface(s.size));
+          if (s.size.minCoeff() > 0) e.solid = std::make_shared<fcl::Box<double>>(s.size.x(), s.size.y(), s.size.z());
+          break;
         case robot::ShapeType::Sphere: e.geometry = std::make_shared<fcl::Sphere<double>>(s.size.x()); break;
         case robot::ShapeType::Cylinder:
           e.geometry = std::make_shared<fcl::Cylinder<double>>(s.size.x(), s.size.y());
@@ -100,10 +126,12 @@ double TruthScene::distance(const std::vector<double>& q, int link, int other) c
     const Pose pa = poses[link] * e.origin;
     if (other >= 0) {
       for (const Element& f : links_[other])
-        best = std::min(best, fclDistance(e.geometry.get(), pa, f.geometry.get(), poses[other] * f.origin));
+        best = std::min(best, elementDistance(e.geometry.get(), e.solid.get(), pa, f.geometry.get(), f.solid.get(),
+                                              poses[other] * f.origin));
     } else {
       for (std::size_t o = 0; o < obstacles_.size(); ++o)
-        best = std::min(best, fclDistance(e.geometry.get(), pa, obstacles_[o].get(), obstacle_poses_[o]));
+        best = std::min(best, elementDistance(e.geometry.get(), e.solid.get(), pa, obstacles_[o].get(), nullptr,
+                                              obstacle_poses_[o]));
     }
   }
   return best;

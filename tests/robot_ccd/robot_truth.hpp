@@ -76,7 +76,10 @@ class TruthScene {
 
  private:
   struct Element {
-    std::shared_ptr<fcl::CollisionGeometry<double>> geometry;
+    std::shared_ptr<fcl::CollisionGeometry<double>> geometry;  // what distances are measured on
+    // A box is a solid in cdist: FCL's box primitive, asked whether it collides once the
+    // surfaces are apart (an element inside another link's box is in contact). Null otherwise.
+    std::shared_ptr<fcl::CollisionGeometry<double>> solid;
     Pose origin;
   };
   const robot::RobotModel& model_;
