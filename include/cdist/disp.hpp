@@ -91,7 +91,8 @@ class RigidModel {
   /// @param[in] vertices  the polytope's corners (body coordinates), range as above
   /// @param[in] facets    triangles over the vertices covering the boundary, each
   ///                      counter-clockwise seen from outside (coplanar triangles allowed)
-  /// Checked, in O(vertices × facets), with InvalidArgument naming the first failure: at
+  /// Checked, in O(vertices × facets) (at most 1e8: about 0.1 s; larger ones are refused —
+  /// the point-set constructor takes them), with InvalidArgument naming the first failure: at
   /// least 4 vertices, no two equal; every facet of positive area; every edge in exactly two
   /// facets, once in each direction (closed and consistently oriented), V − E + F = 2; every
   /// vertex on the inner side of every facet's plane (within 1e-12 of the model size: convex,

@@ -22,6 +22,9 @@ constexpr double kOutside = 1e-12;
 // A vertex is a corner if three of its facets' unit normals span a parallelepiped of at
 // least this volume (one lying inside a face or on an edge between two faces gives ~1e-16).
 constexpr double kCorner = 1e-12;
+// The convexity check tests every vertex against every facet's plane: up to this many tests
+// (about 0.1 s). Larger polytopes are refused; the point-set constructor takes them.
+constexpr double kMaxChecks = 1e8;
 
 [[noreturn]] void reject(const std::string& what) {
   throw Error(ErrorCode::InvalidArgument, "convex polytope: " + what);
@@ -70,6 +73,9 @@ ConvexHull hullOfConvexPolytope(const std::vector<Vec3>& vertices,
                                 const std::vector<std::array<std::uint32_t, 3>>& facets) {
   const std::size_t n = vertices.size(), m = facets.size();
   if (n < 4) reject("needs at least 4 vertices, has " + std::to_string(n));
+  if (double(n) * double(m) > kMaxChecks)
+    reject(std::to_string(n) + " vertices and " + std::to_string(m) +
+           " facets are too many to check (vertices x facets at most 1e8); build the model from its points instead");
   Vec3 lo = vertices[0], hi = lo;
   for (const Vec3& v : vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
   const Vec3 mid = 0.5 * (lo + hi);

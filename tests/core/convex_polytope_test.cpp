@@ -236,6 +236,12 @@ TEST(ConvexPolytope, EachCheckRejectsWhatItIsFor) {
     Polytope p{{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0)}, {{0, 1, 3}, {0, 3, 2}, {0, 3, 1}, {0, 2, 3}}};
     EXPECT_THROW(RigidModel::fromConvexPolytope(p.vertices, p.facets), Error);
   }
+  {
+    // Too large to check in reasonable time (a prism of 10,000 sides: 20,000 vertices and
+    // 39,996 facets): refused at once, not checked for minutes.
+    const Polytope big = prism(10000, 1, 1);
+    expectRejected(big, "20000 vertices and 39996 facets are too many to check");
+  }
   // The unchanged cube is accepted.
   EXPECT_NO_THROW(RigidModel::fromConvexPolytope(cube.vertices, cube.facets));
 }
