@@ -95,10 +95,10 @@ class RigidModel {
   /// the point-set constructor takes them), with InvalidArgument naming the first failure: at
   /// least 4 vertices, no two equal; every facet of positive area; every edge in exactly two
   /// facets, once in each direction (closed and consistently oriented), V − E + F = 2; every
-  /// vertex on the inner side of every facet's plane (within 1e-12 of the model size: convex,
-  /// facing out); every vertex in some facet and a corner (not inside a face or an edge);
-  /// positive volume. Non-finite coordinates: NonFiniteValue; an index out of range:
-  /// InvalidArgument.
+  /// vertex on the inner side of every facet's plane (within 1e-12 of the model size plus
+  /// the rounding of the test: convex, facing out); every vertex in some facet; positive
+  /// volume. Vertices inside a face or an edge are allowed. Non-finite coordinates:
+  /// NonFiniteValue; an index out of range: InvalidArgument.
   static RigidModel fromConvexPolytope(std::vector<Vec3> vertices,
                                        const std::vector<std::array<std::uint32_t, 3>>& facets,
                                        const RigidModelOptions& options = {});

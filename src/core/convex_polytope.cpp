@@ -1,6 +1,8 @@
 // The known-hull path of RigidModel: a caller who has a convex polytope's boundary (a box, a
 // prism) skips Qhull, whose fixed cost is most of a small model's preprocessing; the boundary
-// is checked to be what Qhull would have returned, since the Gauss-map walk relies on it.
+// is checked to be that of a convex polytope, as Qhull's output is, since the Gauss-map walk
+// relies on it. (Vertices inside a face or an edge are allowed: Qhull keeps such ones too,
+// and the walk breaks their ties.)
 #include "convex_polytope.hpp"
 
 #include <cdist/error.hpp>
@@ -16,12 +18,10 @@
 namespace cdist::detail {
 namespace {
 
-// A vertex may lie this far (relative to the model's size) outside a facet's plane: far
-// above the rounding of the test (~1e-16), far below any real dent.
+// A vertex may lie this far (relative to the model's size) outside a facet's plane, plus
+// the rounding of the test itself (the per-facet tolerance below): far below any real dent.
 constexpr double kOutside = 1e-12;
-// A vertex is a corner if three of its facets' unit normals span a parallelepiped of at
-// least this volume (one lying inside a face or on an edge between two faces gives ~1e-16).
-constexpr double kCorner = 1e-12;
+constexpr double kEpsilon = 0x1p-52;
 // The convexity check tests every vertex against every facet's plane: up to this many tests
 // (about 0.1 s). Larger polytopes are refused; the point-set constructor takes them.
 constexpr double kMaxChecks = 1e8;
@@ -53,20 +53,6 @@ void checkClosedAndOriented(std::vector<DirectedEdge> directed) {
              " (the surface must be closed and its facets oriented alike)");
 }
 
-// The unit normals of a vertex's facets span space: the vertex is a corner of the polytope,
-// not a point inside one of its faces or edges (which no hull lists, and where the walk
-// could stop on a tie).
-bool isCorner(const std::vector<Vec3>& normals) {
-  const Vec3& n1 = normals[0];
-  Vec3 n2 = n1;
-  double across = 0;
-  for (const Vec3& n : normals)
-    if (n1.cross(n).norm() > across) across = n1.cross(n).norm(), n2 = n;
-  double volume = 0;
-  for (const Vec3& n : normals) volume = std::max(volume, std::abs(n1.cross(n2).dot(n)));
-  return volume >= kCorner;
-}
-
 }  // namespace
 
 ConvexHull hullOfConvexPolytope(const std::vector<Vec3>& vertices,
@@ -93,9 +79,12 @@ ConvexHull hullOfConvexPolytope(const std::vector<Vec3>& vertices,
              std::to_string(std::max(order[k], order[k + 1])) + " coincide");
 
   // The geometric checks in units of the model's size about its centre, so that they do not
-  // depend on its scale (cross products of a model 1e-140 wide would underflow).
+  // depend on its scale (cross products of a model 1e-140 wide would underflow). Centring
+  // rounds each coordinate by up to ε |v|: a model far from the origin gets that much slack.
   std::vector<Vec3> unit(n);
-  for (std::size_t i = 0; i < n; ++i) unit[i] = (vertices[i] - mid) / size;
+  double reach = 0;
+  for (std::size_t i = 0; i < n; ++i) unit[i] = (vertices[i] - mid) / size, reach = std::max(reach, vertices[i].cwiseAbs().maxCoeff());
+  const double centring = 8 * kEpsilon * reach / size;
 
   ConvexHull hull;
   hull.dimension = 3;
@@ -106,21 +95,28 @@ ConvexHull hullOfConvexPolytope(const std::vector<Vec3>& vertices,
   hull.facet_normals.resize(m);
   std::vector<DirectedEdge> directed;
   directed.reserve(3 * m);
-  std::vector<std::vector<Vec3>> normals_at(n);
+  std::vector<bool> used(n, false);
+  // Per facet, how far a vertex may be outside its plane: kOutside, the centring's rounding,
+  // and that of the normal, whose direction is good to about ε L² / |cross| (L its longest
+  // edge; a sliver's plane means little, and Qhull's hulls have slivers).
+  std::vector<double> tolerance(m);
   for (std::size_t f = 0; f < m; ++f) {
     const auto& t = facets[f];
     if (t[0] >= n || t[1] >= n || t[2] >= n) reject("facet " + std::to_string(f) + " names a vertex out of range");
     const Vec3 normal = (unit[t[1]] - unit[t[0]]).cross(unit[t[2]] - unit[t[0]]);
     if (!(normal.norm() > 0) || !normal.allFinite()) reject("facet " + std::to_string(f) + " has no area");
     hull.facet_normals[f] = normal.normalized();
+    double longest = 0;
     for (int k = 0; k < 3; ++k) {
       directed.push_back({t[k], t[(k + 1) % 3]});
-      normals_at[t[k]].push_back(hull.facet_normals[f]);
+      used[t[k]] = true;
+      longest = std::max(longest, (unit[t[(k + 1) % 3]] - unit[t[k]]).squaredNorm());
     }
+    tolerance[f] = kOutside + centring + 64 * kEpsilon * longest / normal.norm();
   }
   checkClosedAndOriented(directed);
   for (std::size_t i = 0; i < n; ++i)
-    if (normals_at[i].empty()) reject("vertex " + std::to_string(i) + " is in no facet");
+    if (!used[i]) reject("vertex " + std::to_string(i) + " is in no facet");
   // A sphere: V − E + F = 2, with E = 3F/2 edges (each in two facets).
   const long long euler = static_cast<long long>(n) - static_cast<long long>(directed.size() / 2) + static_cast<long long>(m);
   if (euler != 2)
@@ -134,16 +130,13 @@ ConvexHull hullOfConvexPolytope(const std::vector<Vec3>& vertices,
     const double offset = normal.dot(a);
     for (std::size_t i = 0; i < n; ++i) {
       const double outside = normal.dot(unit[i]) - offset;
-      if (outside > kOutside)
+      if (outside > tolerance[f])
         reject("vertex " + std::to_string(i) + " is " + number(outside * size) + " outside the plane of facet " +
                std::to_string(f) + " (the polytope must be convex, its facets counter-clockwise seen from outside)");
     }
     volume += a.dot(unit[facets[f][1]].cross(unit[facets[f][2]]));
   }
   if (!(volume > 0)) reject("the facets enclose no volume");
-  for (std::size_t i = 0; i < n; ++i)
-    if (!isCorner(normals_at[i]))
-      reject("vertex " + std::to_string(i) + " is not a corner (it lies inside a face or an edge of the polytope)");
 
   std::vector<Edge> edges;
   edges.reserve(directed.size() / 2);

@@ -94,7 +94,7 @@ void expectEveryMethodIsBruteForce(const Polytope& p, const std::string& name, s
   EXPECT_EQ(model.hull().vertices, p.vertices) << name;
   EXPECT_EQ(model.hull().facets, p.facets) << name;
   EXPECT_EQ(model.hull().dimension, 3) << name;
-  EXPECT_EQ(model.hull().vertices.size(), from_points.hull().vertices.size()) << name << ": Qhull finds other corners";
+  EXPECT_GE(model.hull().vertices.size(), from_points.hull().vertices.size()) << name << ": Qhull finds other corners";
   Vec3 lo = p.vertices[0], hi = lo;
   for (const Vec3& v : p.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
   const double size = (hi - lo).maxCoeff(), offset = (0.5 * (lo + hi)).norm();
@@ -138,6 +138,46 @@ TEST(ConvexPolytope, EveryMethodEqualsBruteForce) {
   for (auto& v : cloud) v = Vec3(N(rng), 0.5 * N(rng), 2 * N(rng));
   expectEveryMethodIsBruteForce(hullOf(sphere), "hull of points on a sphere", rng);
   expectEveryMethodIsBruteForce(hullOf(cloud), "hull of a cloud", rng);
+  // Valid ones an audit found refused by a first version (2026-12-25): thin polytopes whose
+  // faces meet at small angles, thin plates turned, models far from the origin, and Qhull's
+  // hulls with slivers and vertices inside faces, given back. And a vertex inside a face.
+  {
+    Polytope pyramid{{Vec3(-1, -1, 0), Vec3(1, -1, 0), Vec3(1, 1, 0), Vec3(-1, 1, 0), Vec3(0, 0, 1e-6)},
+                     {{0, 2, 1}, {0, 3, 2}, {0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {3, 0, 4}}};
+    expectEveryMethodIsBruteForce(pyramid, "pyramid 1e-6 high", rng);
+    Polytope lens{{Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0), Vec3(0, 0, 4e-7), Vec3(0, 0, -4e-7)},
+                  {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}}};
+    expectEveryMethodIsBruteForce(lens, "octahedron 8e-7 thick", rng);
+    const Eigen::Matrix3d turn = Eigen::AngleAxisd(0.61, Vec3(0.3, -0.5, 0.8).normalized()).toRotationMatrix();
+    for (const auto& [sides, offset] : {std::pair{Vec3(1, 1, 1e-6), Vec3::Zero().eval()}, {Vec3(1, 1, 1), Vec3(1e6, -7e5, 3e5)},
+                                        {Vec3(1, 1, 1e-6), Vec3(1e3, -7e2, 3e2)}}) {
+      Polytope turned = box(0.5 * sides);
+      for (Vec3& v : turned.vertices) v = turn * v + offset;
+      expectEveryMethodIsBruteForce(turned, "turned box", rng);
+    }
+    Polytope centre = box(Vec3(1, 1, 1));  // the centre of the top face as a ninth vertex
+    centre.vertices.push_back(Vec3(0, 0, 1));
+    centre.facets.erase(centre.facets.begin() + 2, centre.facets.begin() + 4);  // the quad 4 5 7 6 (z = +1)
+    for (auto [a, b] : {std::pair{4, 5}, {5, 7}, {7, 6}, {6, 4}}) centre.facets.push_back({8, std::uint32_t(a), std::uint32_t(b)});
+    expectEveryMethodIsBruteForce(centre, "a vertex inside a face", rng);
+    std::uniform_real_distribution<double> u(-0.5, 0.5);
+    std::vector<Vec3> faces = box(Vec3(0.5, 0.5, 0.5)).vertices;  // and 60 points on its faces
+    for (int i = 0; i < 60; ++i) {
+      Vec3 p(u(rng), u(rng), u(rng));
+      p[i % 3] = i % 2 ? 0.5 : -0.5;
+      faces.push_back(p);
+    }
+    std::vector<Vec3> plate(400);
+    for (auto& v : plate) v = Vec3(N(rng), N(rng), 1e-4 * N(rng));
+    for (double far : {0.0, 1e4, 1e6}) {
+      const Eigen::Matrix3d r = Eigen::AngleAxisd(1.0, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+      for (const auto* points : {&faces, &plate}) {
+        std::vector<Vec3> placed;
+        for (const Vec3& v : *points) placed.push_back(r * v + Vec3(far, 0.3 * far, -0.2 * far));
+        expectEveryMethodIsBruteForce(hullOf(placed), "Qhull's hull given back, " + std::to_string(far) + " away", rng);
+      }
+    }
+  }
   // Given Qhull's own facets back, the adjacency is Qhull's (the walk climbs along it).
   for (const auto* points : {&sphere, &cloud}) {
     const ConvexHull qhull = computeConvexHull(*points);
@@ -217,13 +257,6 @@ TEST(ConvexPolytope, EachCheckRejectsWhatItIsFor) {
     p.vertices.insert(p.vertices.end(), other.vertices.begin(), other.vertices.end());
     for (auto f : other.facets) p.facets.push_back({f[0] + 8, f[1] + 8, f[2] + 8});
     expectRejected(p, "V - E + F = 4, not 2");
-  }
-  {
-    Polytope p = cube;  // the centre of the top face as a ninth vertex, its face a fan around it
-    p.vertices.push_back(Vec3(0, 0, 1));
-    p.facets.erase(p.facets.begin() + 2, p.facets.begin() + 4);  // the quad 4 5 7 6 (z = +1)
-    for (auto [a, b] : {std::pair{4, 5}, {5, 7}, {7, 6}, {6, 4}}) p.facets.push_back({8, std::uint32_t(a), std::uint32_t(b)});
-    expectRejected(p, "vertex 8 is not a corner");
   }
   {
     Polytope p = cube;  // a point inside, in no facet
