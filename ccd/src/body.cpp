@@ -29,6 +29,9 @@ constexpr int kCylinderSides = 64;
 // path, as flat ones do.
 constexpr double kThin = 1e-6;
 
+// Whether a shape of these smallest and largest sizes is solid enough for its known hull.
+bool solidEnough(double smallest, double largest) { return smallest > 0 && smallest >= kThin * largest; }
+
 void requirePositive(double value, const char* what) {
   if (!std::isfinite(value)) throw Error(ErrorCode::NonFiniteValue, std::string(what) + " is not finite");
   if (!(value > 0)) throw Error(ErrorCode::InvalidArgument, std::string(what) + " must be positive");
@@ -192,8 +195,7 @@ Body Body::box(const Vec3& sides) {
                          (i & 4 ? 1 : -1) * impl->half_extents.z());
   // A box with a zero side is flat (or a segment, or a point), and a very thin one nearly
   // so: their hulls are computed (Qhull's path stretches thin models for accuracy).
-  const bool solid = sides.minCoeff() >= kThin * sides.maxCoeff() && sides.minCoeff() > 0;
-  finish(*impl, solid ? polytopeModel(std::move(corners), boxFacets()) : pointModel(std::move(corners)));
+  finish(*impl, solidEnough(sides.minCoeff(), sides.maxCoeff()) ? polytopeModel(std::move(corners), boxFacets()) : pointModel(std::move(corners)));
   return Body(std::move(impl));
 }
 
@@ -250,8 +252,7 @@ Body Body::cylinder(double radius, double length) {
       points.emplace_back(corner * std::cos(a), corner * std::sin(a), z);
   }
   // A disc or a segment (length or radius 0), or nearly one: its hull is computed.
-  const bool solid = std::min(radius, length) >= kThin * std::max(radius, length) && std::min(radius, length) > 0;
-  finish(*impl, solid ? polytopeModel(std::move(points), prismFacets(std::uint32_t(kCylinderSides)))
+  finish(*impl, solidEnough(std::min(radius, length), std::max(radius, length)) ? polytopeModel(std::move(points), prismFacets(std::uint32_t(kCylinderSides)))
                       : pointModel(std::move(points)));
   return Body(std::move(impl));
 }

@@ -339,9 +339,10 @@ CcdResult CcdChecker::query(const Motion& motion_a, const Motion& motion_b, cons
           if (swept_a.usable()) swept_a.axisCorners(t, axis_a);
           if (swept_b.usable()) swept_b.axisCorners(t, axis_b);
           std::uint32_t ha = 0, hb = 0;
-          const detail::HullGap axes = detail::hullGap(swept_a.usable() ? axis_a : ia.hull_points, swept_a.usable() ? Pose::Identity() : qa,
-                                                       swept_b.usable() ? axis_b : ib.hull_points, swept_b.usable() ? Pose::Identity() : qb,
-                                                       hull.hull_a - hull.hull_b, ha, hb);
+          // (A static body's hull is placed by pose_a or pose_b as above; the axes are in world
+          // coordinates, as the K-gons, at the identity those poses then are.)
+          const detail::HullGap axes = detail::hullGap(swept_a.usable() ? axis_a : *pa, pose_a, swept_b.usable() ? axis_b : *pb,
+                                                       pose_b, hull.hull_a - hull.hull_b, ha, hb);
           if (axes.upper > 0) a_to_b = axes.hull_b - axes.hull_a;
         }
         const Vec3 b_to_a = -a_to_b;

@@ -79,7 +79,7 @@ class SweptCore {
     int k = 0;
     for (double tau : {t, 1.0})
       for (double s : {a_min_, a_max_}) {
-        const Vec3 p = motion_.center() + tau * motion_.velocity() + s * axis_;
+        const Vec3 p = axisPoint(tau, s);
         out.x[k] = p.x(), out.y[k] = p.y(), out.z[k] = p.z();
         ++k;
       }
@@ -96,8 +96,6 @@ class SweptCore {
     const std::size_t n = 4 * kSides;
     out.x.resize(n), out.y.resize(n), out.z.resize(n);
     out.offsets.clear(), out.neighbors.clear();  // scanned
-    const Vec3& c = motion_.center();
-    const Vec3& v = motion_.velocity();
     const double reach = radius_ / std::cos(kPi / kSides);  // the K-gon's circumradius
     Vec3 f1 = e1_, f2 = e2_;
     const Polygon* unit = &polygon();
@@ -118,7 +116,7 @@ class SweptCore {
     std::size_t k = 0;
     for (double tau : {t, 1.0})
       for (double s : {a_min_, a_max_}) {
-        const Vec3 centre = c + tau * v + s * axis_;
+        const Vec3 centre = axisPoint(tau, s);
         for (int side = 0; side < kSides; ++side) {
           const Vec3 p = centre + reach * (unit->cos[side] * f1 + unit->sin[side] * f2);
           out.x[k] = p.x(), out.y[k] = p.y(), out.z[k] = p.z();
@@ -128,6 +126,9 @@ class SweptCore {
   }
 
  private:
+  // The point s along the axis at time τ: c + τ v + s u.
+  Vec3 axisPoint(double tau, double s) const { return motion_.center() + tau * motion_.velocity() + s * axis_; }
+
   static constexpr double kPi = 3.14159265358979323846;
   static constexpr int kSides = 16;  // K: the K-gon's circumradius exceeds η by 1/cos(π/16) − 1 ≈ 2 %
 
